@@ -7,6 +7,8 @@
 #include "core/error.hpp"
 #include "mapping/nav_correction.hpp"
 #include "pipeline/factor_builder.hpp"
+#include "pipeline/graph_pruning.hpp"
+#include "pipeline/submap_builder.hpp"
 
 namespace slam {
 namespace {
@@ -49,29 +51,14 @@ PipelineResult run_pipeline(const Survey& survey, const PipelineConfig& cfg, con
   std::ostringstream msg;
   auto say = [&](const std::string& s) { if (log) log(s); };
 
-  // 1. Submaps from dead reckoning, spikes removed.
+  // 1. Submaps from dead reckoning, cleaned.
   auto t0 = Clock::now();
-  const std::vector<SubmapSpan> spans = split_into_submaps(survey, survey.nav, cfg.submaps);
-  std::vector<Submap> truth_submaps;
-  for (const SubmapSpan& span : spans) {
-    Submap m = make_submap(survey, span, survey.nav);
-    if (static_cast<int>(m.cloud.size()) < cfg.submaps.min_points) continue;
-    const std::vector<bool> keep = spike_mask(m.cloud, cfg.spike_filter);
-    if (survey.nav_truth) {
-      Submap t = make_submap(survey, span, *survey.nav_truth);
-      apply_mask(keep, t.cloud, &t.ping_of_point);
-      truth_submaps.push_back(std::move(t));
-    }
-    out.spikes_removed += apply_mask(keep, m.cloud, &m.ping_of_point);
-    m.span.id = static_cast<int>(out.submaps.size());
-    out.submaps.push_back(std::move(m));
-  }
-  const int n = static_cast<int>(out.submaps.size());
-  if (n == 0)
-    throw InputError(survey.name + ": no submap has " + std::to_string(cfg.submaps.min_points) +
-                     " valid soundings (submaps.min_points); nothing to map");
+  SubmapSet set = build_submaps(survey, cfg);
+  out.spikes_removed = set.spikes_removed;
+  const std::vector<Submap>& truth_submaps = set.truth_submaps;
+  const int n = static_cast<int>(set.submaps.size());
   std::vector<Eigen::Isometry3d> T_dr(n);
-  for (int i = 0; i < n; ++i) T_dr[i] = out.submaps[i].T_world_submap;
+  for (int i = 0; i < n; ++i) T_dr[i] = set.submaps[i].T_world_submap;
   out.times.submaps = since(t0);
   say("submaps: " + std::to_string(n) + " (" + std::to_string(out.spikes_removed) +
       " spikes removed)");
@@ -80,7 +67,7 @@ PipelineResult run_pipeline(const Survey& survey, const PipelineConfig& cfg, con
   t0 = Clock::now();
   std::vector<Footprint> footprints;
   for (int i = 0; i < n; ++i)
-    footprints.push_back(make_footprint(world_points(out.submaps[i], T_dr[i]), cfg.overlap));
+    footprints.push_back(make_footprint(world_points(set.submaps[i], T_dr[i]), cfg.overlap));
   const std::vector<SubmapPair> pairs = find_overlapping_pairs(footprints, cfg.overlap);
   out.times.pairs = since(t0);
   say("overlapping pairs: " + std::to_string(pairs.size()));
@@ -93,7 +80,7 @@ PipelineResult run_pipeline(const Survey& survey, const PipelineConfig& cfg, con
   PoseGraph graph;
   for (int i = 0; i < n; ++i) graph.nodes.push_back({i, T_dr[i], i == 0});
   for (int i = 0; i + 1 < n; ++i) {
-    const double d = track_between(survey.nav, out.submaps[i].anchor_time, out.submaps[i + 1].anchor_time);
+    const double d = track_between(survey.nav, set.submaps[i].anchor_time, set.submaps[i + 1].anchor_time);
     graph.edges.push_back(odometry_edge(i, i + 1, T_dr[i], T_dr[i + 1], d, cfg.odometry));
   }
   // 3. Register pairs in time order. Each submap's pose is predicted from the graph
@@ -104,31 +91,23 @@ PipelineResult run_pipeline(const Survey& survey, const PipelineConfig& cfg, con
   //    their DOF) are switched off one at a time.
   std::vector<int> edge_of_pair(pairs.size(), -1);
   out.pairs.resize(pairs.size());
-  const double chi2_max = cfg.graph.dof == PoseGraphOptions::Dof::kFour ? 18.47 : 22.46;
-  auto solve_and_prune = [&]() {
-    for (;;) {
-      PoseGraph trial = graph;
-      out.graph = optimize_pose_graph(trial, cfg.graph);
-      int worst = -1;
-      double worst_chi2 = chi2_max;
+  auto prune = [&]() {
+    const PrunedSolve r = solve_and_prune(graph, cfg.graph);
+    out.graph = r.summary;
+    for (std::size_t k = 0; k < pairs.size(); ++k)
+      if (edge_of_pair[k] >= 0 && graph.edges[edge_of_pair[k]].enabled)
+        out.pairs[k].chi2_after = r.chi2[edge_of_pair[k]];
+    for (const PrunedEdge& off : r.switched_off)
       for (std::size_t k = 0; k < pairs.size(); ++k) {
-        if (edge_of_pair[k] < 0 || !graph.edges[edge_of_pair[k]].enabled) continue;
-        const double c2 = edge_chi2(trial, trial.edges[edge_of_pair[k]], cfg.graph.dof);
-        out.pairs[k].chi2_after = c2;
-        if (c2 > worst_chi2) worst_chi2 = c2, worst = static_cast<int>(k);
+        if (edge_of_pair[k] != off.edge) continue;
+        out.pairs[k].accepted = false;
+        out.pairs[k].chi2_after = off.chi2;
+        msg.str("");
+        msg << "inconsistent with the graph (chi2 " << off.chi2 << ")";
+        out.pairs[k].verdict = msg.str();
+        say("  pair " + std::to_string(pairs[k].target) + "-" + std::to_string(pairs[k].source) +
+            " switched off: " + msg.str());
       }
-      if (worst < 0) {
-        for (int i = 0; i < n; ++i) graph.nodes[i].T_world_node = trial.nodes[i].T_world_node;
-        return;
-      }
-      graph.edges[edge_of_pair[worst]].enabled = false;
-      out.pairs[worst].accepted = false;
-      msg.str("");
-      msg << "inconsistent with the graph (chi2 " << worst_chi2 << ")";
-      out.pairs[worst].verdict = msg.str();
-      say("  pair " + std::to_string(pairs[worst].target) + "-" +
-          std::to_string(pairs[worst].source) + " switched off: " + msg.str());
-    }
   };
   std::vector<std::vector<std::size_t>> pairs_of_source(n);
   for (std::size_t k = 0; k < pairs.size(); ++k) pairs_of_source[pairs[k].source].push_back(k);
@@ -136,33 +115,17 @@ PipelineResult run_pipeline(const Survey& survey, const PipelineConfig& cfg, con
     if (pairs_of_source[j].empty()) continue;
     bool added = false;
     for (std::size_t k : pairs_of_source[j]) {
-      PairReport& rep = out.pairs[k];
-      rep.pair = pairs[k];
       const int a = pairs[k].target, b = pairs[k].source;
-      rep.T_target_source_init = graph.nodes[a].T_world_node.inverse() * graph.nodes[b].T_world_node;
-      rep.registration = register_clouds(out.submaps[a].cloud, out.submaps[b].cloud,
-                                         rep.T_target_source_init, cfg.registration);
+      const Eigen::Isometry3d T_init =
+          graph.nodes[a].T_world_node.inverse() * graph.nodes[b].T_world_node;
       const double source_overlap = static_cast<double>(pairs[k].shared_cells) /
                                     std::max<std::size_t>(1, footprints[b].cells.size());
-      rep.verdict = check_registration(rep.registration, rep.T_target_source_init, source_overlap,
-                                       cfg.validation);
-      if (rep.verdict.empty())
-        rep.verdict = check_basin(out.submaps[a].cloud, out.submaps[b].cloud,
-                                  rep.T_target_source_init, rep.registration, cfg.registration,
-                                  cfg.validation);
-      rep.accepted = rep.verdict.empty();
+      out.pairs[k] = register_pair(set, pairs[k], T_init, source_overlap, cfg);
+      const PairReport& rep = out.pairs[k];
       if (rep.accepted) {
-        rep.verdict = "accepted";
         edge_of_pair[k] = static_cast<int>(graph.edges.size());
         graph.edges.push_back(registration_edge(a, b, rep.registration, cfg.validation));
         added = true;
-      }
-      if (!truth_submaps.empty()) {
-        const Eigen::Isometry3d T_true =
-            truth_submaps[a].T_world_submap.inverse() * truth_submaps[b].T_world_submap;
-        const Eigen::Isometry3d E = T_true.inverse() * rep.registration.T_target_source;
-        rep.truth_translation_error = E.translation().norm();
-        rep.truth_rotation_error = rad2deg(Eigen::AngleAxisd(E.linear()).angle());
       }
       msg.str("");
       msg << "  pair " << a << "-" << b << " overlap " << std::round(pairs[k].overlap * 100)
@@ -174,19 +137,19 @@ PipelineResult run_pipeline(const Survey& survey, const PipelineConfig& cfg, con
       msg << ")";
       say(msg.str());
     }
-    if (added) solve_and_prune();
+    if (added) prune();
   }
   out.times.registration = since(t0);
 
   // 4. Final solve of the whole graph (and pruning) from the incremental estimate.
   t0 = Clock::now();
-  solve_and_prune();
+  prune();
   out.T_world_submap_opt.resize(n);
   for (int i = 0; i < n; ++i) out.T_world_submap_opt[i] = graph.nodes[i].T_world_node;
   std::vector<SubmapCorrection> corr(n);
   for (int i = 0; i < n; ++i) {
-    corr[i].t_begin = survey.pings[out.submaps[i].span.first_ping].time;
-    corr[i].t_end = survey.pings[out.submaps[i].span.last_ping].time;
+    corr[i].t_begin = survey.pings[set.submaps[i].span.first_ping].time;
+    corr[i].t_end = survey.pings[set.submaps[i].span.last_ping].time;
     corr[i].T_world_submap_dr = T_dr[i];
     corr[i].T_world_submap_opt = out.T_world_submap_opt[i];
   }
@@ -199,10 +162,10 @@ PipelineResult run_pipeline(const Survey& survey, const PipelineConfig& cfg, con
   std::vector<Eigen::Vector3d> truth_anchors;
   for (const Submap& t : truth_submaps) truth_anchors.push_back(t.T_world_submap.translation());
   const std::vector<NavSample>* nav_truth = survey.nav_truth ? &*survey.nav_truth : nullptr;
-  out.metrics_dr = evaluate_map(place(out.submaps, T_dr), cfg.evaluation, positions(T_dr),
+  out.metrics_dr = evaluate_map(place(set.submaps, T_dr), cfg.evaluation, positions(T_dr),
                                 truth_anchors, survey.nav, nav_truth, seabed);
   out.metrics_optimized =
-      evaluate_map(place(out.submaps, out.T_world_submap_opt), cfg.evaluation,
+      evaluate_map(place(set.submaps, out.T_world_submap_opt), cfg.evaluation,
                    positions(out.T_world_submap_opt), truth_anchors, out.nav_corrected, nav_truth, seabed);
   if (!truth_submaps.empty()) {
     std::vector<std::vector<Eigen::Vector3d>> maps;
@@ -211,6 +174,7 @@ PipelineResult run_pipeline(const Survey& survey, const PipelineConfig& cfg, con
                                      *survey.nav_truth, nav_truth, seabed);
   }
   out.times.evaluation = since(t0);
+  out.submaps = std::move(set.submaps);
   out.times.total = since(t_start);
   return out;
 }

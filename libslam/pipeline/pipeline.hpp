@@ -9,21 +9,10 @@
 
 #include "core/survey.hpp"
 #include "eval/map_metrics.hpp"
+#include "pipeline/pair_registration.hpp"
 #include "pipeline/pipeline_config.hpp"
 
 namespace slam {
-
-/// One overlapping pair and what became of its registration.
-struct PairReport {
-  SubmapPair pair;
-  RegistrationResult registration;
-  Eigen::Isometry3d T_target_source_init = Eigen::Isometry3d::Identity();  ///< from DR
-  bool accepted = false;
-  std::string verdict;             ///< "accepted" or why it was rejected
-  double chi2_after = 0;           ///< Mahalanobis residual of its factor after optimisation
-  double truth_translation_error = -1;  ///< [m] vs true relative pose (simulated), -1 unknown
-  double truth_rotation_error = -1;     ///< [deg]
-};
 
 struct StageTimes {
   double submaps = 0, pairs = 0, registration = 0, graph = 0, evaluation = 0, total = 0;  ///< [s]

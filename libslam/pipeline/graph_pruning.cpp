@@ -1,0 +1,34 @@
+#include "pipeline/graph_pruning.hpp"
+
+namespace slam {
+
+double loop_chi2_bound(PoseGraphOptions::Dof dof) {
+  return dof == PoseGraphOptions::Dof::kFour ? 18.47 : 22.46;  // chi2 99.9 %, 4 / 6 dof
+}
+
+PrunedSolve solve_and_prune(PoseGraph& graph, const PoseGraphOptions& options) {
+  PrunedSolve out;
+  const double bound = loop_chi2_bound(options.dof);
+  for (;;) {
+    PoseGraph trial = graph;
+    out.summary = optimize_pose_graph(trial, options);
+    out.chi2.assign(graph.edges.size(), 0.0);
+    int worst = -1;
+    double worst_chi2 = bound;
+    for (std::size_t e = 0; e < graph.edges.size(); ++e) {
+      const PoseGraphEdge& edge = trial.edges[e];
+      if (!edge.enabled) continue;
+      out.chi2[e] = edge_chi2(trial, edge, options.dof);
+      if (edge.is_loop && out.chi2[e] > worst_chi2) worst_chi2 = out.chi2[e], worst = static_cast<int>(e);
+    }
+    if (worst < 0) {
+      for (std::size_t i = 0; i < graph.nodes.size(); ++i)
+        graph.nodes[i].T_world_node = trial.nodes[i].T_world_node;
+      return out;
+    }
+    graph.edges[worst].enabled = false;
+    out.switched_off.push_back({worst, worst_chi2});
+  }
+}
+
+}  // namespace slam

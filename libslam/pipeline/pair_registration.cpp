@@ -1,0 +1,36 @@
+#include "pipeline/pair_registration.hpp"
+
+#include "pipeline/factor_builder.hpp"
+
+namespace slam {
+
+std::pair<double, double> truth_error(const SubmapSet& set, int a, int b,
+                                      const Eigen::Isometry3d& T_target_source) {
+  if (set.truth_submaps.empty()) return {-1.0, -1.0};
+  const Eigen::Isometry3d T_true =
+      set.truth_submaps[a].T_world_submap.inverse() * set.truth_submaps[b].T_world_submap;
+  const Eigen::Isometry3d E = T_true.inverse() * T_target_source;
+  return {E.translation().norm(), rad2deg(Eigen::AngleAxisd(E.linear()).angle())};
+}
+
+PairReport register_pair(const SubmapSet& set, const SubmapPair& pair,
+                         const Eigen::Isometry3d& T_init, double source_overlap,
+                         const PipelineConfig& cfg) {
+  PairReport rep;
+  rep.pair = pair;
+  rep.T_target_source_init = T_init;
+  const PointCloud& target = set.submaps[pair.target].cloud;
+  const PointCloud& source = set.submaps[pair.source].cloud;
+  rep.registration = register_clouds(target, source, T_init, cfg.registration);
+  rep.verdict = check_registration(rep.registration, T_init, source_overlap, cfg.validation);
+  if (rep.verdict.empty())
+    rep.verdict = check_basin(target, source, T_init, rep.registration, cfg.registration,
+                              cfg.validation);
+  rep.accepted = rep.verdict.empty();
+  if (rep.accepted) rep.verdict = "accepted";
+  std::tie(rep.truth_translation_error, rep.truth_rotation_error) =
+      truth_error(set, pair.target, pair.source, rep.registration.T_target_source);
+  return rep;
+}
+
+}  // namespace slam

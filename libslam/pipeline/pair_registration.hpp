@@ -1,0 +1,38 @@
+#pragma once
+// Pipeline step 3 for one overlapping pair: register the source submap onto the
+// target from a predicted relative pose, check the result, and score it against
+// the truth when the survey is simulated.
+#include <Eigen/Geometry>
+#include <string>
+
+#include "overlap/footprint.hpp"
+#include "pipeline/pipeline_config.hpp"
+#include "pipeline/submap_builder.hpp"
+
+namespace slam {
+
+/// One overlapping pair and what became of its registration.
+struct PairReport {
+  SubmapPair pair;
+  RegistrationResult registration;
+  Eigen::Isometry3d T_target_source_init = Eigen::Isometry3d::Identity();  ///< the prediction used
+  bool accepted = false;
+  std::string verdict;             ///< "accepted" or why it was rejected
+  double chi2_after = 0;           ///< Mahalanobis residual of its factor after optimisation
+  double truth_translation_error = -1;  ///< [m] vs true relative pose (simulated), -1 unknown
+  double truth_rotation_error = -1;     ///< [deg]
+};
+
+/// Registers pair.source onto pair.target from T_target_source_init and applies
+/// check_registration and check_basin. `source_overlap`: fraction of the source
+/// footprint shared with the target. accepted/verdict are set; chi2_after is not.
+PairReport register_pair(const SubmapSet& set, const SubmapPair& pair,
+                         const Eigen::Isometry3d& T_target_source_init, double source_overlap,
+                         const PipelineConfig& config);
+
+/// True relative pose error of `T_target_source` for pair (target, source), when
+/// set.truth_submaps is filled: {translation [m], rotation [deg]}; {-1, -1} otherwise.
+std::pair<double, double> truth_error(const SubmapSet& set, int target, int source,
+                                      const Eigen::Isometry3d& T_target_source);
+
+}  // namespace slam

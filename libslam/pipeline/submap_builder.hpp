@@ -1,0 +1,22 @@
+#pragma once
+// Pipeline step 1: the survey cut into submaps built with dead reckoning (and, for
+// simulated surveys, the same soundings placed with the true navigation), cleaned.
+#include <cstddef>
+#include <vector>
+
+#include "core/survey.hpp"
+#include "pipeline/pipeline_config.hpp"
+
+namespace slam {
+
+struct SubmapSet {
+  std::vector<Submap> submaps;        ///< built with the survey's (DR) navigation
+  std::vector<Submap> truth_submaps;  ///< same spans and points with nav_truth; empty if unknown
+  std::size_t spikes_removed = 0;
+};
+
+/// Splits, builds and cleans every submap; drops those below submaps.min_points and
+/// renumbers the rest 0..n-1. Throws InputError if none is left.
+SubmapSet build_submaps(const Survey& survey, const PipelineConfig& config);
+
+}  // namespace slam
