@@ -68,9 +68,6 @@ std::string check_registration(const RegistrationResult& reg,
   return "";
 }
 
-namespace {
-
-// The registration covariance as the graph will use it (scaled and floored).
 Matrix6d factor_covariance(const RegistrationResult& reg, const ValidationConfig& c) {
   Matrix6d cov = 0.5 * (reg.covariance + reg.covariance.transpose()) * c.covariance_scale;
   Vector6d floor;
@@ -79,8 +76,6 @@ Matrix6d factor_covariance(const RegistrationResult& reg, const ValidationConfig
   cov += floor.cwiseAbs2().asDiagonal();
   return cov;
 }
-
-}  // namespace
 
 std::string check_basin(const PointCloud& target, const PointCloud& source,
                         const Eigen::Isometry3d& T_init, const RegistrationResult& reg,

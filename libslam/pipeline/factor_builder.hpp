@@ -18,6 +18,10 @@ std::string check_registration(const RegistrationResult& reg,
                                const Eigen::Isometry3d& T_target_source_init,
                                double source_overlap, const ValidationConfig& config);
 
+/// The registration's covariance as its factor carries it: scaled by
+/// covariance_scale and floored by min_sigma_* (left perturbation, target frame).
+Matrix6d factor_covariance(const RegistrationResult& reg, const ValidationConfig& config);
+
 /// Basin test (ValidationConfig::basin_offset): "" if registrations started
 /// basin_offset away from `T_init` come back to `reg`, else why not.
 std::string check_basin(const PointCloud& target, const PointCloud& source,
