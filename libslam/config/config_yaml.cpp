@@ -20,6 +20,27 @@ template <class V> void fields(V& v, SpikeFilterConfig& c) {
   v("enabled", c.enabled), v("cell_size", c.cell_size), v("k_mad", c.k_mad);
   v("min_deviation", c.min_deviation), v("min_cell_points", c.min_cell_points);
 }
+template <class V> void fields(V& v, BeamGateConfig& c) {
+  v("sonar_flags", c.sonar_flags), v("min_range", c.min_range), v("max_range", c.max_range);
+  v("max_beam_angle", c.max_beam_angle), v("min_depth", c.min_depth), v("max_depth", c.max_depth);
+}
+template <class V> void fields(V& v, StatisticalOutlierConfig& c) {
+  v("k", c.k), v("n_sigma", c.n_sigma), v("min_ratio", c.min_ratio);
+}
+template <class V> void fields(V& v, TimeFilterConfig& c) {
+  v("pings", c.pings), v("radius", c.radius), v("min_support", c.min_support);
+}
+template <class V> void fields(V& v, MlsConfig& c) {
+  v("radius", c.radius), v("order", c.order), v("min_neighbors", c.min_neighbors);
+  v("max_shift", c.max_shift);
+}
+template <class V> void fields(V& v, VoxelSubsampleConfig& c) { v("size", c.size); }
+template <class V> void fields(V& v, UniformSubsampleConfig& c) { v("step", c.step); }
+template <class V> void fields(V& v, FiltersConfig& c) {
+  v("order", c.order), v.section("gates", c.gates), v.section("sor", c.sor);
+  v.section("time", c.time), v.section("mls", c.mls), v.section("voxel", c.voxel);
+  v.section("uniform", c.uniform);
+}
 template <class V> void fields(V& v, OverlapConfig& c) {
   v("cell_size", c.cell_size), v("min_points_per_cell", c.min_points_per_cell);
   v("min_overlap", c.min_overlap), v("min_shared_cells", c.min_shared_cells);
@@ -61,6 +82,7 @@ template <class V> void fields(V& v, ConsistencyConfig& c) { v("cell_size", c.ce
 template <class V> void fields(V& v, PipelineConfig& c) {
   v("num_threads", c.num_threads);
   v.section("submaps", c.submaps), v.section("spike_filter", c.spike_filter);
+  v.section("filters", c.filters);
   v.section("overlap", c.overlap), v.section("registration", c.registration);
   v.section("validation", c.validation), v.section("odometry", c.odometry);
   v.section("graph", c.graph), v.section("output", c.output);
@@ -103,6 +125,14 @@ class Reader {
     if (!n.IsScalar()) throw YAML::Exception(YAML::Mark(), "not a scalar");
     v = n.as<T>();
   }
+  static void convert(const YAML::Node& n, std::vector<std::string>& v) {
+    if (!n.IsSequence()) throw YAML::Exception(YAML::Mark(), "not a list");
+    v.clear();
+    for (const auto& e : n) {
+      if (!e.IsScalar()) throw YAML::Exception(YAML::Mark(), "not a list of names");
+      v.push_back(e.as<std::string>());
+    }
+  }
   static void convert(const YAML::Node& n, PoseGraphOptions::Dof& v) {
     const int d = n.as<int>();
     if (d != 4 && d != 6) throw YAML::Exception(YAML::Mark(), "dof must be 4 or 6");
@@ -119,6 +149,9 @@ class Writer {
   explicit Writer(YAML::Emitter& out) : out_(out) {}
   template <class T> void operator()(const char* key, T& value) {
     out_ << YAML::Key << key << YAML::Value << value;
+  }
+  void operator()(const char* key, std::vector<std::string>& list) {
+    out_ << YAML::Key << key << YAML::Value << YAML::Flow << list;
   }
   void operator()(const char* key, PoseGraphOptions::Dof& d) {
     out_ << YAML::Key << key << YAML::Value << (d == PoseGraphOptions::Dof::kFour ? 4 : 6);
@@ -177,6 +210,7 @@ PipelineConfig load_pipeline_config(const std::filesystem::path& file,
   if (config.overlap.cell_size <= 0) throw ConfigError("overlap.cell_size", "must be positive");
   if (config.evaluation.cell_size <= 0) throw ConfigError("evaluation.cell_size", "must be positive");
   if (config.output.dem_cell_size <= 0) throw ConfigError("output.dem_cell_size", "must be positive");
+  validate(config.filters);
   config.registration.num_threads = config.num_threads;
   config.graph.num_threads = config.num_threads;
   return config;

@@ -55,6 +55,7 @@ PipelineResult run_pipeline(const Survey& survey, const PipelineConfig& cfg, con
   auto t0 = Clock::now();
   SubmapSet set = build_submaps(survey, cfg);
   out.spikes_removed = set.spikes_removed;
+  out.filters = set.filters;
   const std::vector<Submap>& truth_submaps = set.truth_submaps;
   const int n = static_cast<int>(set.submaps.size());
   std::vector<Eigen::Isometry3d> T_dr(n);
@@ -62,6 +63,9 @@ PipelineResult run_pipeline(const Survey& survey, const PipelineConfig& cfg, con
   out.times.submaps = since(t0);
   say("submaps: " + std::to_string(n) + " (" + std::to_string(out.spikes_removed) +
       " spikes removed)");
+  for (const FilterStageReport& f : out.filters.stages)
+    say("  filter " + f.stage + ": " + std::to_string(f.removed) + " removed" +
+        (f.stage == "mls" ? ", " + std::to_string(f.moved) + " moved" : std::string()));
 
   // 2. Overlapping pairs from the swath footprints.
   t0 = Clock::now();

@@ -25,6 +25,7 @@ struct PipelineResult {
   PoseGraphSummary graph;
   std::vector<NavSample> nav_corrected;             ///< one per survey nav sample
   std::size_t spikes_removed = 0;
+  FilterReport filters;                             ///< what each filter stage removed
   MapMetrics metrics_dr, metrics_optimized, metrics_truth;  ///< truth: simulated surveys only
   StageTimes times;
   std::vector<std::string> warnings;                 ///< e.g. "no overlapping pairs found"

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "eval/consistency.hpp"
+#include "filters/filter_chain.hpp"
 #include "filters/spike_filter.hpp"
 #include "overlap/footprint.hpp"
 #include "posegraph/pose_graph.hpp"
@@ -49,7 +50,8 @@ struct ExportConfig {
 
 struct PipelineConfig {
   SubmapConfig submaps;
-  SpikeFilterConfig spike_filter;
+  SpikeFilterConfig spike_filter;  ///< settings of the filters' "spike" stage
+  FiltersConfig filters;
   OverlapConfig overlap;
   RegistrationSettings registration;
   ValidationConfig validation;

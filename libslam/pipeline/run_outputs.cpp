@@ -35,6 +35,18 @@ void json_metrics(std::ostringstream& o, const char* name, const MapMetrics& m) 
   o << "\n    }";
 }
 
+// "stage": {"removed": n, ["moved": n,] "time_s": t}, ... in the configured order.
+std::string filters_json(const FilterReport& f) {
+  std::ostringstream o;
+  for (std::size_t i = 0; i < f.stages.size(); ++i) {
+    const FilterStageReport& s = f.stages[i];
+    o << (i ? ", " : "") << "\"" << s.stage << "\": {\"removed\": " << s.removed;
+    if (s.stage == "mls") o << ", \"moved\": " << s.moved;
+    o << ", \"time_s\": " << fmt(s.seconds, 3) << "}";
+  }
+  return o.str();
+}
+
 }  // namespace
 
 void prepare_output_dir(const fs::path& dir) {
@@ -57,6 +69,7 @@ std::string metrics_json(const PipelineResult& r) {
   for (const auto& p : r.pairs) accepted += p.accepted;
   o << "{\n  \"submaps\": " << r.submaps.size() << ",\n  \"pairs\": " << r.pairs.size()
     << ",\n  \"pairs_accepted\": " << accepted << ",\n  \"spikes_removed\": " << r.spikes_removed
+    << ",\n  \"filters\": {" << filters_json(r.filters) << "}"
     << ",\n  \"graph\": {\"converged\": " << (r.graph.converged ? "true" : "false")
     << ", \"iterations\": " << r.graph.iterations << ", \"initial_cost\": " << fmt(r.graph.initial_cost, 6)
     << ", \"final_cost\": " << fmt(r.graph.final_cost, 6) << "},\n  \"time_s\": {\"submaps\": "

@@ -9,20 +9,23 @@ namespace slam {
 SubmapSet build_submaps(const Survey& survey, const PipelineConfig& cfg) {
   SubmapSet out;
   const std::vector<SubmapSpan> spans = split_into_submaps(survey, survey.nav, cfg.submaps);
+  const auto use_beam = beam_selector(cfg.filters);  // the gates, per ping stream
   for (const SubmapSpan& span : spans) {
-    Submap m = make_submap(survey, span, survey.nav);
+    Submap m = make_submap(survey, span, survey.nav, use_beam);
     if (static_cast<int>(m.cloud.size()) < cfg.submaps.min_points) continue;
-    const std::vector<bool> keep = spike_mask(m.cloud, cfg.spike_filter);
-    if (survey.nav_truth) {
-      Submap t = make_submap(survey, span, *survey.nav_truth);
-      apply_mask(keep, t.cloud, &t.ping_of_point);
-      t.span.id = static_cast<int>(out.submaps.size());
-      out.truth_submaps.push_back(std::move(t));
-    }
-    out.spikes_removed += apply_mask(keep, m.cloud, &m.ping_of_point);
-    m.span.id = static_cast<int>(out.submaps.size());
+    std::size_t beams = 0;
+    for (std::size_t i = span.first_ping; i <= span.last_ping; ++i) beams += survey.pings[i].beams.size();
+    const std::size_t gated = beams - m.cloud.size();
+    // The cloud stages in the configured order; the truth copy loses the same points.
+    Submap t;
+    if (survey.nav_truth) t = make_submap(survey, span, *survey.nav_truth, use_beam);
+    out.filters += filter_submap(m, survey.nav_truth ? &t : nullptr, cfg.filters, cfg.spike_filter,
+                                 gated, cfg.num_threads);
+    m.span.id = t.span.id = static_cast<int>(out.submaps.size());
+    if (survey.nav_truth) out.truth_submaps.push_back(std::move(t));
     out.submaps.push_back(std::move(m));
   }
+  out.spikes_removed = out.filters.removed("spike");
   if (out.submaps.empty())
     throw InputError(survey.name + ": no submap has " + std::to_string(cfg.submaps.min_points) +
                      " valid soundings (submaps.min_points); nothing to map");

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "core/survey.hpp"
+#include "filters/filter_chain.hpp"
 #include "pipeline/pipeline_config.hpp"
 
 namespace slam {
@@ -12,7 +13,8 @@ namespace slam {
 struct SubmapSet {
   std::vector<Submap> submaps;        ///< built with the survey's (DR) navigation
   std::vector<Submap> truth_submaps;  ///< same spans and points with nav_truth; empty if unknown
-  std::size_t spikes_removed = 0;
+  FilterReport filters;               ///< per stage, summed over the submaps
+  std::size_t spikes_removed = 0;     ///< filters.removed("spike")
 };
 
 /// Splits, builds and cleans every submap; drops those below submaps.min_points and

@@ -70,11 +70,14 @@ Ping simulate_ping(const Terrain& terrain, const NavSample& truth, const MbesCon
       rm += U(rng) < 0.5 ? -mag : mag;
       b.flag = U(rng) < c.spike_flagged ? 2 : 0;
     }
+    // Drawn only when enabled: the default simulation stays bit-identical.
+    const bool clutter = c.clutter_fraction > 0 && !spike && U(rng) < c.clutter_fraction;
+    if (clutter) rm *= 0.15 + 0.7 * U(rng);
     b.across = static_cast<float>(rm * std::sin(thm));
     b.depth = static_cast<float>(rm * std::cos(thm));
     b.along = static_cast<float>(0.01 * N(rng));
     ping.beams.push_back(b);
-    if (spike_truth) spike_truth->push_back(spike ? 1 : 0);
+    if (spike_truth) spike_truth->push_back(spike ? 1 : clutter ? 2 : 0);
   }
   return ping;
 }

@@ -18,11 +18,13 @@ struct MbesConfig {
   double spike_fraction = 0.003;     ///< [-] fraction of beams that are spikes
   double spike_flagged = 0.3;        ///< [-] fraction of spikes the sonar itself flags
   double max_range = 250;            ///< [m] beams beyond are dropped
+  double clutter_fraction = 0;       ///< [-] beams returning from the water column instead
 };
 
 /// Soundings of one ping from the true pose `truth` (level, heading-aligned frame).
-/// Spikes get beam.flag = 0 (unflagged) or 2 (flagged); `spike_truth` (optional)
-/// receives one entry per beam: true for an injected spike.
+/// Spikes get beam.flag = 0 (unflagged) or 2 (flagged); clutter (a return from the
+/// water column at 15-85 % of the true range) is never flagged. `spike_truth` (optional)
+/// receives one entry per beam: 1 for an injected spike, 2 for clutter, 0 otherwise.
 Ping simulate_ping(const Terrain& terrain, const NavSample& truth, const MbesConfig& config,
                    long id, std::mt19937_64& rng, std::vector<char>* spike_truth = nullptr);
 

@@ -57,6 +57,12 @@ SimulatedSurvey simulate(const SimulationConfig& c) {
     sim.dead_reckoning.deviation_sin = 0.0;
     sim.dead_reckoning.velocity_noise = 0.05;
   }
+  if (c.noise == "noisy") {
+    sim.mbes.spike_fraction = 0.03;
+    sim.mbes.clutter_fraction = 0.02;
+  } else if (c.noise != "default") {
+    throw InputError("unknown noise '" + c.noise + "' (expected default or noisy)");
+  }
   DeadReckoningConfig& dr = sim.dead_reckoning;
   dr.heading_bias *= c.drift_factor;
   dr.heading_bias_walk *= c.drift_factor;
@@ -100,6 +106,7 @@ void write_simulation(const SimulatedSurvey& sim, const SimulationConfig& c,
   y.stream() << "# bathyslam simulate: enough to rebuild the true seabed\n"
              << "scene: " << c.scene << "\nscale: " << c.scale << "\nseed: " << c.seed
              << "\ndrift_factor: " << c.drift_factor << "\n";
+  if (c.noise != "default") y.stream() << "noise: " << c.noise << "\n";
   y.commit();
   AtomicFile sp(dir / "spikes.csv");
   sp.stream() << "ping,beam\n";
@@ -118,6 +125,7 @@ bool read_simulation_config(const std::filesystem::path& dir, SimulationConfig& 
     c.scale = n["scale"].as<std::string>();
     c.seed = n["seed"].as<std::uint64_t>();
     if (n["drift_factor"]) c.drift_factor = n["drift_factor"].as<double>();
+    if (n["noise"]) c.noise = n["noise"].as<std::string>();
   } catch (const YAML::Exception& e) {
     throw InputError::at_line(file.string(), e.mark.line + 1, e.msg);
   }

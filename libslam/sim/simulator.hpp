@@ -19,12 +19,14 @@ struct SimulationConfig {
   std::string scale = "small";      ///< small (ctest) | full (benchmark size)
   std::uint64_t seed = 1;
   double drift_factor = 1.0;        ///< multiplies every dead-reckoning error (issue: large drift)
+  /// default | noisy: 10x the spikes (3 % of beams) plus 2 % water-column clutter
+  std::string noise = "default";
 };
 
 struct SimulatedSurvey {
   Survey survey;                    ///< nav = dead reckoning, nav_truth = truth
   Terrain terrain;
-  std::vector<std::vector<char>> spike_truth;  ///< per ping, per beam: injected spike
+  std::vector<std::vector<char>> spike_truth;  ///< per ping, per beam: 1 spike, 2 clutter, 0 seabed
   TrajectoryConfig trajectory;
   MbesConfig mbes;
   DeadReckoningConfig dead_reckoning;

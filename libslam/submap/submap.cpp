@@ -94,7 +94,8 @@ std::vector<SubmapSpan> split_into_submaps(const Survey& survey, const std::vect
   return spans;
 }
 
-Submap make_submap(const Survey& survey, const SubmapSpan& span, const std::vector<NavSample>& nav) {
+Submap make_submap(const Survey& survey, const SubmapSpan& span, const std::vector<NavSample>& nav,
+                   const std::function<bool(const Beam&)>& use_beam) {
   Submap m;
   m.span = span;
   m.anchor_time = survey.pings[span.anchor_ping].time;
@@ -104,7 +105,7 @@ Submap make_submap(const Survey& survey, const SubmapSpan& span, const std::vect
     const Ping& p = survey.pings[i];
     const Eigen::Isometry3d T_submap_vehicle = T_submap_world * vehicle_pose(interpolate_nav(nav, p.time));
     for (const Beam& b : p.beams) {
-      if (b.flag != 0) continue;
+      if (use_beam ? !use_beam(b) : b.flag != 0) continue;
       m.cloud.points.push_back(T_submap_vehicle * beam_point(b));
       m.ping_of_point.push_back(static_cast<std::uint32_t>(i));
     }

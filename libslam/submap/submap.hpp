@@ -2,6 +2,7 @@
 // Submaps: consecutive pings cut from the survey; each is a pose-graph node whose
 // frame is the (level) vehicle frame at its anchor ping.
 #include <Eigen/Geometry>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -41,8 +42,10 @@ std::vector<SubmapSpan> split_into_submaps(const Survey& survey, const std::vect
                                            const SubmapConfig& config);
 
 /// Builds a submap's point cloud by georeferencing its soundings with `nav` and
-/// expressing them in the frame of the anchor ping (also from `nav`).
-Submap make_submap(const Survey& survey, const SubmapSpan& span, const std::vector<NavSample>& nav);
+/// expressing them in the frame of the anchor ping (also from `nav`). A beam becomes a
+/// point if `use_beam` says so (default: beams with flag 0).
+Submap make_submap(const Survey& survey, const SubmapSpan& span, const std::vector<NavSample>& nav,
+                   const std::function<bool(const Beam&)>& use_beam = nullptr);
 
 /// World-frame points of a submap placed at T_world_submap.
 std::vector<Eigen::Vector3d> world_points(const Submap& submap, const Eigen::Isometry3d& T_world_submap);
