@@ -83,25 +83,29 @@ struct Case {
   double min_precision, min_recall_default, min_recall_noisy;
 };
 
+// Lower bounds a little under what the default settings reach on the small scenes
+// (docs/results.md has the measured table). The gates see only the sonar's flags (30 %
+// of the spikes, no clutter); the spike filter's 1 m floor leaves small spikes to the
+// others; the statistical filter's threshold widens with 3 % spikes around.
 std::vector<Case> cases() {
   return {
       {"gates (sonar flags)",
-       [](const LabelledCloud& c) { return chain_mask(c, chain({"gates"})); }, 0.99, 0.2, 0.2},
+       [](const LabelledCloud& c) { return chain_mask(c, chain({"gates"})); }, 0.99, 0.15, 0.15},
       {"spike (median/MAD)",
-       [](const LabelledCloud& c) { return spike_mask(c.cloud, SpikeFilterConfig{}); }, 0.9, 0.5, 0.5},
+       [](const LabelledCloud& c) { return spike_mask(c.cloud, SpikeFilterConfig{}); }, 0.95, 0.4, 0.4},
       {"sor",
        [](const LabelledCloud& c) {
          return statistical_outlier_mask(c.cloud, StatisticalOutlierConfig{}, 2);
        },
-       0.5, 0.5, 0.5},
+       0.95, 0.8, 0.3},
       {"time",
        [](const LabelledCloud& c) {
          return time_filter_mask(c.cloud, c.ping, TimeFilterConfig{}, 2);
        },
-       0.5, 0.5, 0.5},
+       0.85, 0.95, 0.95},
       {"chain gates,spike,sor,time",
        [](const LabelledCloud& c) { return chain_mask(c, chain({"gates", "spike", "sor", "time"})); },
-       0.5, 0.7, 0.7},
+       0.85, 0.99, 0.99},
   };
 }
 
@@ -118,7 +122,7 @@ TEST_P(SpikeRemoval, PrecisionAndRecallAgainstTheLabels) {
     EXPECT_GT(score.outliers, 100u);
     EXPECT_GE(score.precision(), k.min_precision) << k.name;
     EXPECT_GE(score.recall(), noise == "noisy" ? k.min_recall_noisy : k.min_recall_default) << k.name;
-    EXPECT_LE(score.seabed_loss(), 0.02) << k.name;
+    EXPECT_LE(score.seabed_loss(), 0.01) << k.name;
   }
 }
 
