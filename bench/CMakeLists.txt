@@ -7,5 +7,6 @@ foreach(src ${BENCH_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE slam::slam bathyslam_warnings)
-  target_compile_definitions(${name} PRIVATE BATHYSLAM_DATA_DIR="${BATHYSLAM_BENCH_DATA_DIR}")
+  target_compile_definitions(${name} PRIVATE BATHYSLAM_DATA_DIR="${BATHYSLAM_BENCH_DATA_DIR}"
+                             BATHYSLAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
