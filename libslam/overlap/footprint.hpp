@@ -13,6 +13,11 @@ struct OverlapConfig {
   int min_points_per_cell = 2;  ///< a cell counts as covered with at least this many soundings
   double min_overlap = 0.08;    ///< [-] shared cells / cells of the smaller footprint
   int min_shared_cells = 20;    ///< and at least this many shared cells
+  /// Candidate pairs widened by the pose uncertainty (uncertain_pairs.hpp): a pair is
+  /// also a candidate if its footprints overlap after one is dilated by this many sigma
+  /// of their relative horizontal uncertainty along the odometry chain. 0 = off.
+  double uncertainty_sigmas = 0;  ///< [sigma]
+  double max_dilation = 60;       ///< [m] cap on the dilation radius
 };
 
 /// Covered cells of one submap, as sorted cell keys.
@@ -26,6 +31,7 @@ struct SubmapPair {
   double overlap = 0;          ///< [-] shared / smaller footprint
   int shared_cells = 0;
   bool consecutive = false;    ///< source == target + 1 (also linked by odometry)
+  double dilation = 0;         ///< [m] found only with the footprint dilated this much (0: as is)
 };
 
 std::int64_t cell_key(double x, double y, double cell_size);

@@ -2,6 +2,8 @@
 
 #include "pipeline/factor_builder.hpp"
 
+#include <algorithm>
+
 namespace slam {
 
 std::pair<double, double> truth_error(const SubmapSet& set, int a, int b,
@@ -21,10 +23,24 @@ PairReport register_pair(const SubmapSet& set, const SubmapPair& pair,
   rep.T_target_source_init = T_init;
   const PointCloud& target = set.submaps[pair.target].cloud;
   const PointCloud& source = set.submaps[pair.source].cloud;
-  rep.registration = register_clouds(target, source, T_init, cfg.registration);
-  rep.verdict = check_registration(rep.registration, T_init, source_overlap, cfg.validation);
+  // Coarse alignment (if configured) searches the window around the prediction; the
+  // fine registration then starts from its answer, and the jump and basin checks are
+  // taken about that start: the coarse stage is bounded by its own window (set to
+  // >= 3 sigma of the prediction's error), the fine stage by max_translation_jump.
+  // A failed coarse alignment leaves the prediction as the start.
+  Eigen::Isometry3d T_start = T_init;
+  if (cfg.coarse.method != "none") {
+    rep.coarse = coarse_align(target, source, T_init, cfg.coarse);
+    if (rep.coarse.success) {
+      T_start = rep.coarse.T_target_source;
+      source_overlap = std::max(source_overlap, rep.coarse.overlap);
+    }
+  }
+  rep.T_target_source_start = T_start;
+  rep.registration = register_clouds(target, source, T_start, cfg.registration);
+  rep.verdict = check_registration(rep.registration, T_start, source_overlap, cfg.validation);
   if (rep.verdict.empty())
-    rep.verdict = check_basin(target, source, T_init, rep.registration, cfg.registration,
+    rep.verdict = check_basin(target, source, T_start, rep.registration, cfg.registration,
                               cfg.validation);
   rep.accepted = rep.verdict.empty();
   if (rep.accepted) rep.verdict = "accepted";

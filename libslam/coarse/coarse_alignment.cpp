@@ -1,0 +1,33 @@
+#include "coarse/coarse_alignment.hpp"
+
+#include "coarse/heightfield_alignment.hpp"
+#include "coarse/landmark_alignment.hpp"
+
+namespace slam {
+
+bool is_coarse_method(const std::string& m) {
+  return m == "none" || m == "landmark" || m == "heightfield" || m == "auto";
+}
+
+CoarseResult coarse_align(const PointCloud& target, const PointCloud& source,
+                          const Eigen::Isometry3d& T_init, const CoarseConfig& cfg) {
+  if (cfg.method == "heightfield") return heightfield_align(target, source, T_init, cfg);
+  if (cfg.method == "landmark") return landmark_align(target, source, T_init, cfg);
+  if (cfg.method == "auto") {
+    // The height-field search is the more reliable on our data (docs/results.md); the
+    // landmarks are the fallback when it is ambiguous or featureless.
+    const CoarseResult hf = heightfield_align(target, source, T_init, cfg);
+    if (hf.success) return hf;
+    CoarseResult lm = landmark_align(target, source, T_init, cfg);
+    lm.time_s += hf.time_s;
+    if (!lm.success) lm.failure = "heightfield: " + hf.failure + "; landmark: " + lm.failure;
+    return lm;
+  }
+  CoarseResult r;
+  r.method = cfg.method;
+  r.T_target_source = T_init;
+  r.failure = cfg.method == "none" ? "coarse alignment off" : "unknown coarse method '" + cfg.method + "'";
+  return r;
+}
+
+}  // namespace slam

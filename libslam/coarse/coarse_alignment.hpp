@@ -1,0 +1,64 @@
+#pragma once
+// Coarse alignment before fine registration: when the predicted relative pose of two
+// submaps is tens of metres / degrees off (large drift), ICP-family methods start
+// outside their basin. These methods search x, y, yaw globally within a window around
+// the prediction and hand the fine registration a start inside its basin.
+//   landmark:    protruding / depressed objects segmented against a local ground,
+//                matched between the submaps, aligned by their centroids.
+//   heightfield: correspondence-free search over yaw steps x (x, y) shifts maximising
+//                the normalised cross-correlation of the two detrended 2.5-D height grids.
+//   auto:        heightfield, then landmark if the height field is not conclusive.
+#include <Eigen/Geometry>
+#include <string>
+
+#include "core/point_cloud.hpp"
+
+namespace slam {
+
+struct CoarseConfig {
+  std::string method = "none";    ///< none | landmark | heightfield | auto
+  double search_radius = 40;      ///< [m] horizontal search around the prediction (>= 3 sigma of its error)
+  double yaw_range = 20;          ///< [deg] +- around the predicted yaw
+  // --- heightfield ---
+  double cell_size = 1.0;         ///< [m] finest height-grid cell
+  int levels = 3;                 ///< coarse-to-fine levels; the coarsest cell is cell_size * 2^(levels-1)
+  double min_score = 0.5;         ///< [-] NCC of the best alignment below this: failure
+  double max_ambiguity = 0.9;     ///< [-] second-best / best NCC above this: ambiguous, failure
+  double exclusion_radius = 8;    ///< [m] the second-best peak is searched at least this far away
+  double min_overlap = 0.1;       ///< [-] overlapping cells / cells of the smaller grid, per candidate
+  double min_relief = 0.08;       ///< [m] RMS of the detrended heights; flatter seabed: featureless, failure
+  // --- landmark ---
+  double ground_window = 40;      ///< [m] local ground = median height over this window
+  double landmark_min_height = 0.4;  ///< [m] |height - ground| of an object cell
+  double landmark_min_area = 8;   ///< [m^2] smaller objects are noise
+  double landmark_match_distance = 2.0;  ///< [m] centroid distance of an inlier landmark match
+  int min_landmark_matches = 4;   ///< inlier matches needed for a landmark alignment
+  double landmark_max_ambiguity = 0.7;  ///< [-] matches of the best other hypothesis / best
+  int num_threads = 2;            ///< answers do not depend on it
+};
+
+/// What a coarse alignment found. Never thrown: failure is `success = false` + `failure`.
+struct CoarseResult {
+  Eigen::Isometry3d T_target_source = Eigen::Isometry3d::Identity();  ///< the prediction if failed
+  bool success = false;
+  std::string method;      ///< the method that produced the answer (or was tried last)
+  std::string failure;     ///< empty on success, else why not
+  double score = 0;        ///< heightfield: NCC of the best peak; landmark: inlier matches
+  double second_score = 0; ///< best alternative at least exclusion_radius away (same units)
+  double ambiguity = 1;    ///< second_score / score (1 = no preference)
+  double overlap = 0;      ///< [-] overlapping cells / source cells at the answer
+  int landmarks_target = 0, landmarks_source = 0;  ///< segmented objects (landmark method)
+  double shift = 0;        ///< [m] horizontal correction applied to the prediction
+  double yaw = 0;          ///< [deg] yaw correction applied to the prediction
+  double time_s = 0;       ///< wall time
+};
+
+/// Coarse alignment of `source` onto `target` within the configured window around
+/// T_target_source_init (roll and pitch of the prediction are kept).
+CoarseResult coarse_align(const PointCloud& target, const PointCloud& source,
+                          const Eigen::Isometry3d& T_target_source_init, const CoarseConfig& config);
+
+/// Names accepted by CoarseConfig::method.
+bool is_coarse_method(const std::string& name);
+
+}  // namespace slam

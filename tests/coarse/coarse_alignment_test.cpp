@@ -1,0 +1,229 @@
+// Coarse alignment on simulated submap pairs with known truth: a large offset (tens of
+// metres, 10-15 deg) of the prediction is recovered to within the fine registration's
+// basin, featureless seabed is reported as a failure, and bad input never crashes.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <map>
+#include <random>
+
+#include "coarse/coarse_alignment.hpp"
+#include "coarse/landmarks.hpp"
+#include "config/config_yaml.hpp"
+#include "overlap/footprint.hpp"
+#include "pipeline/submap_builder.hpp"
+#include "sim/simulator.hpp"
+
+namespace slam {
+namespace {
+
+struct PairCase {
+  const PointCloud* target;
+  const PointCloud* source;
+  Eigen::Isometry3d T_true;  // T_target_source from the true navigation
+  int a, b;
+  double overlap;
+};
+
+// Submaps of a small simulated survey (DR clouds, as the pipeline sees them) and the
+// true relative poses of the pairs whose true footprints overlap by >= 30 %.
+struct SceneData {
+  SimulatedSurvey sim;
+  SubmapSet set;
+  std::vector<PairCase> pairs;
+};
+
+const SceneData& scene(const std::string& name) {
+  static std::map<std::string, SceneData> cache;
+  auto it = cache.find(name);
+  if (it != cache.end()) return it->second;
+  SceneData& d = cache[name];
+  SimulationConfig sc;
+  sc.scene = name;
+  sc.seed = 2;
+  d.sim = simulate(sc);
+  const PipelineConfig cfg =
+      load_pipeline_config(std::string(BATHYSLAM_SOURCE_DIR) + "/configs/" + name + ".yaml");
+  d.set = build_submaps(d.sim.survey, cfg);
+  std::vector<Footprint> fp;
+  for (const Submap& t : d.set.truth_submaps)
+    fp.push_back(make_footprint(world_points(t, t.T_world_submap), cfg.overlap));
+  for (const SubmapPair& p : find_overlapping_pairs(fp, cfg.overlap)) {
+    if (p.overlap < 0.3) continue;
+    const Eigen::Isometry3d T = d.set.truth_submaps[p.target].T_world_submap.inverse() *
+                                d.set.truth_submaps[p.source].T_world_submap;
+    d.pairs.push_back({&d.set.submaps[p.target].cloud, &d.set.submaps[p.source].cloud, T,
+                       p.target, p.source, p.overlap});
+  }
+  return d;
+}
+
+// The prediction: truth moved by `shift` [m] and turned by `yaw` [deg] about the source's
+// centroid (in the target frame), so the window must cover |shift| and |yaw|.
+Eigen::Isometry3d perturbed(const PairCase& c, const Eigen::Vector2d& shift, double yaw) {
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const auto& p : c.source->points) centroid += c.T_true * p;
+  centroid /= static_cast<double>(c.source->size());
+  centroid.z() = 0;
+  Eigen::Isometry3d D = Eigen::Isometry3d::Identity();
+  D.linear() = Eigen::AngleAxisd(deg2rad(yaw), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  D.translation() = centroid - D.linear() * centroid + Eigen::Vector3d(shift.x(), shift.y(), 0.7);
+  return D * c.T_true;
+}
+
+std::pair<double, double> error(const Eigen::Isometry3d& T_true, const Eigen::Isometry3d& T) {
+  const Eigen::Isometry3d E = T_true.inverse() * T;
+  return {E.translation().head<2>().norm(), rad2deg(Eigen::AngleAxisd(E.linear()).angle())};
+}
+
+CoarseConfig config(const std::string& method) {
+  CoarseConfig c;
+  c.method = method;
+  c.search_radius = 45;
+  c.yaw_range = 20;
+  return c;
+}
+
+struct Case {
+  const char* scene;
+  const char* method;
+  int min_successes;  // pairs (of the first 6) that must be recovered
+  double max_error;   // [m] horizontal; the pipeline scene's along-line direction is only
+                      // held by the broad hill (sigma 45 m), so it is looser there
+};
+void PrintTo(const Case& c, std::ostream* os) { *os << c.scene << "/" << c.method; }
+
+class CoarseRecovery : public ::testing::TestWithParam<Case> {};
+
+// Every success must be right (< 2.5 m, < 1.5 deg: inside the fine registration's basin);
+// enough pairs must succeed. Offsets 20-40 m, 5-15 deg.
+TEST_P(CoarseRecovery, LargeOffsetWithinBasinOrReportedFailure) {
+  const SceneData& d = scene(GetParam().scene);
+  ASSERT_GE(d.pairs.size(), 3u);
+  const CoarseConfig cfg = config(GetParam().method);
+  const Eigen::Vector2d shifts[] = {{30, -12}, {-20, 25}, {8, 38}, {-35, -5}, {22, 22}, {-10, -30}};
+  const double yaws[] = {12, -8, 5, -15, 10, -6};
+  int ok = 0, tried = 0;
+  for (std::size_t k = 0; k < d.pairs.size() && tried < 6; ++k, ++tried) {
+    const PairCase& c = d.pairs[k];
+    const Eigen::Isometry3d T_init = perturbed(c, shifts[tried], yaws[tried]);
+    const CoarseResult r = coarse_align(*c.target, *c.source, T_init, cfg);
+    const auto [et, er] = error(c.T_true, r.T_target_source);
+    std::cout << GetParam().scene << " " << r.method << " pair " << c.a << "-" << c.b << " overlap "
+              << c.overlap << ": " << (r.success ? "ok" : r.failure) << ", error " << et << " m "
+              << er << " deg, score " << r.score << " ambiguity " << r.ambiguity << ", "
+              << r.time_s << " s\n";
+    if (!r.success) {
+      EXPECT_TRUE(r.T_target_source.isApprox(T_init)) << "a failure returns the prediction";
+      continue;
+    }
+    // Inside the fine registration's basin (2 m correspondence gate, 3 deg jump limit).
+    EXPECT_LT(et, GetParam().max_error) << "pair " << c.a << "-" << c.b;
+    EXPECT_LT(er, 1.5) << "pair " << c.a << "-" << c.b;
+    EXPECT_LT(std::abs((c.T_true.inverse() * r.T_target_source).translation().z()), 0.3);
+    ok += et < GetParam().max_error && er < 1.5;
+  }
+  EXPECT_GE(ok, GetParam().min_successes);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Scenes, CoarseRecovery,
+    ::testing::Values(Case{"pockmarks", "heightfield", 4, 2.5}, Case{"pockmarks", "landmark", 0, 2.5},
+                      Case{"pockmarks", "auto", 4, 2.5}, Case{"pipeline", "heightfield", 3, 4.0},
+                      Case{"pipeline", "auto", 3, 4.0}),
+    [](const auto& info) { return std::string(info.param.scene) + "_" + info.param.method; });
+
+// A swath over a plane with 5 cm noise: nothing to align on.
+PointCloud flat_swath(double x0, double y0, double yaw, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> noise(0, 0.05);
+  PointCloud c;
+  for (double u = -120; u <= 120; u += 0.7)
+    for (double v = -40; v <= 40; v += 0.7) {
+      const double x = x0 + std::cos(yaw) * u - std::sin(yaw) * v, y = y0 + std::sin(yaw) * u + std::cos(yaw) * v;
+      c.points.emplace_back(x, y, -40 + 0.01 * x + noise(rng));
+    }
+  return c;
+}
+
+TEST(CoarseFailure, FeaturelessSeabedIsAFailureNotAnAnswer) {
+  const PointCloud target = flat_swath(0, 0, 0, 1), source = flat_swath(0, 30, 0.3, 2);
+  const Eigen::Isometry3d T_init = make_pose(25, -10, 0, 0, 0, 0.2);
+  for (const char* m : {"heightfield", "landmark", "auto"}) {
+    const CoarseResult r = coarse_align(target, source, T_init, config(m));
+    EXPECT_FALSE(r.success) << m;
+    EXPECT_FALSE(r.failure.empty()) << m;
+    EXPECT_TRUE(r.T_target_source.isApprox(T_init)) << m;
+  }
+}
+
+TEST(CoarseFailure, BadInputGivesAFailedResult) {
+  const SceneData& d = scene("pockmarks");
+  const PointCloud& good = *d.pairs[0].target;
+  PointCloud empty, nan = good;
+  const double q = std::numeric_limits<double>::quiet_NaN();
+  for (auto& p : nan.points) p = Eigen::Vector3d(q, q, q);
+  PointCloud huge = good;
+  huge.points[0] = Eigen::Vector3d(1e300, -1e300, 0);
+  for (const char* m : {"heightfield", "landmark", "auto"}) {
+    for (const PointCloud* t : std::vector<const PointCloud*>{&empty, &nan, &good})
+      for (const PointCloud* s : std::vector<const PointCloud*>{&empty, &nan}) {
+        const CoarseResult r = coarse_align(*t, *s, Eigen::Isometry3d::Identity(), config(m));
+        EXPECT_FALSE(r.success) << m;
+        EXPECT_FALSE(r.failure.empty()) << m;
+      }
+    const CoarseResult h = coarse_align(huge, good, Eigen::Isometry3d::Identity(), config(m));
+    EXPECT_FALSE(h.success) << m << ": absurd extent";
+    Eigen::Isometry3d bad = Eigen::Isometry3d::Identity();
+    bad(0, 3) = q;
+    EXPECT_FALSE(coarse_align(good, good, bad, config(m)).success) << m;
+  }
+  CoarseConfig c = config("heightfield");
+  c.cell_size = 0;
+  EXPECT_FALSE(coarse_align(good, good, Eigen::Isometry3d::Identity(), c).success);
+  c = config("nonsense");
+  const CoarseResult r = coarse_align(good, good, Eigen::Isometry3d::Identity(), c);
+  EXPECT_FALSE(r.success);
+  EXPECT_NE(r.failure.find("unknown"), std::string::npos);
+  EXPECT_FALSE(is_coarse_method("nonsense"));
+  EXPECT_TRUE(is_coarse_method("auto"));
+}
+
+TEST(CoarseDeterminism, ThreadCountDoesNotChangeTheAnswer) {
+  const SceneData& d = scene("pockmarks");
+  const PairCase& c = d.pairs[0];
+  CoarseConfig one = config("heightfield"), two = one;
+  one.num_threads = 1;
+  two.num_threads = 2;
+  const Eigen::Isometry3d T_init = perturbed(c, {25, 10}, 9);
+  const CoarseResult a = coarse_align(*c.target, *c.source, T_init, one);
+  const CoarseResult b = coarse_align(*c.target, *c.source, T_init, two);
+  EXPECT_EQ(a.success, b.success);
+  EXPECT_TRUE(a.T_target_source.isApprox(b.T_target_source, 1e-12));
+}
+
+// Pockmarks are depressions, the pipeline and the hill protrude: the segmentation finds
+// objects of the right sign where the truth has them.
+TEST(Landmarks, PockmarksAreDepressions) {
+  const SceneData& d = scene("pockmarks");
+  const Submap& s = d.set.truth_submaps[d.pairs[0].a];
+  const HeightGrid g = make_height_grid(world_points(s, s.T_world_submap), 1.0);
+  const std::vector<Landmark> lm = segment_landmarks(g, 40, 0.4, 8);
+  int whole = 0, near_truth = 0;
+  for (const Landmark& l : lm) {
+    if (l.truncated) continue;
+    ++whole;
+    EXPECT_EQ(l.sign, -1);
+    for (const Pockmark& p : d.sim.terrain.pockmarks)
+      if (std::hypot(p.x - l.centroid.x(), p.y - l.centroid.y()) < std::max(2.0, 0.3 * p.radius)) {
+        ++near_truth;
+        break;
+      }
+  }
+  EXPECT_GE(whole, 3);
+  EXPECT_GE(near_truth, whole * 6 / 10);
+}
+
+}  // namespace
+}  // namespace slam
