@@ -11,6 +11,13 @@ target_link_libraries(slam
   PUBLIC Eigen3::Eigen
   PRIVATE bathyslam_warnings Ceres::ceres yaml-cpp GDAL::GDAL TBB::tbb nanoflann::nanoflann
           OpenMP::OpenMP_CXX ${GEOGRAPHICLIB_LIBRARY})
+# CHOLMOD (SuiteSparse, also Ceres' sparse Cholesky) for the chordal initialisation's solves.
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+# Only the file that includes it gets the path (a target-wide flag would rebuild everything).
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/posegraph/chordal_init.cpp
+                            PROPERTIES INCLUDE_DIRECTORIES ${CHOLMOD_INCLUDE_DIR})
+target_link_libraries(slam PRIVATE ${CHOLMOD_LIBRARY})
 
 file(GLOB SLAM_PCL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/pcl_*.cpp)
 if(BATHYSLAM_WITH_PCL AND SLAM_PCL_SOURCES)

@@ -2,14 +2,19 @@
 
 #include <Eigen/SVD>
 #include <Eigen/Sparse>
-#include <Eigen/SparseCholesky>
+#include <Eigen/CholmodSupport>
 #include <chrono>
 #include <stdexcept>
 
 #include "posegraph/sesync_objective.hpp"
+#include "posegraph/solver_threads.hpp"
 
 namespace slam {
 namespace {
+
+// CHOLMOD's supernodal Cholesky (BLAS on dense supernodes): on sphere2500 the rotation system
+// (7 500 unknowns) took Eigen's simplicial LDLT 2.7e8 instructions.
+using SparseSolver = Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>>;
 
 struct IndexedEdge {
   int a, b;
@@ -66,6 +71,7 @@ std::vector<bool> choose_gauge(const PoseGraph& g, const std::vector<IndexedEdge
 
 ChordalInitResult chordal_initialize(PoseGraph& graph) {
   const auto start = std::chrono::steady_clock::now();
+  const ScopedSolverThreads cholmod_threads(1);
   ChordalInitResult out;
   const int n = static_cast<int>(graph.nodes.size());
   std::vector<IndexedEdge> edges;
@@ -118,7 +124,7 @@ ChordalInitResult chordal_initialize(PoseGraph& graph) {
   }
   Eigen::SparseMatrix<double> H(3 * m, 3 * m);
   H.setFromTriplets(trip.begin(), trip.end());
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> rot_solver(H);
+  SparseSolver rot_solver(H);
   if (rot_solver.info() != Eigen::Success) {
     out.message = "rotation system factorisation failed";
     return out;
@@ -155,7 +161,7 @@ ChordalInitResult chordal_initialize(PoseGraph& graph) {
   }
   Eigen::SparseMatrix<double> Lt(m, m);
   Lt.setFromTriplets(trip.begin(), trip.end());
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> tr_solver(Lt);
+  SparseSolver tr_solver(Lt);
   if (tr_solver.info() != Eigen::Success) {
     out.message = "translation system factorisation failed";
     return out;

@@ -24,7 +24,9 @@ struct GlobalSolveOptions {
     o.dof = PoseGraphOptions::Dof::kSix;
     o.loss = "none";
     o.max_iterations = 100;
-    o.function_tolerance = 1e-9;
+    // Ceres' default (and the baseline's). 1e-9 cost one more factorisation per solve; the
+    // value reached differs by < 5e-7 relative (smallGrid3D ml, the largest on the benchmarks).
+    o.function_tolerance = 1e-6;
     o.gradient_tolerance = 1e-12;
     o.parameter_tolerance = 1e-10;
     o.initial_trust_region_radius = 1e8;

@@ -11,6 +11,7 @@
 
 #include "posegraph/edge_terms.hpp"
 #include "posegraph/information.hpp"
+#include "posegraph/solver_threads.hpp"
 
 namespace slam {
 namespace {
@@ -181,7 +182,10 @@ PoseGraphSummary optimize_pose_graph(PoseGraph& graph, const PoseGraphOptions& o
   so.logging_type = ceres::SILENT;
   so.minimizer_progress_to_stdout = false;
   ceres::Solver::Summary summary;
-  ceres::Solve(so, &problem, &summary);
+  {
+    const ScopedSolverThreads cholmod_threads(options.num_threads);
+    ceres::Solve(so, &problem, &summary);
+  }
 
   for (size_t i = 0; i < graph.nodes.size(); ++i)
     if (blocks[i].used && !blocks[i].constant)

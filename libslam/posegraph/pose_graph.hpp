@@ -44,7 +44,7 @@ struct PoseGraphOptions {
   double loss_scale = 3.0;      ///< [sigma] scale of the robust loss on whitened residuals
   int max_iterations = 200;
   double function_tolerance = 1e-10;
-  int num_threads = 1;  ///< results identical for any count (solve is serial)
+  int num_threads = 1;  ///< CHOLMOD assembly threads (posegraph/solver_threads.hpp); same answer
   /// Residual of each enabled edge. kLog: U e with e as above (the pipeline's). kG2o: g2o's
   /// error (t, vec(q), q.w >= 0) weighted by the information converted to g2o's convention,
   /// so 2 * cost is g2o's chi2. kChordal: SE-Sync's objective (posegraph/sesync_objective.hpp),

@@ -121,8 +121,8 @@ TEST(GlobalSolve, MlFromChordalInitIsNoWorseThanFromChordalOptimum) {
   // ...against the default ml solve from the file's poses.
   PoseGraph g = input;
   const GlobalSolveResult b = solve_pose_graph_globally(g, GlobalSolveOptions{});
-  // Equal up to the solver's function tolerance (1e-9 relative per step).
-  EXPECT_LE(b.g2o_chi2, a.g2o_chi2 * (1 + 1e-8));
+  // Equal up to the solver's function tolerance (1e-6 relative per step, Ceres' default).
+  EXPECT_LE(b.g2o_chi2, a.g2o_chi2 * (1 + 1e-6));
   EXPECT_EQ(b.chordal_solve.iterations, 0);
 }
 
