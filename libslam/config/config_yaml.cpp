@@ -44,6 +44,18 @@ template <class V> void fields(V& v, FiltersConfig& c) {
 template <class V> void fields(V& v, OverlapConfig& c) {
   v("cell_size", c.cell_size), v("min_points_per_cell", c.min_points_per_cell);
   v("min_overlap", c.min_overlap), v("min_shared_cells", c.min_shared_cells);
+  v("uncertainty_sigmas", c.uncertainty_sigmas), v("max_dilation", c.max_dilation);
+}
+template <class V> void fields(V& v, CoarseConfig& c) {
+  v("method", c.method), v("search_radius", c.search_radius), v("yaw_range", c.yaw_range);
+  v("cell_size", c.cell_size), v("levels", c.levels), v("min_score", c.min_score);
+  v("max_ambiguity", c.max_ambiguity), v("exclusion_radius", c.exclusion_radius);
+  v("min_overlap", c.min_overlap), v("min_relief", c.min_relief);
+  v("ground_window", c.ground_window), v("landmark_min_height", c.landmark_min_height);
+  v("landmark_min_area", c.landmark_min_area);
+  v("landmark_match_distance", c.landmark_match_distance);
+  v("min_landmark_matches", c.min_landmark_matches);
+  v("landmark_max_ambiguity", c.landmark_max_ambiguity);
 }
 template <class V> void fields(V& v, RegistrationSettings& c) {
   v("method", c.method), v("max_correspondence_distance", c.max_correspondence_distance);
@@ -84,6 +96,7 @@ template <class V> void fields(V& v, PipelineConfig& c) {
   v.section("submaps", c.submaps), v.section("spike_filter", c.spike_filter);
   v.section("filters", c.filters);
   v.section("overlap", c.overlap), v.section("registration", c.registration);
+  v.section("coarse", c.coarse);
   v.section("validation", c.validation), v.section("odometry", c.odometry);
   v.section("graph", c.graph), v.section("output", c.output);
   v.section("evaluation", c.evaluation);
@@ -211,6 +224,17 @@ PipelineConfig load_pipeline_config(const std::filesystem::path& file,
   if (config.evaluation.cell_size <= 0) throw ConfigError("evaluation.cell_size", "must be positive");
   if (config.output.dem_cell_size <= 0) throw ConfigError("output.dem_cell_size", "must be positive");
   validate(config.filters);
+  if (!is_coarse_method(config.coarse.method))
+    throw ConfigError("coarse.method", "unknown method '" + config.coarse.method +
+                                           "' (expected none, landmark, heightfield or auto)");
+  if (config.coarse.cell_size <= 0) throw ConfigError("coarse.cell_size", "must be positive");
+  if (config.coarse.levels < 1 || config.coarse.levels > 8)
+    throw ConfigError("coarse.levels", "must be 1 to 8");
+  if (config.coarse.min_landmark_matches < 2)
+    throw ConfigError("coarse.min_landmark_matches", "must be at least 2");
+  if (config.overlap.uncertainty_sigmas < 0)
+    throw ConfigError("overlap.uncertainty_sigmas", "must not be negative");
+  config.coarse.num_threads = config.num_threads;
   config.registration.num_threads = config.num_threads;
   config.graph.num_threads = config.num_threads;
   return config;

@@ -6,6 +6,7 @@
 
 #include "core/error.hpp"
 #include "mapping/nav_correction.hpp"
+#include "overlap/uncertain_pairs.hpp"
 #include "pipeline/factor_builder.hpp"
 #include "pipeline/graph_pruning.hpp"
 #include "pipeline/submap_builder.hpp"
@@ -72,7 +73,15 @@ PipelineResult run_pipeline(const Survey& survey, const PipelineConfig& cfg, con
   std::vector<Footprint> footprints;
   for (int i = 0; i < n; ++i)
     footprints.push_back(make_footprint(world_points(set.submaps[i], T_dr[i]), cfg.overlap));
-  const std::vector<SubmapPair> pairs = find_overlapping_pairs(footprints, cfg.overlap);
+  // Track between consecutive anchors, and the horizontal variance the odometry chain
+  // accumulates from submap 0 (widens the candidates by the pose uncertainty, if on).
+  std::vector<double> track(std::max(0, n - 1)), chain_variance(n, 0.0);
+  for (int i = 0; i + 1 < n; ++i) {
+    track[i] = track_between(survey.nav, set.submaps[i].anchor_time, set.submaps[i + 1].anchor_time);
+    const double s = std::max(cfg.odometry.sigma_xy_min, cfg.odometry.sigma_xy_per_m * track[i]);
+    chain_variance[i + 1] = chain_variance[i] + s * s;
+  }
+  const std::vector<SubmapPair> pairs = find_candidate_pairs(footprints, chain_variance, cfg.overlap);
   out.times.pairs = since(t0);
   say("overlapping pairs: " + std::to_string(pairs.size()));
   if (pairs.empty())
@@ -84,8 +93,7 @@ PipelineResult run_pipeline(const Survey& survey, const PipelineConfig& cfg, con
   PoseGraph graph;
   for (int i = 0; i < n; ++i) graph.nodes.push_back({i, T_dr[i], i == 0});
   for (int i = 0; i + 1 < n; ++i) {
-    const double d = track_between(survey.nav, set.submaps[i].anchor_time, set.submaps[i + 1].anchor_time);
-    graph.edges.push_back(odometry_edge(i, i + 1, T_dr[i], T_dr[i + 1], d, cfg.odometry));
+    graph.edges.push_back(odometry_edge(i, i + 1, T_dr[i], T_dr[i + 1], track[i], cfg.odometry));
   }
   // 3. Register pairs in time order. Each submap's pose is predicted from the graph
   //    solved so far (its predecessor's optimised pose plus odometry), so late
@@ -132,8 +140,14 @@ PipelineResult run_pipeline(const Survey& survey, const PipelineConfig& cfg, con
         added = true;
       }
       msg.str("");
-      msg << "  pair " << a << "-" << b << " overlap " << std::round(pairs[k].overlap * 100)
-          << "%: " << rep.verdict << " (" << rep.registration.iterations << " it, inliers "
+      msg << "  pair " << a << "-" << b << " overlap " << std::round(pairs[k].overlap * 100) << "%";
+      if (pairs[k].dilation > 0) msg << " (candidate within " << pairs[k].dilation << " m)";
+      if (rep.coarse.method != "none")
+        msg << ", coarse " << rep.coarse.method << ": "
+            << (rep.coarse.success ? "moved " + std::to_string(rep.coarse.shift) + " m, " +
+                                         std::to_string(rep.coarse.yaw) + " deg"
+                                   : rep.coarse.failure);
+      msg << ": " << rep.verdict << " (" << rep.registration.iterations << " it, inliers "
           << std::round(rep.registration.inlier_ratio * 100) << "%, rms "
           << rep.registration.rms_distance << " m, " << rep.registration.time_s << " s";
       if (rep.truth_translation_error >= 0)

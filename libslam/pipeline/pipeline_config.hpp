@@ -3,6 +3,7 @@
 // Read from YAML (config/config_yaml.hpp); docs/configuration.md lists every key.
 #include <string>
 
+#include "coarse/coarse_alignment.hpp"
 #include "eval/consistency.hpp"
 #include "filters/filter_chain.hpp"
 #include "filters/spike_filter.hpp"
@@ -54,6 +55,7 @@ struct PipelineConfig {
   FiltersConfig filters;
   OverlapConfig overlap;
   RegistrationSettings registration;
+  CoarseConfig coarse;  ///< coarse alignment before registration (off by default)
   ValidationConfig validation;
   OdometryConfig odometry;
   PoseGraphOptions graph;
