@@ -77,6 +77,8 @@ template <class V> void fields(V& v, ValidationConfig& c) {
   v("covariance_scale", c.covariance_scale), v("min_sigma_xy", c.min_sigma_xy);
   v("min_sigma_z", c.min_sigma_z), v("min_sigma_rot", c.min_sigma_rot);
   v("basin_offset", c.basin_offset), v("basin_max_chi2", c.basin_max_chi2);
+  v("loop_consistency", c.loop_consistency), v("loop_consistency_chi2", c.loop_consistency_chi2);
+  v("inject_wrong_loops", c.inject_wrong_loops), v("inject_seed", c.inject_seed);
 }
 template <class V> void fields(V& v, OdometryConfig& c) {
   v("sigma_xy_per_m", c.sigma_xy_per_m), v("sigma_xy_min", c.sigma_xy_min);

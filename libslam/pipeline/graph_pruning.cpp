@@ -1,13 +1,24 @@
 #include "pipeline/graph_pruning.hpp"
 
+#include <sstream>
+
 namespace slam {
 
-double loop_chi2_bound(PoseGraphOptions::Dof dof) {
-  return dof == PoseGraphOptions::Dof::kFour ? 18.47 : 22.46;  // chi2 99.9 %, 4 / 6 dof
-}
+double loop_chi2_bound(PoseGraphOptions::Dof dof) { return chi2_bound_999(dof); }
 
-PrunedSolve solve_and_prune(PoseGraph& graph, const PoseGraphOptions& options) {
+PrunedSolve solve_and_prune(PoseGraph& graph, const PoseGraphOptions& options,
+                            const LoopConsistencyOptions& consistency) {
   PrunedSolve out;
+  if (consistency.enabled) {
+    LoopConsistencyOptions c = consistency;
+    c.dof = options.dof;
+    out.consistency = check_loop_consistency(graph, c);
+    for (const LoopVerdict& v : out.consistency.loops) {
+      if (v.kept) continue;
+      graph.edges[v.edge].enabled = false;
+      out.switched_off.push_back({v.edge, v.worst_chi2, v.reason});
+    }
+  }
   const double bound = loop_chi2_bound(options.dof);
   for (;;) {
     PoseGraph trial = graph;
@@ -27,7 +38,9 @@ PrunedSolve solve_and_prune(PoseGraph& graph, const PoseGraphOptions& options) {
       return out;
     }
     graph.edges[worst].enabled = false;
-    out.switched_off.push_back({worst, worst_chi2});
+    std::ostringstream msg;
+    msg << "inconsistent with the graph (chi2 " << worst_chi2 << ")";
+    out.switched_off.push_back({worst, worst_chi2, msg.str()});
   }
 }
 

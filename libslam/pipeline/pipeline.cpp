@@ -104,22 +104,26 @@ PipelineResult run_pipeline(const Survey& survey, const PipelineConfig& cfg, con
   std::vector<int> edge_of_pair(pairs.size(), -1);
   out.pairs.resize(pairs.size());
   auto prune = [&]() {
-    const PrunedSolve r = solve_and_prune(graph, cfg.graph);
+    LoopConsistencyOptions consistency;
+    consistency.enabled = cfg.validation.loop_consistency;
+    consistency.max_cycle_chi2 = cfg.validation.loop_consistency_chi2;
+    const PrunedSolve r = solve_and_prune(graph, cfg.graph, consistency);
     out.graph = r.summary;
     for (std::size_t k = 0; k < pairs.size(); ++k)
       if (edge_of_pair[k] >= 0 && graph.edges[edge_of_pair[k]].enabled)
         out.pairs[k].chi2_after = r.chi2[edge_of_pair[k]];
-    for (const PrunedEdge& off : r.switched_off)
+    for (const PrunedEdge& off : r.switched_off) {
       for (std::size_t k = 0; k < pairs.size(); ++k) {
         if (edge_of_pair[k] != off.edge) continue;
         out.pairs[k].accepted = false;
         out.pairs[k].chi2_after = off.chi2;
-        msg.str("");
-        msg << "inconsistent with the graph (chi2 " << off.chi2 << ")";
-        out.pairs[k].verdict = msg.str();
+        out.pairs[k].verdict = off.reason;
         say("  pair " + std::to_string(pairs[k].target) + "-" + std::to_string(pairs[k].source) +
-            " switched off: " + msg.str());
+            " switched off: " + off.reason);
       }
+      for (InjectedLoop& inj : out.injected_loops)
+        if (inj.edge == off.edge) inj.rejected = true, inj.verdict = off.reason;
+    }
   };
   std::vector<std::vector<std::size_t>> pairs_of_source(n);
   for (std::size_t k = 0; k < pairs.size(); ++k) pairs_of_source[pairs[k].source].push_back(k);
@@ -158,6 +162,14 @@ PipelineResult run_pipeline(const Survey& survey, const PipelineConfig& cfg, con
     if (added) prune();
   }
   out.times.registration = since(t0);
+  // Testing aid: deliberately wrong loop factors, to measure the outlier rejection.
+  if (cfg.validation.inject_wrong_loops > 0) {
+    LoopInjectionOptions inject;
+    inject.fraction = cfg.validation.inject_wrong_loops;
+    inject.seed = static_cast<std::uint64_t>(cfg.validation.inject_seed);
+    out.injected_loops = inject_wrong_loops(graph, inject);
+    say("injected " + std::to_string(out.injected_loops.size()) + " wrong loop factors (test aid)");
+  }
 
   // 4. Final solve of the whole graph (and pruning) from the incremental estimate.
   t0 = Clock::now();

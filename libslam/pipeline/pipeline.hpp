@@ -11,6 +11,7 @@
 #include "eval/map_metrics.hpp"
 #include "pipeline/pair_registration.hpp"
 #include "pipeline/pipeline_config.hpp"
+#include "posegraph/loop_injection.hpp"
 
 namespace slam {
 
@@ -22,6 +23,7 @@ struct PipelineResult {
   std::vector<Submap> submaps;                       ///< clouds built with DR navigation
   std::vector<Eigen::Isometry3d> T_world_submap_opt;
   std::vector<PairReport> pairs;
+  std::vector<InjectedLoop> injected_loops;          ///< validation.inject_wrong_loops (tests)
   PoseGraphSummary graph;
   std::vector<NavSample> nav_corrected;             ///< one per survey nav sample
   std::size_t spikes_removed = 0;

@@ -42,6 +42,15 @@ struct ValidationConfig {
   /// basin_max_chi2) sat in a local minimum and is rejected. 0 = off.
   double basin_offset = 1.0;           ///< [m]
   double basin_max_chi2 = 9.0;         ///< [-]
+  /// Pairwise consistency of the loop factors before each graph solve (PCM,
+  /// posegraph/loop_consistency.hpp): loops outside the largest mutually consistent set are
+  /// switched off. Bound on the cycle chi2 of a pair; 0 = the 99.9 % bound of graph.dof.
+  bool loop_consistency = true;
+  double loop_consistency_chi2 = 0.0;  ///< [-]
+  /// Testing aid only (posegraph/loop_injection.hpp): after the real registrations, add this
+  /// many wrong loop factors per accepted registration (3-8 m, 3-8 deg off, confident).
+  double inject_wrong_loops = 0.0;     ///< [-] fraction; 0 = off
+  int inject_seed = 1;                 ///< [-]
 };
 
 struct ExportConfig {

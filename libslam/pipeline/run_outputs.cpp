@@ -146,6 +146,13 @@ void write_run_outputs(const fs::path& dir, const Survey& survey, const Pipeline
          << "," << fmt(rad2deg(d[5])) << "," << fmt(p.chi2_after, 3) << ","
          << fmt(p.truth_translation_error) << "," << fmt(p.truth_rotation_error) << "\n";
     }
+    for (const InjectedLoop& inj : r.injected_loops) {  // validation.inject_wrong_loops
+      std::string verdict = "injected wrong loop (" + fmt(inj.shift) + " m; " + fmt(inj.yaw) +
+                            " deg)" + (inj.rejected ? ": " + inj.verdict : ": not rejected");
+      for (char& ch : verdict) if (ch == ',') ch = ';';
+      os << inj.from << "," << inj.to << ",0," << !inj.rejected << "," << verdict
+         << ",0,0,0,0,0,0,0,0,0,-1,-1\n";
+    }
     f.commit();
   }
   std::vector<std::vector<Eigen::Vector3d>> maps;
