@@ -32,7 +32,7 @@ template <class V> void fields(V& v, TimeFilterConfig& c) {
 }
 template <class V> void fields(V& v, MlsConfig& c) {
   v("radius", c.radius), v("order", c.order), v("min_neighbors", c.min_neighbors);
-  v("max_shift", c.max_shift);
+  v("max_neighbors", c.max_neighbors), v("max_shift", c.max_shift);
 }
 template <class V> void fields(V& v, VoxelSubsampleConfig& c) { v("size", c.size); }
 template <class V> void fields(V& v, UniformSubsampleConfig& c) { v("step", c.step); }

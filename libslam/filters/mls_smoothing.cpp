@@ -82,11 +82,15 @@ MlsResult mls_smooth(PointCloud& cloud, const MlsConfig& c, int threads) {
   const std::size_t chunks = (n + kParallelChunk - 1) / kParallelChunk;
   std::vector<ShiftSum> partial(chunks);
   parallel_chunks(chunks, threads, [&](std::size_t chunk) {
-    std::vector<int> near;
+    std::vector<int> near, idx(c.max_neighbors);
+    std::vector<double> d2(c.max_neighbors);
     ShiftSum& s = partial[chunk];
     const std::size_t end = std::min(n, (chunk + 1) * kParallelChunk);
     for (std::size_t i = chunk * kParallelChunk; i < end; ++i) {
-      tree.radius(original[i], c.radius, &near);
+      // The max_neighbors nearest within the radius (closest first).
+      const int found = tree.knn(original[i], c.max_neighbors, idx.data(), d2.data());
+      near.clear();
+      for (int k = 0; k < found && d2[k] <= c.radius * c.radius; ++k) near.push_back(idx[k]);
       Eigen::Vector3d q;
       if (static_cast<int>(near.size()) < c.min_neighbors || !project(original, near, i, c, &q)) {
         ++s.kept;
@@ -113,6 +117,8 @@ void validate(const MlsConfig& c, const char* prefix) {
   if (!(c.radius > 0)) throw ConfigError(p + "radius", "must be positive");
   if (c.order != 1 && c.order != 2) throw ConfigError(p + "order", "must be 1 (plane) or 2 (quadric)");
   if (c.min_neighbors < 3) throw ConfigError(p + "min_neighbors", "must be at least 3");
+  if (c.max_neighbors < c.min_neighbors)
+    throw ConfigError(p + "max_neighbors", "must be at least min_neighbors");
   if (!(c.max_shift > 0)) throw ConfigError(p + "max_shift", "must be positive");
 }
 

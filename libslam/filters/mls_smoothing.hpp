@@ -1,6 +1,6 @@
 #pragma once
 // Moving-least-squares smoothing: each point is projected onto a polynomial surface
-// fitted to its neighbours within `radius`, weighted by exp(-d^2 / (radius/2)^2):
+// fitted to its (at most max_neighbors nearest) neighbours within `radius`, weighted by exp(-d^2 / (radius/2)^2):
 // a weighted plane (PCA of the neighbourhood) gives the local frame (u, v, w), then
 // w = poly(u, v) of degree `order` (1: the plane, 2: a quadric that keeps curvature,
 // e.g. a pipeline's crest or a pockmark's rim) is fitted and the point moved onto it
@@ -16,6 +16,7 @@ struct MlsConfig {
   double radius = 2.0;     ///< [m] neighbourhood (a few pings and beams)
   int order = 2;           ///< [-] 1 = plane, 2 = quadric
   int min_neighbors = 8;   ///< [points] fewer (self included): the point stays put
+  int max_neighbors = 24;  ///< [points] the nearest this many within radius are used
   double max_shift = 0.1;  ///< [m] longer projections are not applied (~2x the sounding noise)
 };
 
