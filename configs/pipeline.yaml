@@ -2,7 +2,10 @@
 num_threads: 2
 submaps:
   split: turns
-  max_length: 900        # m: one submap per line
+  # m: three submaps per 800 m line. A rigid submap cannot follow the dead-reckoning
+  # bending along a whole line (0.24 m RMS, 0.65 m max on seed 1); measured in
+  # docs/results.md: 260 m gives 1.03-1.19x the consistency floor, 900 m 1.20-1.30x.
+  max_length: 260
   max_pings: 5000
 registration:
   method: gicp
@@ -10,6 +13,11 @@ registration:
   max_iterations: 100
   voxel_size: 0.5        # m
   four_dof: true
+  # The default 1e-3 treats directions with < 0.1 % of the strongest information as
+  # degenerate (safe on unknown, possibly flat seabed). Here the 5-15 cm seabed texture
+  # gives x, y about 1e-4 of z's information, which ~50k points still pin to centimetres:
+  # 1e-5 lets the registration use it (docs/results.md: ATE and consistency both improve).
+  degeneracy_ratio: 1.0e-5
 graph:
   dof: 4
   loss: cauchy

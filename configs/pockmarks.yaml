@@ -9,6 +9,11 @@ registration:
   max_iterations: 100
   voxel_size: 0.5        # m
   four_dof: true
+  # The default 1e-3 treats directions with < 0.1 % of the strongest information as
+  # degenerate (safe on unknown, possibly flat seabed). Here the 5-15 cm seabed texture
+  # gives x, y about 1e-4 of z's information, which ~50k points still pin to centimetres:
+  # 1e-5 lets the registration use it (docs/results.md: ATE and consistency both improve).
+  degeneracy_ratio: 1.0e-5
 graph:
   dof: 4
   loss: cauchy

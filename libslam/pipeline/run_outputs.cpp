@@ -116,14 +116,15 @@ void write_run_outputs(const fs::path& dir, const Survey& survey, const Pipeline
   {
     AtomicFile f(dir / "submaps.csv");
     auto& os = f.stream();
-    os << "id,first_ping,last_ping,anchor_time,points,x_dr,y_dr,z_dr,yaw_dr_deg,x_opt,y_opt,z_opt,"
-          "roll_opt_deg,pitch_opt_deg,yaw_opt_deg\n";
+    os << "id,first_ping,last_ping,anchor_time,points,x_dr,y_dr,z_dr,roll_dr_deg,pitch_dr_deg,"
+          "yaw_dr_deg,x_opt,y_opt,z_opt,roll_opt_deg,pitch_opt_deg,yaw_opt_deg\n";
     for (std::size_t i = 0; i < r.submaps.size(); ++i) {
       const Submap& m = r.submaps[i];
       const Vector6d a = pose_vector(m.T_world_submap), b = pose_vector(r.T_world_submap_opt[i]);
       os << m.span.id << "," << survey.pings[m.span.first_ping].id << ","
          << survey.pings[m.span.last_ping].id << "," << fmt(m.anchor_time, 3) << "," << m.cloud.size()
-         << "," << fmt(a[0]) << "," << fmt(a[1]) << "," << fmt(a[2]) << "," << fmt(rad2deg(a[5]))
+         << "," << fmt(a[0]) << "," << fmt(a[1]) << "," << fmt(a[2]) << "," << fmt(rad2deg(a[3]))
+         << "," << fmt(rad2deg(a[4])) << "," << fmt(rad2deg(a[5]))
          << "," << fmt(b[0]) << "," << fmt(b[1]) << "," << fmt(b[2]) << "," << fmt(rad2deg(b[3]))
          << "," << fmt(rad2deg(b[4])) << "," << fmt(rad2deg(b[5])) << "\n";
     }

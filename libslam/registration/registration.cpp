@@ -35,12 +35,36 @@ std::string check_settings(const RegistrationSettings& s) {
   return "";
 }
 
+#ifdef BATHYSLAM_WITH_PCL
+// PCL reports neither inliers nor a distance on our terms: count, as our methods do, the
+// source points with a target point within max_correspondence_distance after alignment,
+// so that the pipeline's checks judge the baselines like every other method.
+void score_nearest_neighbours(const PointCloud& target, const PointCloud& source,
+                              double max_distance, RegistrationResult& r) {
+  const KdTree tree(target.points);
+  const double max_sq = max_distance * max_distance;
+  double sum_sq = 0;
+  std::size_t inliers = 0;
+  for (const Eigen::Vector3d& p : source.points) {
+    double d2 = 0;
+    if (tree.nearest(r.T_target_source * p, max_sq, &d2) < 0) continue;
+    sum_sq += d2;
+    ++inliers;
+  }
+  r.num_inliers = inliers;
+  r.inlier_ratio = source.size() ? static_cast<double>(inliers) / source.size() : 0.0;
+  r.rms_distance = inliers ? std::sqrt(sum_sq / inliers) : 0.0;
+}
+#endif
+
 RegistrationResult run_method(const PointCloud& target, const PointCloud& source,
                               const Eigen::Isometry3d& init, const RegistrationSettings& s) {
   RegistrationResult r;
   if (s.method.rfind("pcl-", 0) == 0) {
 #ifdef BATHYSLAM_WITH_PCL
-    return register_pcl(target, source, init, s);
+    r = register_pcl(target, source, init, s);
+    score_nearest_neighbours(target, source, s.max_correspondence_distance, r);
+    return r;
 #else
     r.failure = "method '" + s.method + "' needs a build with BATHYSLAM_WITH_PCL=ON";
     return r;

@@ -301,6 +301,13 @@ TEST(RegistrationBaselines, PclMethodsRunOnlyInPclBuilds) {
   if (built) {
     EXPECT_TRUE(r.T_target_source.matrix().allFinite());
     EXPECT_GT(r.time_s, 0);
+    // Scored on our terms (nearest neighbours within the correspondence distance), so the
+    // pipeline's inlier and residual checks can judge the baseline like our methods.
+    EXPECT_GT(r.inlier_ratio, 0.3);
+    EXPECT_LE(r.inlier_ratio, 1.0);
+    EXPECT_GT(r.num_inliers, 0u);
+    EXPECT_GT(r.rms_distance, 0);
+    EXPECT_LT(r.rms_distance, s.max_correspondence_distance);
   } else {
     EXPECT_FALSE(r.converged);
     EXPECT_EQ(r.failure, "method 'pcl-gicp' needs a build with BATHYSLAM_WITH_PCL=ON");
