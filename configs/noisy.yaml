@@ -7,7 +7,9 @@ submaps:
   split: turns
   max_length: 260        # m
 filters:
-  order: [gates, spike, sor, time, mls]
+  # mls (settings below) is not in the chain: at full scale it cost ~19 s and the
+  # smoothed submaps registered worse (docs/results.md, Filters).
+  order: [gates, spike, sor, time]
   gates:
     sonar_flags: true
     max_beam_angle: 0    # deg, 0 = off
