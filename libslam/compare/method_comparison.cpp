@@ -181,7 +181,9 @@ ComparisonResult compare_methods(const Survey& survey, const PipelineConfig& cfg
       r.consistency_rms = pair_consistency(A, A.T_world_submap, B, T, cfg.evaluation);
       std::tie(r.translation_error, r.rotation_error) =
           truth_error(set, pair.target, pair.source, T);
-      if (out.has_truth && r.accepted) {
+      // PCL's methods estimate no covariance (they return the "unknown" one): no NEES.
+      const bool has_covariance = method.rfind("pcl-", 0) != 0;
+      if (out.has_truth && r.accepted && has_covariance) {
         r.nees = nees_of(T_true, T, rep.registration.covariance, four_dof);
         r.nees_factor = nees_of(T_true, T, factor_covariance(rep.registration, cfg.validation), four_dof);
       }
