@@ -18,6 +18,12 @@ registration:
   # gives x, y about 1e-4 of z's information, which ~50k points still pin to centimetres:
   # 1e-5 lets the registration use it (docs/results.md: ATE and consistency both improve).
   degeneracy_ratio: 1.0e-5
+validation:
+  # Pairwise loop consistency: bound on a pair's cycle chi2 (4 DOF). The 99.9 % bound
+  # (18.47) also rejected 3 real pockmarks loops (cycle chi2 25-30: the factor floors
+  # model the submaps' DR bending only roughly); injected wrong loops score 150-6600.
+  # 40 keeps every real loop and rejects every injected one (docs/results.md).
+  loop_consistency_chi2: 40
 graph:
   dof: 4
   loss: cauchy
