@@ -9,6 +9,15 @@ bool is_coarse_method(const std::string& m) {
   return m == "none" || m == "landmark" || m == "heightfield" || m == "auto";
 }
 
+CoarseResult finish_coarse(CoarseResult r, const std::string& why, const Eigen::Isometry3d& T_init,
+                           std::chrono::steady_clock::time_point t0) {
+  r.failure = why;
+  r.success = why.empty();
+  if (!r.success) r.T_target_source = T_init;
+  r.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
 CoarseResult coarse_align(const PointCloud& target, const PointCloud& source,
                           const Eigen::Isometry3d& T_init, const CoarseConfig& cfg) {
   if (cfg.method == "heightfield") return heightfield_align(target, source, T_init, cfg);

@@ -9,6 +9,7 @@
 //                the normalised cross-correlation of the two detrended 2.5-D height grids.
 //   auto:        heightfield, then landmark if the height field is not conclusive.
 #include <Eigen/Geometry>
+#include <chrono>
 #include <string>
 
 #include "core/point_cloud.hpp"
@@ -57,6 +58,11 @@ struct CoarseResult {
 /// T_target_source_init (roll and pitch of the prediction are kept).
 CoarseResult coarse_align(const PointCloud& target, const PointCloud& source,
                           const Eigen::Isometry3d& T_target_source_init, const CoarseConfig& config);
+
+/// How every coarse method ends: `why` empty = success; on failure the answer falls back
+/// to the prediction T_init. Sets failure, success and time_s (since t0); returns r.
+CoarseResult finish_coarse(CoarseResult r, const std::string& why, const Eigen::Isometry3d& T_init,
+                           std::chrono::steady_clock::time_point t0);
 
 /// Names accepted by CoarseConfig::method.
 bool is_coarse_method(const std::string& name);

@@ -128,12 +128,7 @@ CoarseResult heightfield_align(const PointCloud& target, const PointCloud& sourc
   CoarseResult r;
   r.method = "heightfield";
   r.T_target_source = T_init;
-  auto done = [&](const std::string& why) {
-    r.failure = why;
-    r.success = why.empty();
-    r.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    return r;
-  };
+  auto done = [&](const std::string& why) { return finish_coarse(r, why, T_init, t0); };
   if (!(cfg.cell_size > 0) || cfg.levels < 1 || cfg.levels > 8 || !(cfg.search_radius >= 0) ||
       !(cfg.yaw_range >= 0))
     return done("bad settings (cell_size > 0, 1 <= levels <= 8, search_radius, yaw_range >= 0)");
@@ -251,7 +246,6 @@ CoarseResult heightfield_align(const PointCloud& target, const PointCloud& sourc
   else if (r.ambiguity > cfg.max_ambiguity)
     why << "ambiguous: second peak " << r.second_score << " / best " << r.score << " = "
         << r.ambiguity << " > " << cfg.max_ambiguity;
-  if (!why.str().empty()) r.T_target_source = T_init;
   return done(why.str());
 }
 

@@ -79,13 +79,7 @@ CoarseResult landmark_align(const PointCloud& target, const PointCloud& source,
   CoarseResult r;
   r.method = "landmark";
   r.T_target_source = T_init;
-  auto done = [&](const std::string& why) {
-    r.failure = why;
-    r.success = why.empty();
-    if (!r.success) r.T_target_source = T_init;
-    r.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    return r;
-  };
+  auto done = [&](const std::string& why) { return finish_coarse(r, why, T_init, t0); };
   if (!(cfg.cell_size > 0) || !(cfg.ground_window > cfg.cell_size) || cfg.min_landmark_matches < 2)
     return done("bad settings (cell_size > 0, ground_window > cell_size, min_landmark_matches >= 2)");
   if (!T_init.matrix().allFinite()) return done("non-finite initial pose");
