@@ -132,7 +132,12 @@ ComparisonResult compare_methods(const Survey& survey, const PipelineConfig& cfg
   check_method_names(methods);
 
   ComparisonResult out;
-  const SubmapSet set = build_submaps(survey, cfg);
+  // One set of submaps for every method: with per-point covariances if any method uses them.
+  PipelineConfig build_cfg = cfg;
+  if (cfg.point_noise.attach == "auto" &&
+      std::any_of(methods.begin(), methods.end(), method_uses_point_covariances))
+    build_cfg.point_noise.attach = "always";
+  const SubmapSet set = build_submaps(survey, build_cfg);
   const int n = static_cast<int>(set.submaps.size());
   out.submaps = n;
   out.has_truth = !set.truth_submaps.empty();

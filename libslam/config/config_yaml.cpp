@@ -71,6 +71,13 @@ template <class V> void fields(V& v, RegistrationSettings& c) {
   v("degenerate_variance", c.degenerate_variance), v("ndt_resolution", c.ndt_resolution);
   v("chi2_gate", c.chi2_gate);
 }
+template <class V> void fields(V& v, PointNoiseConfig& c) {
+  v("attach", c.attach), v("range_sigma", c.range_sigma), v("range_sigma_rel", c.range_sigma_rel);
+  v("beam_angle_sigma", c.beam_angle_sigma), v("along_sigma", c.along_sigma);
+  v("attitude_sigma", c.attitude_sigma), v("xy_per_m", c.xy_per_m);
+  v("xy_per_sqrt_m", c.xy_per_sqrt_m), v("yaw_sigma", c.yaw_sigma);
+  v("yaw_per_sqrt_m", c.yaw_per_sqrt_m), v("depth_sigma", c.depth_sigma);
+}
 template <class V> void fields(V& v, ValidationConfig& c) {
   v("min_inlier_ratio", c.min_inlier_ratio), v("max_rms_distance", c.max_rms_distance);
   v("max_translation_jump", c.max_translation_jump), v("max_rotation_jump", c.max_rotation_jump);
@@ -98,7 +105,7 @@ template <class V> void fields(V& v, PipelineConfig& c) {
   v.section("submaps", c.submaps), v.section("spike_filter", c.spike_filter);
   v.section("filters", c.filters);
   v.section("overlap", c.overlap), v.section("registration", c.registration);
-  v.section("coarse", c.coarse);
+  v.section("coarse", c.coarse), v.section("point_noise", c.point_noise);
   v.section("validation", c.validation), v.section("odometry", c.odometry);
   v.section("graph", c.graph), v.section("output", c.output);
   v.section("evaluation", c.evaluation);
@@ -226,6 +233,7 @@ PipelineConfig load_pipeline_config(const std::filesystem::path& file,
   if (config.evaluation.cell_size <= 0) throw ConfigError("evaluation.cell_size", "must be positive");
   if (config.output.dem_cell_size <= 0) throw ConfigError("output.dem_cell_size", "must be positive");
   validate(config.filters);
+  validate(config.point_noise);
   if (!is_coarse_method(config.coarse.method))
     throw ConfigError("coarse.method", "unknown method '" + config.coarse.method +
                                            "' (expected none, landmark, heightfield or auto)");

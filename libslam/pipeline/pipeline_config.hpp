@@ -10,6 +10,7 @@
 #include "overlap/footprint.hpp"
 #include "posegraph/pose_graph.hpp"
 #include "registration/registration.hpp"
+#include "submap/point_noise.hpp"
 #include "submap/submap.hpp"
 
 namespace slam {
@@ -65,6 +66,7 @@ struct PipelineConfig {
   OverlapConfig overlap;
   RegistrationSettings registration;
   CoarseConfig coarse;  ///< coarse alignment before registration (off by default)
+  PointNoiseConfig point_noise;  ///< per-point covariances for picp / semi-picp
   ValidationConfig validation;
   OdometryConfig odometry;
   PoseGraphOptions graph;

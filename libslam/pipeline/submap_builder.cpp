@@ -6,10 +6,16 @@
 
 namespace slam {
 
+bool wants_point_covariances(const PipelineConfig& cfg) {
+  return cfg.point_noise.attach == "always" ||
+         (cfg.point_noise.attach == "auto" && method_uses_point_covariances(cfg.registration.method));
+}
+
 SubmapSet build_submaps(const Survey& survey, const PipelineConfig& cfg) {
   SubmapSet out;
   const std::vector<SubmapSpan> spans = split_into_submaps(survey, survey.nav, cfg.submaps);
   const auto use_beam = beam_selector(cfg.filters);  // the gates, per ping stream
+  const bool covariances = wants_point_covariances(cfg);
   for (const SubmapSpan& span : spans) {
     Submap m = make_submap(survey, span, survey.nav, use_beam);
     if (static_cast<int>(m.cloud.size()) < cfg.submaps.min_points) continue;
@@ -21,6 +27,7 @@ SubmapSet build_submaps(const Survey& survey, const PipelineConfig& cfg) {
     if (survey.nav_truth) t = make_submap(survey, span, *survey.nav_truth, use_beam);
     out.filters += filter_submap(m, survey.nav_truth ? &t : nullptr, cfg.filters, cfg.spike_filter,
                                  gated, cfg.num_threads);
+    if (covariances) attach_point_covariances(m, survey, survey.nav, cfg.point_noise);
     m.span.id = t.span.id = static_cast<int>(out.submaps.size());
     if (survey.nav_truth) out.truth_submaps.push_back(std::move(t));
     out.submaps.push_back(std::move(m));

@@ -17,8 +17,13 @@ struct SubmapSet {
   std::size_t spikes_removed = 0;     ///< filters.removed("spike")
 };
 
+/// Whether build_submaps attaches per-point covariances (submap/point_noise.hpp):
+/// point_noise.attach "always", or "auto" with a registration method that uses them.
+bool wants_point_covariances(const PipelineConfig& config);
+
 /// Splits, builds and cleans every submap; drops those below submaps.min_points and
-/// renumbers the rest 0..n-1. Throws InputError if none is left.
+/// renumbers the rest 0..n-1. The DR submaps carry
+/// per-point covariances when wants_point_covariances(config). Throws InputError if none is left.
 SubmapSet build_submaps(const Survey& survey, const PipelineConfig& config);
 
 }  // namespace slam
