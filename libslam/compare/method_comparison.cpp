@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numeric>
 #include <sstream>
 
 #include "core/error.hpp"
@@ -94,6 +95,8 @@ MethodSummary summarise(const std::string& method, const std::vector<PairMethodR
   if (!nees.empty()) {
     s.median_nees = median(nees);
     s.median_nees_factor = median(nees_factor);
+    s.mean_nees = std::accumulate(nees.begin(), nees.end(), 0.0) / nees.size();
+    s.mean_nees_factor = std::accumulate(nees_factor.begin(), nees_factor.end(), 0.0) / nees_factor.size();
     s.nees_dof = nees_dof;
   }
   return s;
@@ -239,9 +242,10 @@ std::string comparison_markdown(const ComparisonResult& r) {
     << "| method | consistency RMS, worst pair removed [m] | consistency RMS, all pairs [m] | "
        "accepted | converged |"
     << (r.has_truth ? " correct (≤ 0.5 m, 0.5°) | median / RMS translation error [m] | "
-                      "median rotation error [deg] | median NEES, registration / factor covariance |"
+                      "median rotation error [deg] | NEES mean (median), registration covariance | "
+                      "NEES mean (median), factor covariance |"
                     : "")
-    << " median time per pair [s] |\n|---|---|---|---|---|" << (r.has_truth ? "---|---|---|---|" : "")
+    << " median time per pair [s] |\n|---|---|---|---|---|" << (r.has_truth ? "---|---|---|---|---|" : "")
     << "---|\n";
   for (const MethodSummary& s : r.table) {
     const bool reg = s.median_time_s >= 0;
@@ -253,7 +257,9 @@ std::string comparison_markdown(const ComparisonResult& r) {
       o << " " << s.correct << " / " << s.pairs << " | " << fmt(s.median_translation_error, 3)
         << " / " << fmt(s.rms_translation_error, 3) << " | " << fmt(s.median_rotation_error, 3)
         << " | "
-        << (s.median_nees >= 0 ? fmt(s.median_nees, 1) + " / " + fmt(s.median_nees_factor, 2) : "—")
+        << (s.median_nees >= 0 ? fmt(s.mean_nees, 1) + " (" + fmt(s.median_nees, 1) + ")" : "—")
+        << " | "
+        << (s.median_nees >= 0 ? fmt(s.mean_nees_factor, 2) + " (" + fmt(s.median_nees_factor, 2) + ")" : "—")
         << " |";
     o << " " << fmt(s.median_time_s, 3) << " |\n";
   }
@@ -264,14 +270,15 @@ std::string comparison_csv(const ComparisonResult& r) {
   std::ostringstream o;
   o << "method,pairs,converged,accepted,correct,consistency_rms_without_worst,consistency_rms_all,"
        "median_translation_error,rms_translation_error,median_rotation_error_deg,median_nees,"
-       "median_nees_factor,"
+       "median_nees_factor,mean_nees,mean_nees_factor,"
        "nees_dof,median_time_s\n";
   for (const MethodSummary& s : r.table)
     o << s.method << "," << s.pairs << "," << s.converged << "," << s.accepted << "," << s.correct
       << "," << csv_num(s.consistency_rms_without_worst, 6) << "," << csv_num(s.consistency_rms_all, 6)
       << "," << csv_num(s.median_translation_error, 4) << "," << csv_num(s.rms_translation_error, 4)
       << "," << csv_num(s.median_rotation_error, 4) << "," << csv_num(s.median_nees, 3) << ","
-      << csv_num(s.median_nees_factor, 3) << ","
+      << csv_num(s.median_nees_factor, 3) << "," << csv_num(s.mean_nees, 3) << ","
+      << csv_num(s.mean_nees_factor, 3) << ","
       << s.nees_dof << "," << csv_num(s.median_time_s, 4) << "\n";
   return o.str();
 }

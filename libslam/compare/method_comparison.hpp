@@ -44,6 +44,7 @@ struct MethodSummary {
   double rms_translation_error = -1;  ///< [m]
   double median_time_s = -1;          ///< [s]; -1 for the DR and truth rows
   double median_nees = -1, median_nees_factor = -1;  ///< over accepted pairs; -1 unknown
+  double mean_nees = -1, mean_nees_factor = -1;      ///< over accepted pairs; -1 unknown
   int nees_dof = 0;                   ///< 4 (x, y, z, yaw) or 6
 };
 

@@ -58,16 +58,21 @@ TEST(Compare, GicpBeatsDeadReckoningOnTruthAndConsistency) {
   EXPECT_GT(gicp.median_time_s, 0.0);
   EXPECT_EQ(gicp.nees_dof, 4);
   EXPECT_GT(gicp.median_nees_factor, 0.0);
+  // The factor covariance the graph receives is calibrated: mean NEES in [0.5, 2] x DOF.
+  EXPECT_GE(gicp.mean_nees_factor, 0.5 * 4);
+  EXPECT_LE(gicp.mean_nees_factor, 2.0 * 4);
   // Every table cell is the aggregate of the per-pair rows.
-  double sum = 0, worst = 0;
+  double sum = 0, worst = 0, nees_sum = 0;
   int n = 0, accepted = 0;
   for (const PairMethodResult& p : r.rows) {
     if (p.method != "gicp") continue;
     sum += p.consistency_rms * p.consistency_rms;
     worst = std::max(worst, p.consistency_rms * p.consistency_rms);
     accepted += p.accepted;
+    if (p.nees_factor >= 0) nees_sum += p.nees_factor;
     ++n;
   }
+  EXPECT_NEAR(gicp.mean_nees_factor, nees_sum / accepted, 1e-9);
   EXPECT_NEAR(gicp.consistency_rms_all, std::sqrt(sum / n), 1e-12);
   EXPECT_NEAR(gicp.consistency_rms_without_worst, std::sqrt((sum - worst) / (n - 1)), 1e-12);
   EXPECT_EQ(gicp.accepted, accepted);
