@@ -10,3 +10,21 @@ foreach(src ${BENCH_SOURCES})
   target_compile_definitions(${name} PRIVATE BATHYSLAM_DATA_DIR="${BATHYSLAM_BENCH_DATA_DIR}"
                              BATHYSLAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
+
+# bench_filters times PCL's statistical outlier removal and MLS next to ours. PCL is
+# confined to baselines/pcl_filters.cpp (its headers compile slowly and trip
+# -Warray-bounds inside Eigen, hence no -Werror there, as for libslam's slam_pcl).
+option(BATHYSLAM_BENCH_PCL "Time PCL's filters next to ours in bench_filters" ${BATHYSLAM_WITH_PCL})
+target_include_directories(bench_filters PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+if(BATHYSLAM_BENCH_PCL)
+  find_package(PCL REQUIRED COMPONENTS common search filters surface)
+  add_library(bench_pcl_filters OBJECT baselines/pcl_filters.cpp)
+  target_include_directories(bench_pcl_filters PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PCL_INCLUDE_DIRS})
+  target_compile_definitions(bench_pcl_filters PRIVATE ${PCL_DEFINITIONS})
+  target_link_libraries(bench_pcl_filters PRIVATE Eigen3::Eigen bathyslam_warnings)
+  target_compile_options(bench_pcl_filters PRIVATE -Wno-array-bounds -Wno-error)
+  target_sources(bench_filters PRIVATE $<TARGET_OBJECTS:bench_pcl_filters>)
+  target_link_libraries(bench_filters PRIVATE ${PCL_LIBRARIES})
+else()
+  target_sources(bench_filters PRIVATE baselines/pcl_filters_none.cpp)
+endif()

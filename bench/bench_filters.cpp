@@ -1,15 +1,22 @@
 // Noise filters on full-scale simulated surveys: each filter's time over the whole
-// submap set, its precision and recall against the injected (labelled) spikes and
-// clutter, and in the same run the whole pipeline's time with the default filters and
-// with the noisy-data chain (configs/noisy.yaml).
+// submap set and its precision and recall against the injected (labelled) spikes and
+// clutter; the statistical, time and MLS filters side by side with their previous
+// kd-tree implementation and (built with PCL) pcl::StatisticalOutlierRemoval and
+// pcl::MovingLeastSquares on the same clouds; and in the same run the whole pipeline's
+// time with the default filters and with the noisy-data chain (configs/noisy.yaml),
+// without and with MLS.
 //
 //   bench_filters [--scene pockmarks|pipeline] [--scale full|small] [--threads N]
+//                 [--noise default|noisy|both] [--pipeline on|off]
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <functional>
 #include <string>
 #include <vector>
 
+#include "baselines/pcl_filters.hpp"
 #include "config/config_yaml.hpp"
 #include "filters/filter_chain.hpp"
 #include "pipeline/pipeline.hpp"
@@ -61,7 +68,103 @@ double apply(const Survey& s, const Submap& base, const FiltersConfig& cfg, int 
   return since(t0);
 }
 
-void run(const std::string& scene, const std::string& scale, const std::string& noise, int threads) {
+// Removal counts against the labels, and how many verdicts differ from a reference.
+struct Score {
+  std::size_t removed = 0, true_removed = 0, differ = 0;
+  double seconds = 0;
+  void add(const std::vector<char>& label, const std::vector<bool>& keep, const std::vector<bool>& ref) {
+    for (std::size_t i = 0; i < keep.size(); ++i) {
+      if (!keep[i]) ++removed, true_removed += label[i] != 0;
+      differ += keep[i] != ref[i];
+    }
+  }
+  void print(const char* filter, const char* impl, std::size_t outliers) const {
+    std::printf("| %s | %s | %.3f | %zu | %.4f | %.4f | %zu |\n", filter, impl, seconds, removed,
+                removed ? static_cast<double>(true_removed) / removed : 1.0,
+                static_cast<double>(true_removed) / outliers, differ);
+  }
+};
+
+// Moved points of a smoothing against the input, and against a reference result.
+struct Smoothing {
+  std::size_t moved = 0, points = 0;
+  double seconds = 0, shift_sum = 0, max_diff = 0;
+  void add(const std::vector<Eigen::Vector3d>& in, const std::vector<Eigen::Vector3d>& out,
+           const std::vector<Eigen::Vector3d>& ref) {
+    points += in.size();
+    for (std::size_t i = 0; i < in.size(); ++i) {
+      const double s = (out[i] - in[i]).norm();
+      if (s > 1e-4) ++moved, shift_sum += s;  // above PCL's float rounding
+      max_diff = std::max(max_diff, (out[i] - ref[i]).norm());
+    }
+  }
+  void print(const char* impl) const {
+    std::printf("| mls | %s | %.3f | %zu of %zu | %.4f | %.4f |\n", impl, seconds, moved, points,
+                moved ? shift_sum / moved : 0.0, max_diff);
+  }
+};
+
+template <typename Fn>
+double timed(Fn&& fn) {
+  const auto t0 = Clock::now();
+  fn();
+  return since(t0);
+}
+
+void compare_implementations(const std::vector<Labelled>& submaps, std::size_t outliers, int threads) {
+  const bool pcl = bench::have_pcl();
+  std::printf("\nsame clouds, each filter alone (\"differ\": points whose verdict differs from ours)%s\n",
+              pcl ? "" : "; built without PCL (BATHYSLAM_BENCH_PCL=OFF): no PCL rows");
+  std::printf("| filter | implementation | time [s] | removed | precision | recall | differ |\n"
+              "|---|---|---|---|---|---|---|\n");
+  const StatisticalOutlierConfig sor;
+  Score ours, kd, pcl_sor;
+  for (const Labelled& l : submaps) {
+    const PointCloud& c = l.submap.cloud;
+    std::vector<bool> a, b, p;
+    ours.seconds += timed([&] { a = statistical_outlier_mask(c, sor, threads, NeighbourSearch::grid); });
+    kd.seconds += timed([&] { b = statistical_outlier_mask(c, sor, threads, NeighbourSearch::kdtree); });
+    ours.add(l.label, a, a), kd.add(l.label, b, a);
+    if (!pcl) continue;
+    pcl_sor.seconds += timed([&] { p = bench::pcl_sor_mask(c.points, sor.k, sor.n_sigma); });
+    pcl_sor.add(l.label, p, a);
+  }
+  ours.print("sor", "ours (grid)", outliers);
+  kd.print("sor", "ours, previous (kd-tree)", outliers);
+  if (pcl) pcl_sor.print("sor", "pcl::StatisticalOutlierRemoval (k 8, 3 sigma)", outliers);
+  const TimeFilterConfig tf;
+  Score t_ours, t_kd;
+  for (const Labelled& l : submaps) {
+    std::vector<bool> a, b;
+    t_ours.seconds += timed([&] { a = time_filter_mask(l.submap.cloud, l.submap.ping_of_point, tf, threads); });
+    t_kd.seconds += timed([&] {
+      b = time_filter_mask(l.submap.cloud, l.submap.ping_of_point, tf, threads, NeighbourSearch::kdtree);
+    });
+    t_ours.add(l.label, a, a), t_kd.add(l.label, b, a);
+  }
+  t_ours.print("time", "ours (grid, ping-rank order)", outliers);
+  t_kd.print("time", "ours, previous (kd-tree radius search)", outliers);
+  std::printf("\n| filter | implementation | time [s] | moved | mean shift [m] | max distance from ours [m] |\n|---|---|---|---|---|---|\n");
+  const MlsConfig mc;
+  Smoothing m_ours, m_kd, m_pcl;
+  for (const Labelled& l : submaps) {
+    const std::vector<Eigen::Vector3d>& in = l.submap.cloud.points;
+    PointCloud a = l.submap.cloud, b = l.submap.cloud;
+    m_ours.seconds += timed([&] { mls_smooth(a, mc, threads, NeighbourSearch::grid); });
+    m_kd.seconds += timed([&] { mls_smooth(b, mc, threads, NeighbourSearch::kdtree); });
+    m_ours.add(in, a.points, a.points), m_kd.add(in, b.points, a.points);
+    if (!pcl) continue;
+    std::vector<Eigen::Vector3d> p;
+    m_pcl.seconds += timed([&] { p = bench::pcl_mls(in, mc.radius, mc.order, 0.25 * mc.radius * mc.radius, threads); });
+    m_pcl.add(in, p, a.points);
+  }
+  m_ours.print("ours (grid, 24 nearest in 2 m, max shift 0.1 m)");
+  m_kd.print("ours, previous (kd-tree)");
+  if (pcl) m_pcl.print("pcl::MovingLeastSquares (2 m, order 2, no max shift)");
+}
+
+void run(const std::string& scene, const std::string& scale, const std::string& noise, int threads,
+         bool pipeline) {
   SimulationConfig sc;
   sc.scene = scene, sc.scale = scale, sc.noise = noise;
   const SimulatedSurvey sim = simulate(sc);
@@ -105,15 +208,22 @@ void run(const std::string& scene, const std::string& scale, const std::string& 
                   removed ? static_cast<double>(true_removed) / removed : 1.0,
                   static_cast<double>(true_removed) / outliers);
   }
-  for (const char* preset : {"pockmarks.yaml", "noisy.yaml"}) {
-    PipelineConfig cfg = load_pipeline_config(std::string(BATHYSLAM_SOURCE_DIR) + "/configs/" + preset,
-                                              {"num_threads=" + std::to_string(threads)});
+  compare_implementations(submaps, outliers, threads);
+  if (!pipeline) return;
+  std::printf("\n| pipeline | total [s] | submaps [s] | filters [s] | filters share | removed | "
+              "consistency [m] | submap ATE [m] |\n|---|---|---|---|---|---|---|---|\n");
+  const std::vector<std::pair<std::string, std::string>> presets = {
+      {"pockmarks.yaml", ""}, {"noisy.yaml", ""}, {"noisy.yaml", "filters.order=[gates, spike, sor, time, mls]"}};
+  for (const auto& [preset, extra] : presets) {
+    std::vector<std::string> sets = {"num_threads=" + std::to_string(threads)};
+    if (!extra.empty()) sets.push_back(extra);
+    PipelineConfig cfg = load_pipeline_config(std::string(BATHYSLAM_SOURCE_DIR) + "/configs/" + preset, sets);
     const PipelineResult r = run_pipeline(sim.survey, cfg, nullptr);
     double filter_s = 0;
     for (const FilterStageReport& f : r.filters.stages) filter_s += f.seconds;
-    std::printf("pipeline with configs/%s: total %.2f s (submaps %.2f s, of which filters %.2f s), "
-                "%zu removed; optimized consistency %.4f m, submap ATE %.3f m\n",
-                preset, r.times.total, r.times.submaps, filter_s, r.filters.total_removed(),
+    std::printf("| configs/%s%s | %.2f | %.2f | %.2f | %.1f %% | %zu | %.4f | %.3f |\n", preset.c_str(),
+                extra.empty() ? "" : " + mls", r.times.total, r.times.submaps, filter_s,
+                100 * filter_s / r.times.total, r.filters.total_removed(),
                 r.metrics_optimized.consistency.rms, r.metrics_optimized.submap_ate.ate_rms);
   }
 }
@@ -121,17 +231,22 @@ void run(const std::string& scene, const std::string& scale, const std::string& 
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string scene = "pockmarks", scale = "full";
+  std::string scene = "pockmarks", scale = "full", noise = "both";
   int threads = 2;
+  bool pipeline = true;
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--scene")) scene = argv[i + 1];
     else if (!std::strcmp(argv[i], "--scale")) scale = argv[i + 1];
     else if (!std::strcmp(argv[i], "--threads")) threads = std::atoi(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--noise")) noise = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--pipeline")) pipeline = !std::strcmp(argv[i + 1], "on");
     else {
-      std::fprintf(stderr, "usage: bench_filters [--scene S] [--scale full|small] [--threads N]\n");
+      std::fprintf(stderr, "usage: bench_filters [--scene S] [--scale full|small] [--threads N] "
+                           "[--noise default|noisy|both] [--pipeline on|off]\n");
       return 2;
     }
   }
-  for (const char* noise : {"default", "noisy"}) run(scene, scale, noise, threads);
+  for (const char* n : {"default", "noisy"})
+    if (noise == "both" || noise == n) run(scene, scale, n, threads, pipeline);
   return 0;
 }

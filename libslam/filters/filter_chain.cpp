@@ -88,8 +88,15 @@ FilterReport filter_submap(Submap& m, Submap* truth, const FiltersConfig& c,
     } else if (stage == "uniform") {
       keep = uniform_subsample_mask(m.cloud, c.uniform);
     } else if (stage == "mls") {
+      // The truth copy gets the same corrections: each point's shift, computed once on
+      // the submap, moved over to the truth copy's frame unchanged (the two frames differ
+      // by the navigation's error, a rotation of a degree or so: < 2 mm on a 0.1 m shift).
+      std::vector<Eigen::Vector3d> before;
+      if (truth) before = m.cloud.points;
       r.moved = mls_smooth(m.cloud, c.mls, threads).moved;
-      if (truth) mls_smooth(truth->cloud, c.mls, threads);
+      if (truth)
+        for (std::size_t i = 0; i < before.size(); ++i)
+          truth->cloud.points[i] += m.cloud.points[i] - before[i];
     }
     if (!keep.empty()) {
       if (truth) apply_mask(keep, truth->cloud, &truth->ping_of_point);

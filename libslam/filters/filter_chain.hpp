@@ -51,8 +51,8 @@ std::function<bool(const Beam&)> beam_selector(const FiltersConfig& config);
 
 /// Runs the cloud stages on `submap`. `truth` (optional: the same soundings placed with
 /// another navigation, one-to-one with submap's points) loses exactly the same points;
-/// smoothing (mls) is computed on each cloud separately. `gated_beams` is reported as
-/// the gates' count when gates are configured.
+/// smoothing (mls) is computed on `submap` and each point's shift applied to `truth` too.
+/// `gated_beams` is reported as the gates' count when gates are configured.
 FilterReport filter_submap(Submap& submap, Submap* truth, const FiltersConfig& config,
                            const SpikeFilterConfig& spike, std::size_t gated_beams,
                            int num_threads = 1);

@@ -2,9 +2,11 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <memory>
 #include <string>
 
 #include "core/error.hpp"
+#include "filters/grid_index.hpp"
 #include "registration/kdtree.hpp"
 #include "registration/parallel.hpp"
 
@@ -12,11 +14,12 @@ namespace slam {
 namespace {
 
 // Projection of point `i` onto the local MLS surface; false if it cannot be fitted.
+// `near` holds the neighbours' indices; `w` receives their weights.
 bool project(const std::vector<Eigen::Vector3d>& pts, const std::vector<int>& near, std::size_t i,
-             const MlsConfig& c, Eigen::Vector3d* out) {
+             const MlsConfig& c, std::vector<double>& w, Eigen::Vector3d* out) {
   const Eigen::Vector3d& p = pts[i];
   const double h2 = 0.25 * c.radius * c.radius;
-  std::vector<double> w(near.size());
+  w.resize(near.size());
   double W = 0;
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
   for (std::size_t k = 0; k < near.size(); ++k) {
@@ -30,7 +33,9 @@ bool project(const std::vector<Eigen::Vector3d>& pts, const std::vector<int>& ne
     const Eigen::Vector3d d = pts[near[k]] - centroid;
     C += w[k] * d * d.transpose();
   }
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(C);
+  // Closed form for the 3 x 3 (the frame needs no more accuracy; the quadric absorbs a tilt).
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+  es.computeDirect(C);
   if (es.info() != Eigen::Success) return false;
   Eigen::Vector3d nrm = es.eigenvectors().col(0);  // smallest eigenvalue: the normal
   if (nrm.z() < 0) nrm = -nrm;
@@ -73,26 +78,37 @@ struct ShiftSum {
 
 }  // namespace
 
-MlsResult mls_smooth(PointCloud& cloud, const MlsConfig& c, int threads) {
+MlsResult mls_smooth(PointCloud& cloud, const MlsConfig& c, int threads, NeighbourSearch search) {
   MlsResult r;
   const std::size_t n = cloud.size();
   if (n == 0) return r;
   const std::vector<Eigen::Vector3d> original = cloud.points;
-  const KdTree tree(original);
+  // Columns of half the radius: two rings of them cover the radius, so the grid always
+  // settles the query.
+  std::unique_ptr<GridIndex> index;
+  std::unique_ptr<KdTree> tree;
+  if (search == NeighbourSearch::grid) index = std::make_unique<GridIndex>(original, 0.5 * c.radius);
+  else tree = std::make_unique<KdTree>(original);
   const std::size_t chunks = (n + kParallelChunk - 1) / kParallelChunk;
   std::vector<ShiftSum> partial(chunks);
   parallel_chunks(chunks, threads, [&](std::size_t chunk) {
-    std::vector<int> near, idx(c.max_neighbors);
-    std::vector<double> d2(c.max_neighbors);
+    std::vector<int> near(c.max_neighbors);
+    std::vector<double> d2(c.max_neighbors), w;
     ShiftSum& s = partial[chunk];
     const std::size_t end = std::min(n, (chunk + 1) * kParallelChunk);
     for (std::size_t i = chunk * kParallelChunk; i < end; ++i) {
       // The max_neighbors nearest within the radius (closest first).
-      const int found = tree.knn(original[i], c.max_neighbors, idx.data(), d2.data());
-      near.clear();
-      for (int k = 0; k < found && d2[k] <= c.radius * c.radius; ++k) near.push_back(idx[k]);
+      near.resize(c.max_neighbors);
+      int found = 0;
+      if (index) {
+        found = index->knn(original[i], c.max_neighbors, c.radius, 2, near.data(), d2.data());
+      } else {
+        found = tree->knn(original[i], c.max_neighbors, near.data(), d2.data());
+        while (found > 0 && d2[found - 1] > c.radius * c.radius) --found;
+      }
+      near.resize(std::max(found, 0));
       Eigen::Vector3d q;
-      if (static_cast<int>(near.size()) < c.min_neighbors || !project(original, near, i, c, &q)) {
+      if (found < c.min_neighbors || !project(original, near, i, c, w, &q)) {
         ++s.kept;
         continue;
       }

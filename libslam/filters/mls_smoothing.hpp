@@ -9,6 +9,7 @@
 #include <cstddef>
 
 #include "core/point_cloud.hpp"
+#include "filters/grid_index.hpp"
 
 namespace slam {
 
@@ -29,7 +30,8 @@ struct MlsResult {
 
 /// Projects the points of `cloud` in place (the point count never changes; the
 /// smoothing removes nothing). Deterministic for any thread count.
-MlsResult mls_smooth(PointCloud& cloud, const MlsConfig& config, int num_threads = 1);
+MlsResult mls_smooth(PointCloud& cloud, const MlsConfig& config, int num_threads = 1,
+                     NeighbourSearch search = NeighbourSearch::grid);
 
 void validate(const MlsConfig& config, const char* prefix);
 

@@ -2,38 +2,68 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "core/error.hpp"
+#include "filters/grid_index.hpp"
 #include "registration/kdtree.hpp"
 #include "registration/parallel.hpp"
 
 namespace slam {
 
 std::vector<bool> statistical_outlier_mask(const PointCloud& cloud,
-                                           const StatisticalOutlierConfig& c, int threads) {
+                                           const StatisticalOutlierConfig& c, int threads,
+                                           NeighbourSearch search) {
   const std::size_t n = cloud.size();
   std::vector<bool> keep(n, true);
   if (n < static_cast<std::size_t>(c.k) + 2) return keep;
-  const KdTree tree(cloud.points);
+  const int kq = c.k + 1;  // the point itself is among its k + 1 nearest
   std::vector<double> mean_dist(n);
   std::vector<int> neighbours(n * c.k, -1);
-  parallel_chunks((n + kParallelChunk - 1) / kParallelChunk, threads, [&](std::size_t chunk) {
-    std::vector<int> idx(c.k + 1);
-    std::vector<double> d2(c.k + 1);
-    const std::size_t end = std::min(n, (chunk + 1) * kParallelChunk);
-    for (std::size_t i = chunk * kParallelChunk; i < end; ++i) {
-      const int found = tree.knn(cloud.points[i], c.k + 1, idx.data(), d2.data());
-      double s = 0;
-      int m = 0;
-      for (int j = 0; j < found && m < c.k; ++j) {
-        if (idx[j] == static_cast<int>(i)) continue;  // the point itself
-        s += std::sqrt(d2[j]);
-        neighbours[i * c.k + m++] = idx[j];
-      }
-      mean_dist[i] = m ? s / m : 0;
+  const auto record = [&](std::size_t i, int found, const int* idx, const double* d2) {
+    double s = 0;
+    int m = 0;
+    for (int j = 0; j < found && m < c.k; ++j) {
+      if (idx[j] == static_cast<int>(i)) continue;  // the point itself
+      s += std::sqrt(d2[j]);
+      neighbours[i * c.k + m++] = idx[j];
     }
-  });
+    mean_dist[i] = m ? s / m : 0;
+  };
+  // With the grid, the few points it cannot settle within six rings of columns (returns
+  // far from the seabed) are asked of a kd-tree afterwards.
+  std::vector<std::size_t> rest;
+  if (search == NeighbourSearch::grid) {
+    const GridIndex index(cloud.points, GridIndex::cell_for_knn(cloud.points, kq));
+    std::vector<char> unsettled(n, 0);
+    parallel_chunks((n + kParallelChunk - 1) / kParallelChunk, threads, [&](std::size_t chunk) {
+      std::vector<int> idx(kq);
+      std::vector<double> d2(kq);
+      const std::size_t end = std::min(n, (chunk + 1) * kParallelChunk);
+      for (std::size_t i = chunk * kParallelChunk; i < end; ++i) {
+        const int found = index.knn(cloud.points[i], kq, std::numeric_limits<double>::infinity(), 6,
+                                    idx.data(), d2.data());
+        if (found < 0) unsettled[i] = 1;
+        else record(i, found, idx.data(), d2.data());
+      }
+    });
+    for (std::size_t i = 0; i < n; ++i)
+      if (unsettled[i]) rest.push_back(i);
+  } else {
+    rest.resize(n);
+    for (std::size_t i = 0; i < n; ++i) rest[i] = i;
+  }
+  if (!rest.empty()) {
+    const KdTree tree(cloud.points);
+    parallel_chunks((rest.size() + kParallelChunk - 1) / kParallelChunk, threads, [&](std::size_t chunk) {
+      std::vector<int> idx(kq);
+      std::vector<double> d2(kq);
+      const std::size_t end = std::min(rest.size(), (chunk + 1) * kParallelChunk);
+      for (std::size_t r = chunk * kParallelChunk; r < end; ++r)
+        record(rest[r], tree.knn(cloud.points[rest[r]], kq, idx.data(), d2.data()), idx.data(), d2.data());
+    });
+  }
   // Density-normalised: a point's mean distance over the mean of its neighbours' mean
   // distances (~1 on the seabed at any beam spacing, large for an isolated return).
   std::vector<double> ratio(n, 1.0);
@@ -52,6 +82,7 @@ std::vector<bool> statistical_outlier_mask(const PointCloud& cloud,
   for (std::size_t i = 0; i < n; ++i) keep[i] = ratio[i] <= limit;
   return keep;
 }
+
 void validate(const StatisticalOutlierConfig& c, const char* prefix) {
   const std::string p(prefix);
   if (c.k < 1) throw ConfigError(p + "k", "must be at least 1");

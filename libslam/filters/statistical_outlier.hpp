@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/point_cloud.hpp"
+#include "filters/grid_index.hpp"
 
 namespace slam {
 
@@ -19,7 +20,8 @@ struct StatisticalOutlierConfig {
 /// Keep-mask (true = keep). Deterministic for any thread count.
 std::vector<bool> statistical_outlier_mask(const PointCloud& cloud,
                                            const StatisticalOutlierConfig& config,
-                                           int num_threads = 1);
+                                           int num_threads = 1,
+                                           NeighbourSearch search = NeighbourSearch::grid);
 
 void validate(const StatisticalOutlierConfig& config, const char* prefix);
 

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/point_cloud.hpp"
+#include "filters/grid_index.hpp"
 
 namespace slam {
 
@@ -20,7 +21,8 @@ struct TimeFilterConfig {
 /// Keep-mask (true = keep). `ping_of_point[i]` is the ping index of point i (any order).
 std::vector<bool> time_filter_mask(const PointCloud& cloud,
                                    const std::vector<std::uint32_t>& ping_of_point,
-                                   const TimeFilterConfig& config, int num_threads = 1);
+                                   const TimeFilterConfig& config, int num_threads = 1,
+                                   NeighbourSearch search = NeighbourSearch::grid);
 
 void validate(const TimeFilterConfig& config, const char* prefix);
 
