@@ -99,7 +99,9 @@ template <class V> void fields(V& v, PoseGraphOptions& c) {
 template <class V> void fields(V& v, ExportConfig& c) {
   v("dem_cell_size", c.dem_cell_size), v("write_map", c.write_map);
 }
-template <class V> void fields(V& v, ConsistencyConfig& c) { v("cell_size", c.cell_size); }
+template <class V> void fields(V& v, ConsistencyConfig& c) {
+  v("cell_size", c.cell_size), v("mode", c.mode);
+}
 template <class V> void fields(V& v, PipelineConfig& c) {
   v("num_threads", c.num_threads);
   v.section("submaps", c.submaps), v.section("spike_filter", c.spike_filter);
@@ -230,7 +232,7 @@ PipelineConfig load_pipeline_config(const std::filesystem::path& file,
   if (config.registration.max_correspondence_distance <= 0)
     throw ConfigError("registration.max_correspondence_distance", "must be positive");
   if (config.overlap.cell_size <= 0) throw ConfigError("overlap.cell_size", "must be positive");
-  if (config.evaluation.cell_size <= 0) throw ConfigError("evaluation.cell_size", "must be positive");
+  validate(config.evaluation, "evaluation.");
   if (config.output.dem_cell_size <= 0) throw ConfigError("output.dem_cell_size", "must be positive");
   validate(config.filters);
   validate(config.point_noise);

@@ -1,9 +1,12 @@
 #include "eval/consistency.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <unordered_map>
+
+#include "core/error.hpp"
 
 namespace slam {
 namespace {
@@ -18,7 +21,42 @@ std::int64_t pack(std::int64_t ix, std::int64_t iy) {
                                    (static_cast<std::uint64_t>(iy) & 0xffffffffULL));
 }
 
+// Distance from p to the plane through the (up to) 8 points of `submap` in `nb` nearest
+// to p; -1 if they do not span a plane (fewer than 3, or collinear).
+double surface_distance(const Entry& p, const std::vector<const Entry*>& nb, int submap) {
+  constexpr std::size_t kNeighbours = 8;
+  std::vector<std::pair<float, const Entry*>> cand;
+  for (const Entry* q : nb) {
+    if (q->submap != submap) continue;
+    const float d2 = (p.x - q->x) * (p.x - q->x) + (p.y - q->y) * (p.y - q->y) + (p.z - q->z) * (p.z - q->z);
+    cand.emplace_back(d2, q);
+  }
+  if (cand.size() < 3) return -1;
+  const std::size_t k = std::min(kNeighbours, cand.size());
+  std::partial_sort(cand.begin(), cand.begin() + k, cand.end(),
+                    [](const auto& a, const auto& b) { return a.first < b.first || (a.first == b.first && a.second < b.second); });
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < k; ++i) mean += Eigen::Vector3d(cand[i].second->x, cand[i].second->y, cand[i].second->z);
+  mean /= static_cast<double>(k);
+  Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+  for (std::size_t i = 0; i < k; ++i) {
+    const Eigen::Vector3d d = Eigen::Vector3d(cand[i].second->x, cand[i].second->y, cand[i].second->z) - mean;
+    C += d * d.transpose();
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(C);
+  const Eigen::Vector3d n = es.eigenvectors().col(0);
+  // Degenerate (collinear) neighbourhoods: one line of beams; no plane to speak of.
+  if (es.eigenvalues()(1) < 1e-6 * std::max(es.eigenvalues()(2), 1e-12)) return -1;
+  return std::abs(n.dot(Eigen::Vector3d(p.x, p.y, p.z) - mean));
+}
+
 }  // namespace
+
+void validate(const ConsistencyConfig& c, const char* prefix) {
+  if (!(c.cell_size > 0)) throw ConfigError(std::string(prefix) + "cell_size", "must be positive");
+  if (c.mode != "point" && c.mode != "surface")
+    throw ConfigError(std::string(prefix) + "mode", "expected point or surface, got '" + c.mode + "'");
+}
 
 ConsistencyResult consistency_error(const std::vector<std::vector<Eigen::Vector3d>>& maps,
                                     const ConsistencyConfig& c) {
@@ -47,6 +85,7 @@ ConsistencyResult consistency_error(const std::vector<std::vector<Eigen::Vector3
   index.reserve(keys.size() * 2);
   for (std::size_t k = 0; k < keys.size(); ++k) index[keys[k]] = k;
 
+  const bool surface = c.mode == "surface";
   std::vector<double> cell_err(keys.size(), -1.0);
 #pragma omp parallel for schedule(dynamic, 256)
   for (long k = 0; k < static_cast<long>(keys.size()); ++k) {
@@ -62,7 +101,7 @@ ConsistencyResult consistency_error(const std::vector<std::vector<Eigen::Vector3
         if (it == index.end()) continue;
         for (std::size_t q = begin[it->second]; q < begin[it->second + 1]; ++q) nb.push_back(&all[q].e);
       }
-    double worst = 0;
+    double worst = -1;
     for (std::size_t i = b; i < e;) {
       const int s = all[i].e.submap;
       double sum = 0;
@@ -70,16 +109,19 @@ ConsistencyResult consistency_error(const std::vector<std::vector<Eigen::Vector3
       for (; i < e && all[i].e.submap == s; ++i) {
         const Entry& p = all[i].e;
         double best = std::numeric_limits<double>::infinity();
+        int best_submap = -1;
         for (const Entry* q : nb) {
           if (q->submap == s) continue;
           const double d2 = (p.x - q->x) * (p.x - q->x) + (p.y - q->y) * (p.y - q->y) +
                             (p.z - q->z) * (p.z - q->z);
-          best = std::min(best, d2);
+          if (d2 < best) best = d2, best_submap = q->submap;
         }
-        sum += std::sqrt(best);
+        const double d = surface ? surface_distance(p, nb, best_submap) : std::sqrt(best);
+        if (d < 0) continue;  // surface mode: no plane of the other submap here
+        sum += d;
         ++n;
       }
-      worst = std::max(worst, sum / n);
+      if (n > 0) worst = std::max(worst, sum / n);
     }
     cell_err[static_cast<std::size_t>(k)] = worst;
   }

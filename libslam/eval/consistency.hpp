@@ -4,14 +4,25 @@
 // submaps, take for each submap present the mean distance from its points in the
 // cell to the nearest point of any other submap in the 3x3 neighbourhood; the cell's
 // error is the largest of these. Reported as RMS (and mean, max) over such cells.
+// Mode "surface" measures each point's distance to the other submap's local plane (fitted
+// to that submap's nearest points in the neighbourhood) instead of to its nearest point:
+// on sparse soundings (metre spacing) the point metric's floor is set by the spacing, the
+// surface metric's by the sonar noise and the misalignment. Points whose neighbourhood
+// holds no plane of the other submap (fewer than 3 non-collinear points) are not scored;
+// cells left without a scored point do not count.
 #include <Eigen/Core>
+#include <string>
 #include <vector>
 
 namespace slam {
 
 struct ConsistencyConfig {
-  double cell_size = 1.0;  ///< [m]
+  double cell_size = 1.0;      ///< [m]
+  std::string mode = "point";  ///< point (Roman & Singh) | surface
 };
+
+/// Throws ConfigError (key prefix `prefix`, e.g. "evaluation.") on a bad value.
+void validate(const ConsistencyConfig& config, const char* prefix);
 
 struct ConsistencyResult {
   double rms = 0, mean = 0, max = 0;  ///< [m]

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "core/error.hpp"
 #include "core/pose.hpp"
 #include "eval/consistency.hpp"
 #include "eval/trajectory_error.hpp"
@@ -45,6 +46,38 @@ TEST(Consistency, IsDeterministic) {
   const auto r1 = consistency_error({a, b}, {});
   const auto r2 = consistency_error({a, b}, {});
   EXPECT_EQ(r1.rms, r2.rms);
+}
+
+// Sparse soundings (1.3 m spacing), two aligned submaps sampled at different places: the
+// point metric reports the spacing, the surface metric the (zero) misalignment; a vertical
+// offset shows in both.
+std::vector<Eigen::Vector3d> sloped(double x0, double dz, double step = 1.3) {
+  std::vector<Eigen::Vector3d> p;
+  for (double x = x0; x < 30; x += step)
+    for (double y = x0; y < 30; y += step) p.emplace_back(x, y, -30 + 0.2 * x + dz);
+  return p;
+}
+
+TEST(Consistency, SurfaceModeRemovesTheSamplingFloor) {
+  ConsistencyConfig point, surface;
+  surface.mode = "surface";
+  const auto a = sloped(0, 0), b = sloped(0.65, 0);
+  const double floor_point = consistency_error({a, b}, point).rms;
+  const double floor_surface = consistency_error({a, b}, surface).rms;
+  EXPECT_GT(floor_point, 0.4);  // half the spacing, diagonally
+  EXPECT_LT(floor_surface, 1e-4);
+  // A 0.3 m vertical offset: 0.3 * cos(slope) from the plane.
+  const double off = consistency_error({a, sloped(0.65, 0.3)}, surface).rms;
+  EXPECT_NEAR(off, 0.3 / std::sqrt(1 + 0.04), 1e-3);
+  EXPECT_EQ(off, consistency_error({a, sloped(0.65, 0.3)}, surface).rms);  // deterministic
+}
+
+TEST(Consistency, UnknownModeIsAConfigError) {
+  ConsistencyConfig c;
+  c.mode = "volume";
+  EXPECT_THROW(validate(c, "evaluation."), ConfigError);
+  c.mode = "surface";
+  EXPECT_NO_THROW(validate(c, "evaluation."));
 }
 
 TEST(TrajectoryError, RigidMotionIsAlignedAway) {
