@@ -24,10 +24,12 @@ struct CoarseConfig {
   double cell_size = 1.0;         ///< [m] finest height-grid cell
   int levels = 3;                 ///< coarse-to-fine levels; the coarsest cell is cell_size * 2^(levels-1)
   double min_score = 0.5;         ///< [-] NCC of the best alignment below this: failure
-  double max_ambiguity = 0.9;     ///< [-] second-best / best NCC above this: ambiguous, failure
-  double exclusion_radius = 8;    ///< [m] the second-best peak is searched at least this far away
+  double max_ambiguity = 0.9;     ///< [-] second-best / best NCC (both refined) above this: ambiguous, failure
+  double exclusion_radius = 8;    ///< [m] distinct peaks are at least this far apart
   double min_overlap = 0.1;       ///< [-] overlapping cells / cells of the smaller grid, per candidate
   double min_relief = 0.08;       ///< [m] RMS of the detrended heights; flatter seabed: featureless, failure
+  int hypotheses = 4;             ///< [-] best distinct peaks of the coarsest level refined to the finest
+  bool reject_window_edge = true; ///< an answer within one coarsest cell of the window's edge: failure
   // --- landmark ---
   double ground_window = 40;      ///< [m] local ground = median height over this window
   double landmark_min_height = 0.4;  ///< [m] |height - ground| of an object cell
@@ -45,7 +47,7 @@ struct CoarseResult {
   std::string method;      ///< the method that produced the answer (or was tried last)
   std::string failure;     ///< empty on success, else why not
   double score = 0;        ///< heightfield: NCC of the best peak; landmark: inlier matches
-  double second_score = 0; ///< best alternative at least exclusion_radius away (same units)
+  double second_score = 0; ///< best alternative at least exclusion_radius away (same units; heightfield: see heightfield_alignment.hpp)
   double ambiguity = 1;    ///< second_score / score (1 = no preference)
   double overlap = 0;      ///< [-] overlapping cells / source cells at the answer
   int landmarks_target = 0, landmarks_source = 0;  ///< segmented objects (landmark method)

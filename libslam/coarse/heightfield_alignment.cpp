@@ -78,12 +78,14 @@ struct Candidate {
   Score score;
 };
 
-// Scores every yaw in `yaws` x every shift in `shifts`; per yaw the best, and optionally
-// the max-over-yaw score map over the shifts.
+// Scores every yaw in `yaws` x every shift in `shifts`: the best candidate, and
+// optionally per shift the best score over the yaws and its yaw (`best_map`, `best_yaw`),
+// and per yaw the best candidate (`per_yaw_out`).
 Candidate search(const HeightGrid& t, const std::vector<Eigen::Vector3d>& src_pts,
                  const Eigen::Vector2d& pivot, const std::vector<double>& yaws,
                  const std::vector<Eigen::Vector2i>& shifts, double min_overlap, int threads,
-                 std::vector<double>* best_map, std::vector<Candidate>* per_yaw_out) {
+                 std::vector<double>* best_map, std::vector<double>* best_yaw,
+                 std::vector<Candidate>* per_yaw_out) {
   std::vector<Candidate> per_yaw(yaws.size());
   std::vector<std::vector<double>> maps(best_map ? yaws.size() : 0);
   const int nt = t.count_valid();
@@ -106,8 +108,10 @@ Candidate search(const HeightGrid& t, const std::vector<Eigen::Vector3d>& src_pt
     if (c.score.ncc > best.score.ncc) best = c;
   if (best_map) {
     best_map->assign(shifts.size(), -2.0);
-    for (const auto& m : maps)
-      for (std::size_t i = 0; i < m.size(); ++i) (*best_map)[i] = std::max((*best_map)[i], m[i]);
+    best_yaw->assign(shifts.size(), 0.0);
+    for (std::size_t k = 0; k < maps.size(); ++k)
+      for (std::size_t i = 0; i < maps[k].size(); ++i)
+        if (maps[k][i] > (*best_map)[i]) (*best_map)[i] = maps[k][i], (*best_yaw)[i] = yaws[k];
   }
   if (per_yaw_out) *per_yaw_out = per_yaw;
   return best;
@@ -120,6 +124,92 @@ double parabola_peak(double a, double b, double c) {
   return std::clamp(0.5 * (a - c) / den, -0.5, 0.5);
 }
 
+// One hypothesis: a peak of the coarsest level, refined level by level to the finest.
+struct Hypothesis {
+  double yaw = 0;             // [rad] about the pivot
+  double dx = 0, dy = 0;      // [m] shift after the rotation
+  double ncc = -2;            // at the finest level
+  double coarse_ncc = -2;     // at the coarsest level
+  Eigen::Vector2d coarse_shift = Eigen::Vector2d::Zero();  // [m] of the coarse peak
+  double overlap = 0;         // [-] finest overlapping cells / source cells
+};
+
+struct Level {
+  double cell;        // [m]
+  double yaw_step;    // [rad] turns the farthest source cell by one cell
+  HeightGrid target;  // detrended target heights on this level's lattice
+};
+
+// Peaks of the coarsest score map: local maxima of their scored in-window 8-neighbours
+// (a neighbour outside the window or overlapping too little does not disqualify, so a
+// score still rising at the window's edge is a peak too), best first, at least
+// `exclusion` [cells] apart, at most `count`.
+std::vector<std::size_t> peaks(const std::vector<double>& map, const std::vector<Eigen::Vector2i>& shifts,
+                               int rs, double exclusion, int count) {
+  const int w = 2 * rs + 1;
+  std::vector<int> at(static_cast<std::size_t>(w) * w, -1);
+  for (std::size_t i = 0; i < shifts.size(); ++i)
+    at[(shifts[i].y() + rs) * w + shifts[i].x() + rs] = static_cast<int>(i);
+  std::vector<std::size_t> maxima;
+  for (std::size_t i = 0; i < shifts.size(); ++i) {
+    if (map[i] <= -2) continue;
+    bool is_max = true;
+    for (int dy = -1; dy <= 1 && is_max; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        if (dx == 0 && dy == 0) continue;
+        const int x = shifts[i].x() + dx + rs, y = shifts[i].y() + dy + rs;
+        const int j = x < 0 || y < 0 || x >= w || y >= w ? -1 : at[y * w + x];
+        if (j < 0) continue;
+        if (map[j] <= -2) continue;
+        if (map[j] > map[i]) { is_max = false; break; }
+      }
+    if (is_max) maxima.push_back(i);
+  }
+  std::sort(maxima.begin(), maxima.end(), [&](std::size_t a, std::size_t b) { return map[a] > map[b]; });
+  std::vector<std::size_t> kept;
+  for (std::size_t i : maxima) {
+    bool far = true;
+    for (std::size_t k : kept)
+      far = far && (shifts[i] - shifts[k]).cast<double>().norm() >= exclusion;
+    if (far) kept.push_back(i);
+    if (static_cast<int>(kept.size()) >= count) break;
+  }
+  return kept;
+}
+
+// Refines `h` (coarsest-level yaw and shift) through levels[first..0]: at each level +-2 yaw
+// steps x +-3 cells around the current answer; sub-cell parabolas at the finest.
+void refine(Hypothesis& h, const std::vector<Level>& levels, int first,
+            const std::vector<Eigen::Vector3d>& sp, const Eigen::Vector2d& pivot, double yaw_range,
+            const CoarseConfig& cfg) {
+  for (int level = first; level >= 0; --level) {
+    const Level& L = levels[level];
+    std::vector<double> yaws;
+    for (int k = -2; k <= 2; ++k)
+      if (std::abs(h.yaw + k * L.yaw_step) <= yaw_range + 1e-12) yaws.push_back(h.yaw + k * L.yaw_step);
+    const int cx = static_cast<int>(std::lround(h.dx / L.cell)), cy = static_cast<int>(std::lround(h.dy / L.cell));
+    std::vector<Eigen::Vector2i> shifts;
+    for (int sy = cy - 3; sy <= cy + 3; ++sy)
+      for (int sx = cx - 3; sx <= cx + 3; ++sx) shifts.emplace_back(sx, sy);
+    std::vector<Candidate> per_yaw;
+    const Candidate c = search(L.target, sp, pivot, yaws, shifts, cfg.min_overlap, cfg.num_threads,
+                               nullptr, nullptr, level == 0 ? &per_yaw : nullptr);
+    if (c.score.ncc <= -2) { h.ncc = -2; return; }
+    h.yaw = c.yaw, h.dx = c.sx * L.cell, h.dy = c.sy * L.cell;
+    if (level > 0) continue;
+    h.ncc = c.score.ncc;
+    const std::vector<Cell> cells = bin_rotated(sp, pivot, c.yaw, L.target);
+    const int min_cells = 20;
+    auto at = [&](int sx, int sy) { return ncc(L.target, cells, sx, sy, min_cells).ncc; };
+    h.dx = (c.sx + parabola_peak(at(c.sx - 1, c.sy), h.ncc, at(c.sx + 1, c.sy))) * L.cell;
+    h.dy = (c.sy + parabola_peak(at(c.sx, c.sy - 1), h.ncc, at(c.sx, c.sy + 1))) * L.cell;
+    for (std::size_t k = 1; k + 1 < per_yaw.size(); ++k)
+      if (per_yaw[k].yaw == c.yaw)
+        h.yaw = c.yaw + L.yaw_step * parabola_peak(per_yaw[k - 1].score.ncc, h.ncc, per_yaw[k + 1].score.ncc);
+    h.overlap = static_cast<double>(c.score.n) / std::max<std::size_t>(1, cells.size());
+  }
+}
+
 }  // namespace
 
 CoarseResult heightfield_align(const PointCloud& target, const PointCloud& source,
@@ -130,8 +220,9 @@ CoarseResult heightfield_align(const PointCloud& target, const PointCloud& sourc
   r.T_target_source = T_init;
   auto done = [&](const std::string& why) { return finish_coarse(r, why, T_init, t0); };
   if (!(cfg.cell_size > 0) || cfg.levels < 1 || cfg.levels > 8 || !(cfg.search_radius >= 0) ||
-      !(cfg.yaw_range >= 0))
-    return done("bad settings (cell_size > 0, 1 <= levels <= 8, search_radius, yaw_range >= 0)");
+      !(cfg.yaw_range >= 0) || cfg.hypotheses < 1)
+    return done("bad settings (cell_size > 0, 1 <= levels <= 8, search_radius, yaw_range >= 0, "
+                "hypotheses >= 1)");
   if (!T_init.matrix().allFinite()) return done("non-finite initial pose");
   std::vector<Eigen::Vector3d> src;
   src.reserve(source.size());
@@ -156,89 +247,72 @@ CoarseResult heightfield_align(const PointCloud& target, const PointCloud& sourc
   double radius = 0;
   for (const auto& p : sp) radius = std::max(radius, (p.head<2>() - pivot).norm());
   radius = std::max(radius, cfg.cell_size);
-
-  const double yaw_range = deg2rad(cfg.yaw_range);
-  Candidate best;
-  double best_dx = 0, best_dy = 0;  // [m] of the current best
-  for (int level = cfg.levels - 1; level >= 0; --level) {
+  std::vector<Level> levels;
+  for (int level = 0; level < cfg.levels; ++level) {
     const double cell = cfg.cell_size * std::pow(2.0, level);
-    const HeightGrid tg = level == 0 ? tf : make_height_grid(tp, cell);
-    const double step = std::atan2(cell, radius);
-    std::vector<double> yaws;
-    std::vector<Eigen::Vector2i> shifts;
-    const bool coarsest = level == cfg.levels - 1;
-    if (coarsest) {
-      const int ny = std::min(360, static_cast<int>(std::floor(yaw_range / step)));
-      for (int k = -ny; k <= ny; ++k) yaws.push_back(k * step);
-      const int rs = static_cast<int>(std::ceil(cfg.search_radius / cell));
-      for (int sy = -rs; sy <= rs; ++sy)
-        for (int sx = -rs; sx <= rs; ++sx)
-          if (std::hypot(sx, sy) * cell <= cfg.search_radius + 1e-9) shifts.emplace_back(sx, sy);
-    } else {
-      for (int k = -2; k <= 2; ++k)
-        if (std::abs(best.yaw + k * step) <= yaw_range + 1e-12) yaws.push_back(best.yaw + k * step);
-      const int cx = static_cast<int>(std::lround(best_dx / cell)), cy = static_cast<int>(std::lround(best_dy / cell));
-      for (int sy = cy - 3; sy <= cy + 3; ++sy)
-        for (int sx = cx - 3; sx <= cx + 3; ++sx) shifts.emplace_back(sx, sy);
-    }
-    std::vector<double> map;
-    std::vector<Candidate> per_yaw;
-    const Candidate c = search(tg, sp, pivot, yaws, shifts, cfg.min_overlap, cfg.num_threads,
-                               coarsest ? &map : nullptr, level == 0 ? &per_yaw : nullptr);
-    if (c.score.ncc <= -2) return done("no candidate overlaps enough (min_overlap)");
-    if (coarsest) {
-      // Ambiguity: best other local maximum of the max-over-yaw map outside the exclusion radius.
-      const int rs = static_cast<int>(std::ceil(cfg.search_radius / cell));
-      const int w = 2 * rs + 1;
-      std::vector<int> at(static_cast<std::size_t>(w) * w, -1);
-      for (std::size_t i = 0; i < shifts.size(); ++i)
-        at[(shifts[i].y() + rs) * w + shifts[i].x() + rs] = static_cast<int>(i);
-      double second = -2;
-      for (std::size_t i = 0; i < shifts.size(); ++i) {
-        if (map[i] <= -2) continue;
-        if (std::hypot(shifts[i].x() - c.sx, shifts[i].y() - c.sy) * cell < cfg.exclusion_radius) continue;
-        bool is_max = true;
-        for (int dy = -1; dy <= 1 && is_max; ++dy)
-          for (int dx = -1; dx <= 1; ++dx) {
-            const int x = shifts[i].x() + dx + rs, y = shifts[i].y() + dy + rs;
-            if (dx == 0 && dy == 0) continue;
-            // A maximum needs all 8 neighbours inside the window and scored: a score
-            // still rising at the window's edge or into too-small overlaps is no peak.
-            const int j = x < 0 || y < 0 || x >= w || y >= w ? -1 : at[y * w + x];
-            if (j < 0 || map[j] <= -2 || map[j] > map[i]) { is_max = false; break; }
-          }
-        if (is_max) second = std::max(second, map[i]);
-      }
-      r.score = c.score.ncc;
-      // No other peak at all means too few shifts could be scored to judge: ambiguous.
-      r.second_score = second <= -2 ? r.score : std::max(0.0, second);
-      r.ambiguity = r.score > 0 ? r.second_score / r.score : 1.0;
-    }
-    best = c;
-    best_dx = c.sx * cell, best_dy = c.sy * cell;
-    if (level == 0) {
-      // Sub-cell refinement: parabolas through the neighbouring shifts and yaws.
-      const int min_cells = 20;
-      const std::vector<Cell> cells = bin_rotated(sp, pivot, c.yaw, tg);
-      const double sxm = ncc(tg, cells, c.sx - 1, c.sy, min_cells).ncc, sxp = ncc(tg, cells, c.sx + 1, c.sy, min_cells).ncc;
-      const double sym = ncc(tg, cells, c.sx, c.sy - 1, min_cells).ncc, syp = ncc(tg, cells, c.sx, c.sy + 1, min_cells).ncc;
-      best_dx = (c.sx + parabola_peak(sxm, c.score.ncc, sxp)) * cell;
-      best_dy = (c.sy + parabola_peak(sym, c.score.ncc, syp)) * cell;
-      for (std::size_t k = 1; k + 1 < per_yaw.size(); ++k)
-        if (per_yaw[k].yaw == c.yaw)
-          best.yaw = c.yaw + step * parabola_peak(per_yaw[k - 1].score.ncc, c.score.ncc,
-                                                   per_yaw[k + 1].score.ncc);
-      r.overlap = static_cast<double>(c.score.n) / std::max<std::size_t>(1, cells.size());
-    }
+    levels.push_back({cell, std::atan2(cell, radius), level == 0 ? tf : make_height_grid(tp, cell)});
   }
+
+  // Coarsest level: every yaw step x every shift within the window.
+  const double yaw_range = deg2rad(cfg.yaw_range);
+  const Level& top = levels.back();
+  std::vector<double> yaws;
+  const int ny = std::min(360, static_cast<int>(std::floor(yaw_range / top.yaw_step)));
+  for (int k = -ny; k <= ny; ++k) yaws.push_back(k * top.yaw_step);
+  const int rs = static_cast<int>(std::ceil(cfg.search_radius / top.cell));
+  std::vector<Eigen::Vector2i> shifts;
+  for (int sy = -rs; sy <= rs; ++sy)
+    for (int sx = -rs; sx <= rs; ++sx)
+      if (std::hypot(sx, sy) * top.cell <= cfg.search_radius + 1e-9) shifts.emplace_back(sx, sy);
+  std::vector<double> map, map_yaw;
+  const Candidate c = search(top.target, sp, pivot, yaws, shifts, cfg.min_overlap, cfg.num_threads,
+                             &map, &map_yaw, nullptr);
+  if (c.score.ncc <= -2) return done("no candidate overlaps enough (min_overlap)");
+
+  // The best distinct peaks, each refined to the finest level; the best refined one wins,
+  // the best other one at least exclusion_radius away measures the ambiguity.
+  const std::vector<std::size_t> top_peaks =
+      peaks(map, shifts, rs, cfg.exclusion_radius / top.cell, cfg.hypotheses);
+  std::vector<Hypothesis> hyps;
+  for (std::size_t i : top_peaks) {
+    Hypothesis h;
+    h.yaw = map_yaw[i], h.dx = shifts[i].x() * top.cell, h.dy = shifts[i].y() * top.cell;
+    h.coarse_ncc = map[i];
+    h.coarse_shift = shifts[i].cast<double>() * top.cell;
+    refine(h, levels, std::max(0, cfg.levels - 2), sp, pivot, yaw_range, cfg);
+    if (h.ncc > -2) hyps.push_back(h);
+  }
+  if (hyps.empty()) return done("no candidate overlaps enough (min_overlap)");
+  std::sort(hyps.begin(), hyps.end(), [](const Hypothesis& a, const Hypothesis& b) { return a.ncc > b.ncc; });
+  const Hypothesis& best = hyps.front();
+  double second = 0;
+  for (std::size_t k = 1; k < hyps.size(); ++k)
+    if (std::hypot(hyps[k].dx - best.dx, hyps[k].dy - best.dy) >= cfg.exclusion_radius)
+      second = std::max(second, hyps[k].ncc);
+  // On the coarsest map, any shift twice that far from the winner's coarse peak counts,
+  // peak or not: a ridge (a straight pipeline) or a plateau scores high away from it
+  // (twice: the shoulders of a broad but unique peak do not count).
+  double plateau = 0;
+  for (std::size_t i = 0; i < shifts.size(); ++i)
+    if ((shifts[i].cast<double>() * top.cell - best.coarse_shift).norm() >= 2 * cfg.exclusion_radius)
+      plateau = std::max(plateau, map[i]);
+  r.score = best.ncc;
+  r.second_score = second;
+  r.ambiguity = r.score > 0 ? r.second_score / r.score : 1.0;
+  if (best.coarse_ncc > 0 && plateau / best.coarse_ncc > r.ambiguity) {
+    r.ambiguity = plateau / best.coarse_ncc;
+    r.second_score = plateau;
+  }
+  r.overlap = best.overlap;
+
   // Result: rotate about the pivot, shift, and take z from the median height difference.
   Eigen::Isometry3d D = Eigen::Isometry3d::Identity();
   D.linear() = Eigen::AngleAxisd(best.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   const Eigen::Vector3d p3(pivot.x(), pivot.y(), 0);
-  D.translation() = p3 - D.linear() * p3 + Eigen::Vector3d(best_dx, best_dy, 0);
+  D.translation() = p3 - D.linear() * p3 + Eigen::Vector3d(best.dx, best.dy, 0);
   D.translation().z() = median_height_offset(t_raw, s_raw, D);
   r.T_target_source = D * T_init;
-  r.shift = std::hypot(best_dx, best_dy);
+  r.shift = std::hypot(best.dx, best.dy);
   r.yaw = rad2deg(best.yaw);
   std::ostringstream why;
   if (r.score < cfg.min_score)
@@ -246,6 +320,9 @@ CoarseResult heightfield_align(const PointCloud& target, const PointCloud& sourc
   else if (r.ambiguity > cfg.max_ambiguity)
     why << "ambiguous: second peak " << r.second_score << " / best " << r.score << " = "
         << r.ambiguity << " > " << cfg.max_ambiguity;
+  else if (cfg.reject_window_edge && r.shift > cfg.search_radius - top.cell)
+    why << "answer at the edge of the search window (shift " << r.shift << " m, window "
+        << cfg.search_radius << " m): the peak may lie outside";
   return done(why.str());
 }
 

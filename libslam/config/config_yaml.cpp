@@ -51,6 +51,7 @@ template <class V> void fields(V& v, CoarseConfig& c) {
   v("cell_size", c.cell_size), v("levels", c.levels), v("min_score", c.min_score);
   v("max_ambiguity", c.max_ambiguity), v("exclusion_radius", c.exclusion_radius);
   v("min_overlap", c.min_overlap), v("min_relief", c.min_relief);
+  v("hypotheses", c.hypotheses), v("reject_window_edge", c.reject_window_edge);
   v("ground_window", c.ground_window), v("landmark_min_height", c.landmark_min_height);
   v("landmark_min_area", c.landmark_min_area);
   v("landmark_match_distance", c.landmark_match_distance);

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <map>
 #include <random>
@@ -129,8 +130,11 @@ TEST_P(CoarseRecovery, LargeOffsetWithinBasinOrReportedFailure) {
 
 INSTANTIATE_TEST_SUITE_P(
     Scenes, CoarseRecovery,
-    ::testing::Values(Case{"pockmarks", "heightfield", 4, 2.5}, Case{"pockmarks", "landmark", 0, 2.5},
-                      Case{"pockmarks", "auto", 4, 2.5}, Case{"pipeline", "heightfield", 3, 4.0},
+    // pockmarks 3 (was 4): the stricter distinctness (refined hypotheses, plateau) calls
+    // two 30-40 m / 8-15 deg cases ambiguous; on real large-drift pairs it removed every
+    // wrong answer but one (large_drift_pairs_test.cpp).
+    ::testing::Values(Case{"pockmarks", "heightfield", 3, 2.5}, Case{"pockmarks", "landmark", 0, 2.5},
+                      Case{"pockmarks", "auto", 3, 2.5}, Case{"pipeline", "heightfield", 3, 4.0},
                       Case{"pipeline", "auto", 3, 4.0}),
     [](const auto& info) { return std::string(info.param.scene) + "_" + info.param.method; });
 
@@ -223,6 +227,73 @@ TEST(Landmarks, PockmarksAreDepressions) {
   }
   EXPECT_GE(whole, 3);
   EXPECT_GE(near_truth, whole * 6 / 10);
+}
+
+}  // namespace
+}  // namespace slam
+
+namespace slam {
+namespace {
+
+// A swath of an analytic seabed h(x, y) in its own frame: `yaw`, centre (x0, y0).
+PointCloud swath(const std::function<double(double, double)>& h, double x0, double y0,
+                 std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> noise(0, 0.02);
+  PointCloud c;
+  for (double u = -100; u <= 100; u += 0.7)
+    for (double v = -40; v <= 40; v += 0.7) c.points.emplace_back(u, v, h(x0 + u, y0 + v) + noise(rng));
+  return c;
+}
+
+// Random bumps: seabed with a unique alignment.
+double bumps(double x, double y) {
+  static const std::vector<Eigen::Vector3d> centres = [] {
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> u(-200, 200), r(2, 6);
+    std::vector<Eigen::Vector3d> c;
+    for (int i = 0; i < 200; ++i) c.emplace_back(u(rng), u(rng), r(rng));
+    return c;
+  }();
+  double z = -40;
+  for (const auto& c : centres) z += 0.8 * std::exp(-((x - c.x()) * (x - c.x()) + (y - c.y()) * (y - c.y())) / (c.z() * c.z()));
+  return z;
+}
+
+// A straight pipeline along x on a flat seabed: the along-line shift is unobservable.
+double pipe_along_x(double, double y) { return -40 + 1.0 * std::exp(-y * y / 2.0); }
+
+TEST(CoarseAmbiguity, UniqueSeabedIsAnswered) {
+  // Control for the two tests below: same grid, same search, a correct answer.
+  const PointCloud target = swath(bumps, 0, 0, 1), source = swath(bumps, 20, 10, 2);
+  const Eigen::Isometry3d T_true = make_pose(20, 10, 0, 0, 0, 0);
+  const CoarseResult r = coarse_align(target, source, make_pose(0, 0, 0, 0, 0, 0), config("heightfield"));
+  ASSERT_TRUE(r.success) << r.failure;
+  EXPECT_LT((T_true.inverse() * r.T_target_source).translation().head<2>().norm(), 1.0);
+}
+
+TEST(CoarseAmbiguity, StraightRidgeIsAmbiguousNotAnAnswer) {
+  // Source 25 m further along the pipe, prediction at zero: every along-line shift fits
+  // equally; the across-line one is sharp. No along-line answer may be claimed.
+  const PointCloud target = swath(pipe_along_x, 0, 0, 1), source = swath(pipe_along_x, 25, 0, 2);
+  const CoarseResult r = coarse_align(target, source, make_pose(0, 3, 0, 0, 0, 0), config("heightfield"));
+  EXPECT_FALSE(r.success);
+  EXPECT_NE(r.failure.find("ambiguous"), std::string::npos) << r.failure;
+  EXPECT_TRUE(r.T_target_source.isApprox(make_pose(0, 3, 0, 0, 0, 0)));
+}
+
+TEST(CoarseAmbiguity, AnswerAtTheWindowEdgeIsAFailure) {
+  // The truth lies 50 m away, outside the 45 m window: the best in-window score sits at
+  // the edge, still rising; it must not be reported as an answer.
+  const PointCloud target = swath(bumps, 0, 0, 1), source = swath(bumps, 50, 0, 2);
+  const CoarseResult r = coarse_align(target, source, make_pose(0, 0, 0, 0, 0, 0), config("heightfield"));
+  if (r.success)
+    ADD_FAILURE() << "answered " << r.shift << " m (window 45 m, truth 50 m)";
+  CoarseConfig off = config("heightfield");
+  off.reject_window_edge = false;
+  const CoarseResult o = coarse_align(target, source, make_pose(0, 0, 0, 0, 0, 0), off);
+  std::cout << "window edge: with the check " << (r.success ? "answered" : r.failure)
+            << "; without: " << (o.success ? "answered, shift " + std::to_string(o.shift) + " m" : o.failure) << "\n";
 }
 
 }  // namespace
