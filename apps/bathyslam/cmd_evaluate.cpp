@@ -9,6 +9,7 @@
 #include "config/config_yaml.hpp"
 #include "core/error.hpp"
 #include "eval/map_metrics.hpp"
+#include "filters/filter_chain.hpp"
 #include "io/load_survey.hpp"
 #include "io/survey_csv.hpp"
 #include "pipeline/run_outputs.hpp"
@@ -27,7 +28,7 @@ RegisterCommand reg("evaluate", "Score a navigation solution by the consistency 
   auto a = std::make_shared<EvalArgs>();
   sub.add_option("--survey", a->survey, "survey (interchange directory or vendor files)")->required();
   sub.add_option("--nav", a->nav, "navigation to score (nav.csv columns; default: the survey's)");
-  sub.add_option("--config", a->config, "YAML configuration (submaps, spike_filter, evaluation)");
+  sub.add_option("--config", a->config, "YAML configuration (submaps, filters, spike_filter, evaluation)");
   sub.add_option("--set", a->set, "override a configuration key: section.key=value");
   return [a]() {
     using namespace slam;
@@ -42,22 +43,30 @@ RegisterCommand reg("evaluate", "Score a navigation solution by the consistency 
                                               std::to_string(survey.nav.size()));
     }
     const std::function<double(double, double)> seabed = simulated_seabed(a->survey);
-    // The same submaps for every map: cut with dead reckoning, spikes masked once.
+    // The same submaps for every map: cut with dead reckoning and cleaned once by the
+    // configured filters (filters.order), the same soundings removed from every map.
     const std::vector<SubmapSpan> spans = split_into_submaps(survey, survey.nav, cfg.submaps);
+    const auto use_beam = beam_selector(cfg.filters);
     struct Maps { std::vector<std::vector<Eigen::Vector3d>> points; std::vector<Eigen::Vector3d> anchors; };
     Maps dr, est, truth;
-    auto add = [&](Maps& m, Submap sm, const std::vector<bool>& keep) {
-      apply_mask(keep, sm.cloud);
+    auto add = [&](Maps& m, const Submap& sm) {
       m.points.push_back(world_points(sm, sm.T_world_submap));
       m.anchors.push_back(sm.T_world_submap.translation());
     };
     for (const SubmapSpan& s : spans) {
-      Submap base = make_submap(survey, s, survey.nav);
+      Submap base = make_submap(survey, s, survey.nav, use_beam);
       if (static_cast<int>(base.cloud.size()) < cfg.submaps.min_points) continue;
-      const std::vector<bool> keep = spike_mask(base.cloud, cfg.spike_filter);
-      add(est, make_submap(survey, s, nav), keep);
-      if (survey.nav_truth) add(truth, make_submap(survey, s, *survey.nav_truth), keep);
-      add(dr, std::move(base), keep);
+      Submap evaluated = make_submap(survey, s, nav, use_beam);
+      if (survey.nav_truth) {
+        // The filters are deterministic: a second pass over a copy of the DR submap
+        // removes the same soundings from the truth map.
+        Submap base_copy = base, t = make_submap(survey, s, *survey.nav_truth, use_beam);
+        filter_submap(base_copy, &t, cfg.filters, cfg.spike_filter, 0, cfg.num_threads);
+        add(truth, t);
+      }
+      filter_submap(base, &evaluated, cfg.filters, cfg.spike_filter, 0, cfg.num_threads);
+      add(est, evaluated);
+      add(dr, base);
     }
     const std::vector<NavSample>* nt = survey.nav_truth ? &*survey.nav_truth : nullptr;
     PipelineResult r;  // only the metrics are filled: summary_table prints them

@@ -89,4 +89,26 @@ TEST(Cli, EvaluateScoresANavigationAndRejectsAMismatchedOne) {
   EXPECT_NE(r.output.find("short.csv: has 2 rows"), std::string::npos) << r.output;
 }
 
+// evaluate cleans the submaps with the configured filter chain, like run: a noisy survey
+// scores a lower consistency error with the noisy preset's chain than with the spike
+// stage alone, and the true navigation still scores zero ATE.
+TEST(Cli, EvaluateAppliesTheConfiguredFilters) {
+  TempDir d;
+  ASSERT_EQ(run_bathyslam("simulate --scene pockmarks --seed 4 --noise noisy --out " + (d / "s").string()).exit_code, 0);
+  const auto consistency_of_dr = [&](const std::string& order) {
+    const auto r = run_bathyslam("evaluate --survey " + (d / "s").string() + " --set \"filters.order=" + order + "\"");
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    const auto at = r.output.find("| dead reckoning | ");
+    EXPECT_NE(at, std::string::npos) << r.output;
+    return at == std::string::npos ? -1.0 : std::stod(r.output.substr(at + 19));
+  };
+  const double spike_only = consistency_of_dr("[gates, spike]");
+  const double chain = consistency_of_dr("[gates, spike, sor, time]");
+  EXPECT_GT(spike_only, 0);
+  EXPECT_LT(chain, 0.95 * spike_only) << "spike only " << spike_only << ", chain " << chain;
+  const auto bad = run_bathyslam("evaluate --survey " + (d / "s").string() + " --set \"filters.order=[gates, fft]\"");
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_NE(bad.output.find("filters.order"), std::string::npos) << bad.output;
+}
+
 }  // namespace
