@@ -9,6 +9,7 @@
 //   bench_filters [--scene pockmarks|pipeline] [--scale full|small] [--threads N]
 //                 [--noise default|noisy|both] [--pipeline on|off]
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -27,6 +28,24 @@ namespace {
 using namespace slam;
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// Wall time and the process's CPU time (all threads): on a shared, loaded machine the CPU
+// time says more about the work than the wall time does.
+double cpu_now() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+struct Timing {
+  double wall = 0, cpu = 0;
+};
+template <typename Fn>
+void timed(Timing& t, Fn&& fn) {
+  const auto t0 = Clock::now();
+  const double c0 = cpu_now();
+  fn();
+  t.wall += since(t0), t.cpu += cpu_now() - c0;
+}
 
 // Submaps of the survey (every beam with a value) with each point's label.
 struct Labelled {
@@ -71,7 +90,7 @@ double apply(const Survey& s, const Submap& base, const FiltersConfig& cfg, int 
 // Removal counts against the labels, and how many verdicts differ from a reference.
 struct Score {
   std::size_t removed = 0, true_removed = 0, differ = 0;
-  double seconds = 0;
+  Timing time;
   void add(const std::vector<char>& label, const std::vector<bool>& keep, const std::vector<bool>& ref) {
     for (std::size_t i = 0; i < keep.size(); ++i) {
       if (!keep[i]) ++removed, true_removed += label[i] != 0;
@@ -79,7 +98,7 @@ struct Score {
     }
   }
   void print(const char* filter, const char* impl, std::size_t outliers) const {
-    std::printf("| %s | %s | %.3f | %zu | %.4f | %.4f | %zu |\n", filter, impl, seconds, removed,
+    std::printf("| %s | %s | %.3f | %.3f | %zu | %.4f | %.4f | %zu |\n", filter, impl, time.wall, time.cpu, removed,
                 removed ? static_cast<double>(true_removed) / removed : 1.0,
                 static_cast<double>(true_removed) / outliers, differ);
   }
@@ -88,7 +107,8 @@ struct Score {
 // Moved points of a smoothing against the input, and against a reference result.
 struct Smoothing {
   std::size_t moved = 0, points = 0;
-  double seconds = 0, shift_sum = 0, max_diff = 0;
+  Timing time;
+  double shift_sum = 0, max_diff = 0;
   void add(const std::vector<Eigen::Vector3d>& in, const std::vector<Eigen::Vector3d>& out,
            const std::vector<Eigen::Vector3d>& ref) {
     points += in.size();
@@ -99,34 +119,28 @@ struct Smoothing {
     }
   }
   void print(const char* impl) const {
-    std::printf("| mls | %s | %.3f | %zu of %zu | %.4f | %.4f |\n", impl, seconds, moved, points,
+    std::printf("| mls | %s | %.3f | %.3f | %zu of %zu | %.4f | %.4f |\n", impl, time.wall, time.cpu, moved, points,
                 moved ? shift_sum / moved : 0.0, max_diff);
   }
 };
 
-template <typename Fn>
-double timed(Fn&& fn) {
-  const auto t0 = Clock::now();
-  fn();
-  return since(t0);
-}
 
 void compare_implementations(const std::vector<Labelled>& submaps, std::size_t outliers, int threads) {
   const bool pcl = bench::have_pcl();
   std::printf("\nsame clouds, each filter alone (\"differ\": points whose verdict differs from ours)%s\n",
               pcl ? "" : "; built without PCL (BATHYSLAM_BENCH_PCL=OFF): no PCL rows");
-  std::printf("| filter | implementation | time [s] | removed | precision | recall | differ |\n"
-              "|---|---|---|---|---|---|---|\n");
+  std::printf("| filter | implementation | time [s] | cpu [s] | removed | precision | recall | differ |\n"
+              "|---|---|---|---|---|---|---|---|\n");
   const StatisticalOutlierConfig sor;
   Score ours, kd, pcl_sor;
   for (const Labelled& l : submaps) {
     const PointCloud& c = l.submap.cloud;
     std::vector<bool> a, b, p;
-    ours.seconds += timed([&] { a = statistical_outlier_mask(c, sor, threads, NeighbourSearch::grid); });
-    kd.seconds += timed([&] { b = statistical_outlier_mask(c, sor, threads, NeighbourSearch::kdtree); });
+    timed(ours.time, [&] { a = statistical_outlier_mask(c, sor, threads, NeighbourSearch::grid); });
+    timed(kd.time, [&] { b = statistical_outlier_mask(c, sor, threads, NeighbourSearch::kdtree); });
     ours.add(l.label, a, a), kd.add(l.label, b, a);
     if (!pcl) continue;
-    pcl_sor.seconds += timed([&] { p = bench::pcl_sor_mask(c.points, sor.k, sor.n_sigma); });
+    timed(pcl_sor.time, [&] { p = bench::pcl_sor_mask(c.points, sor.k, sor.n_sigma); });
     pcl_sor.add(l.label, p, a);
   }
   ours.print("sor", "ours (grid)", outliers);
@@ -136,26 +150,26 @@ void compare_implementations(const std::vector<Labelled>& submaps, std::size_t o
   Score t_ours, t_kd;
   for (const Labelled& l : submaps) {
     std::vector<bool> a, b;
-    t_ours.seconds += timed([&] { a = time_filter_mask(l.submap.cloud, l.submap.ping_of_point, tf, threads); });
-    t_kd.seconds += timed([&] {
+    timed(t_ours.time, [&] { a = time_filter_mask(l.submap.cloud, l.submap.ping_of_point, tf, threads); });
+    timed(t_kd.time, [&] {
       b = time_filter_mask(l.submap.cloud, l.submap.ping_of_point, tf, threads, NeighbourSearch::kdtree);
     });
     t_ours.add(l.label, a, a), t_kd.add(l.label, b, a);
   }
   t_ours.print("time", "ours (grid, ping-rank order)", outliers);
   t_kd.print("time", "ours, previous (kd-tree radius search)", outliers);
-  std::printf("\n| filter | implementation | time [s] | moved | mean shift [m] | max distance from ours [m] |\n|---|---|---|---|---|---|\n");
+  std::printf("\n| filter | implementation | time [s] | cpu [s] | moved | mean shift [m] | max distance from ours [m] |\n|---|---|---|---|---|---|---|\n");
   const MlsConfig mc;
   Smoothing m_ours, m_kd, m_pcl;
   for (const Labelled& l : submaps) {
     const std::vector<Eigen::Vector3d>& in = l.submap.cloud.points;
     PointCloud a = l.submap.cloud, b = l.submap.cloud;
-    m_ours.seconds += timed([&] { mls_smooth(a, mc, threads, NeighbourSearch::grid); });
-    m_kd.seconds += timed([&] { mls_smooth(b, mc, threads, NeighbourSearch::kdtree); });
+    timed(m_ours.time, [&] { mls_smooth(a, mc, threads, NeighbourSearch::grid); });
+    timed(m_kd.time, [&] { mls_smooth(b, mc, threads, NeighbourSearch::kdtree); });
     m_ours.add(in, a.points, a.points), m_kd.add(in, b.points, a.points);
     if (!pcl) continue;
     std::vector<Eigen::Vector3d> p;
-    m_pcl.seconds += timed([&] { p = bench::pcl_mls(in, mc.radius, mc.order, 0.25 * mc.radius * mc.radius, threads); });
+    timed(m_pcl.time, [&] { p = bench::pcl_mls(in, mc.radius, mc.order, 0.25 * mc.radius * mc.radius, threads); });
     m_pcl.add(in, p, a.points);
   }
   m_ours.print("ours (grid, 24 nearest in 2 m, max shift 0.1 m)");

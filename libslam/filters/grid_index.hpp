@@ -6,7 +6,7 @@
 // cell visit the 3 x 3 columns around the query; k-nearest queries grow rings of columns,
 // skip columns farther than the k-th candidate, and report when `max_ring` rings could
 // not prove the answer complete (a return far above the seabed: the caller then asks a
-// kd-tree). Answers do not depend on the order of queries, so parallel loops over them
+// coarser grid). Answers do not depend on the order of queries, so parallel loops over them
 // are deterministic.
 #include <Eigen/Core>
 #include <cstddef>

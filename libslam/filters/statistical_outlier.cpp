@@ -1,6 +1,7 @@
 #include "filters/statistical_outlier.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -31,38 +32,45 @@ std::vector<bool> statistical_outlier_mask(const PointCloud& cloud,
     }
     mean_dist[i] = m ? s / m : 0;
   };
-  // With the grid, the few points it cannot settle within six rings of columns (returns
-  // far from the seabed) are asked of a kd-tree afterwards.
-  std::vector<std::size_t> rest;
-  if (search == NeighbourSearch::grid) {
-    const GridIndex index(cloud.points, GridIndex::cell_for_knn(cloud.points, kq));
-    std::vector<char> unsettled(n, 0);
-    parallel_chunks((n + kParallelChunk - 1) / kParallelChunk, threads, [&](std::size_t chunk) {
+  // One k-nearest pass over the points `which`; returns those `knn` could not settle.
+  const auto pass = [&](const std::vector<std::size_t>& which, const auto& knn) {
+    std::vector<char> unsettled(which.size(), 0);
+    parallel_chunks((which.size() + kParallelChunk - 1) / kParallelChunk, threads, [&](std::size_t chunk) {
       std::vector<int> idx(kq);
       std::vector<double> d2(kq);
-      const std::size_t end = std::min(n, (chunk + 1) * kParallelChunk);
-      for (std::size_t i = chunk * kParallelChunk; i < end; ++i) {
-        const int found = index.knn(cloud.points[i], kq, std::numeric_limits<double>::infinity(), 6,
-                                    idx.data(), d2.data());
-        if (found < 0) unsettled[i] = 1;
-        else record(i, found, idx.data(), d2.data());
+      const std::size_t end = std::min(which.size(), (chunk + 1) * kParallelChunk);
+      for (std::size_t w = chunk * kParallelChunk; w < end; ++w) {
+        const int found = knn(cloud.points[which[w]], idx.data(), d2.data());
+        if (found < 0) unsettled[w] = 1;
+        else record(which[w], found, idx.data(), d2.data());
       }
     });
-    for (std::size_t i = 0; i < n; ++i)
-      if (unsettled[i]) rest.push_back(i);
-  } else {
-    rest.resize(n);
-    for (std::size_t i = 0; i < n; ++i) rest[i] = i;
-  }
-  if (!rest.empty()) {
+    std::vector<std::size_t> rest;
+    for (std::size_t w = 0; w < which.size(); ++w)
+      if (unsettled[w]) rest.push_back(which[w]);
+    return rest;
+  };
+  std::vector<std::size_t> all(n);
+  for (std::size_t i = 0; i < n; ++i) all[i] = i;
+  constexpr double kAll = std::numeric_limits<double>::infinity();
+  if (search == NeighbourSearch::kdtree) {
     const KdTree tree(cloud.points);
-    parallel_chunks((rest.size() + kParallelChunk - 1) / kParallelChunk, threads, [&](std::size_t chunk) {
-      std::vector<int> idx(kq);
-      std::vector<double> d2(kq);
-      const std::size_t end = std::min(rest.size(), (chunk + 1) * kParallelChunk);
-      for (std::size_t r = chunk * kParallelChunk; r < end; ++r)
-        record(rest[r], tree.knn(cloud.points[rest[r]], kq, idx.data(), d2.data()), idx.data(), d2.data());
+    pass(all, [&](const Eigen::Vector3d& q, int* idx, double* d2) { return tree.knn(q, kq, idx, d2); });
+  } else {
+    // Columns sized for the seabed's density, up to six rings; the few points that leaves
+    // unsettled (returns far above the seabed) on columns 8 times larger, as many rings
+    // as they need.
+    const GridIndex fine(cloud.points, GridIndex::cell_for_knn(cloud.points, kq));
+    const std::vector<std::size_t> rest = pass(all, [&](const Eigen::Vector3d& q, int* idx, double* d2) {
+      return fine.knn(q, kq, kAll, 6, idx, d2);
     });
+    if (!rest.empty()) {
+      const GridIndex coarse(cloud.points, 8 * fine.cell());
+      [[maybe_unused]] const auto none = pass(rest, [&](const Eigen::Vector3d& q, int* idx, double* d2) {
+        return coarse.knn(q, kq, kAll, std::numeric_limits<int>::max() / 2, idx, d2);
+      });
+      assert(none.empty());
+    }
   }
   // Density-normalised: a point's mean distance over the mean of its neighbours' mean
   // distances (~1 on the seabed at any beam spacing, large for an isolated return).
