@@ -11,6 +11,7 @@
 #include "core/error.hpp"
 #include "registration/cloud_io.hpp"
 #include "registration/registration.hpp"
+#include "submap/point_noise.hpp"
 
 namespace bathyslam_app {
 namespace {
@@ -53,6 +54,11 @@ int run_register(const RegisterArgs& a) {
   std::printf("method            %s\n", s.method.c_str());
   std::printf("points            target %zu, source %zu (after downsampling %zu, %zu)\n",
               target.size(), source.size(), r.target_points, r.source_points);
+  std::printf("point covariances %s\n",
+              target.has_sensor_covariances() && source.has_sensor_covariances()
+                  ? (slam::method_uses_point_covariances(s.method) ? "read from both files, used"
+                                                                   : "read from both files, not used by this method")
+                  : "none (picp / semi-picp then take the noise from the data)");
   std::printf("converged         %s%s%s\n", r.converged ? "yes" : "no",
               r.failure.empty() ? "" : ": ", r.failure.c_str());
   std::printf("iterations        %d\n", r.iterations);

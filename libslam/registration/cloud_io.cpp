@@ -1,5 +1,7 @@
 #include "registration/cloud_io.hpp"
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -319,6 +321,10 @@ PointCloud read_csv(const std::filesystem::path& path) {
   std::string line;
   long n = 0;
   int ix = 0, iy = 1, iz = 2;
+  // Optional per-point covariance [m^2]: columns cxx, cxy, cxz, cyy, cyz, czz (all six).
+  static const char* const kCov[6] = {"cxx", "cxy", "cxz", "cyy", "cyz", "czz"};
+  int icov[6] = {-1, -1, -1, -1, -1, -1};
+  bool with_cov = false;
   bool first = true;
   while (std::getline(in, line)) {
     ++n;
@@ -330,24 +336,42 @@ PointCloud read_csv(const std::filesystem::path& path) {
       first = false;
       if (!t.empty() && !parse_double(t[0], &v)) {  // header: find the x, y, z columns
         ix = iy = iz = -1;
+        int found = 0;
         for (std::size_t i = 0; i < t.size(); ++i) {
           const std::string h = lower(t[i]);
           if (h == "x") ix = static_cast<int>(i);
           if (h == "y") iy = static_cast<int>(i);
           if (h == "z") iz = static_cast<int>(i);
+          for (int k = 0; k < 6; ++k)
+            if (h == kCov[k]) icov[k] = static_cast<int>(i), ++found;
         }
         if (ix < 0 || iy < 0 || iz < 0)
           throw InputError::at_line(file, n, "header has no x, y, z columns");
+        if (found > 0 && found < 6)
+          throw InputError::at_line(file, n, "covariance columns need all six of cxx, cxy, cxz, cyy, cyz, czz");
+        with_cov = found == 6;
         continue;
       }
     }
-    const int need = std::max(ix, std::max(iy, iz)) + 1;
+    int need = std::max(ix, std::max(iy, iz)) + 1;
+    for (int k = 0; with_cov && k < 6; ++k) need = std::max(need, icov[k] + 1);
     if (static_cast<int>(t.size()) < need)
       throw InputError::at_line(file, n, "expected at least " + std::to_string(need) + " columns");
     double x, y, z;
     if (!parse_double(t[ix], &x) || !parse_double(t[iy], &y) || !parse_double(t[iz], &z))
       throw InputError::at_line(file, n, "bad number in '" + line + "'");
     add_point(&c, x, y, z, file, n);
+    if (with_cov) {
+      double e[6];
+      for (int k = 0; k < 6; ++k)
+        if (!parse_double(t[icov[k]], &e[k]) || !std::isfinite(e[k]))
+          throw InputError::at_line(file, n, std::string("bad ") + kCov[k] + " in '" + line + "'");
+      Eigen::Matrix3d C;
+      C << e[0], e[1], e[2], e[1], e[3], e[4], e[2], e[4], e[5];
+      if (Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(C, Eigen::EigenvaluesOnly).eigenvalues()(0) <= 0)
+        throw InputError::at_line(file, n, "covariance is not positive definite");
+      c.sensor_covariances.push_back(C);
+    }
   }
   return c;
 }

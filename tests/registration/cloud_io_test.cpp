@@ -86,6 +86,24 @@ TEST_F(CloudIo, ReadsBinaryPlyAndPcd) {
   EXPECT_EQ(c.points[0], Eigen::Vector3d(0.5, 1.5, -2.0));
 }
 
+TEST_F(CloudIo, CsvCarriesOptionalPointCovariances) {
+  const auto csv = write("cov.csv", "x,y,z,cxx,cxy,cxz,cyy,cyz,czz\n1,2,3,0.04,0.01,0,0.09,0,0.0004\n"
+                                    "4,5,6,1,0,0,1,0,1\n");
+  const PointCloud c = read_point_cloud(csv);
+  ASSERT_TRUE(c.has_sensor_covariances());
+  EXPECT_DOUBLE_EQ(c.sensor_covariances[0](0, 1), 0.01);
+  EXPECT_DOUBLE_EQ(c.sensor_covariances[0](1, 0), 0.01);
+  EXPECT_DOUBLE_EQ(c.sensor_covariances[0](2, 2), 0.0004);
+  EXPECT_FALSE(read_point_cloud(write("plain.csv", "x,y,z\n1,2,3\n")).has_sensor_covariances());
+  const auto partial = write("p.csv", "x,y,z,cxx,cyy,czz\n1,2,3,1,1,1\n");
+  EXPECT_EQ(expect_error(partial),
+            partial.string() + ":1: covariance columns need all six of cxx, cxy, cxz, cyy, cyz, czz");
+  const auto notpd = write("n.csv", "x,y,z,cxx,cxy,cxz,cyy,cyz,czz\n1,2,3,1,0,0,1,0,1\n1,2,3,1,2,0,1,0,1\n");
+  EXPECT_EQ(expect_error(notpd), notpd.string() + ":3: covariance is not positive definite");
+  const auto bad = write("b.csv", "x,y,z,cxx,cxy,cxz,cyy,cyz,czz\n1,2,3,1,0,0,x,0,1\n");
+  EXPECT_EQ(expect_error(bad), bad.string() + ":2: bad cyy in '1,2,3,1,0,0,x,0,1'");
+}
+
 TEST_F(CloudIo, BadInputNamesFileAndPlace) {
   const auto csv = write("bad.csv", "x,y,z\n1,2,3\n4,five,6\n");
   EXPECT_EQ(expect_error(csv), csv.string() + ":3: bad number in '4,five,6'");
