@@ -5,13 +5,13 @@
 # large-drift preset (coarse alignment and widened candidates on), and with that preset
 # but coarse alignment off (the widened candidates alone).
 # Usage: bench/large_drift.sh [small|full]   (BIN, BENCH_DIR, DRIFT_POCKMARKS, DRIFT_PIPELINE
-# override). Writes $BENCH_DIR/large_drift_table.md and prints it.
+# override; a DRIFT_* may list several factors). Writes $BENCH_DIR/large_drift_table.md and prints it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 SCALE=${1:-small}
 BIN=${BIN:-build/bin/bathyslam}
 WORK=${BENCH_DIR:-bench/out}/large-drift-$SCALE
-DRIFT_POCKMARKS=${DRIFT_POCKMARKS:-3}
+DRIFT_POCKMARKS=${DRIFT_POCKMARKS:-"2 3"}
 DRIFT_PIPELINE=${DRIFT_PIPELINE:-6}
 mkdir -p "$WORK"
 TABLE="$WORK/large_drift_table.md"
@@ -22,7 +22,7 @@ echo "| scene | drift factor (max DR error) | config | pairs accepted | submap A
 echo "|---|---|---|---|---|---|---|---|---|" >> "$TABLE"
 for scene in pockmarks pipeline; do
   drift_var=DRIFT_${scene^^}
-  for drift in 1 "${!drift_var}"; do
+  for drift in 1 ${!drift_var}; do  # a list: several large drifts
     survey="$WORK/$scene-d$drift"
     if [ ! -f "$survey/sim.yaml" ]; then
       "$BIN" simulate --scene "$scene" --scale "$SCALE" --seed 1 --drift "$drift" --out "$survey" > "$survey.sim.log"

@@ -4,7 +4,7 @@
 num_threads: 2
 submaps:
   split: turns
-  max_length: 260        # m
+  max_length: 130        # m: half of pockmarks.yaml (less drift bends a submap)
 overlap:
   uncertainty_sigmas: 3  # sigma
   max_dilation: 40       # m
@@ -20,7 +20,7 @@ coarse:
   yaw_range: 15          # deg
 odometry:
   sigma_xy_per_m: 0.03   # m/m
-  sigma_yaw_per_sqrt_m: 0.03   # deg/sqrt(m)
+  sigma_yaw_per_sqrt_m: 0.2    # deg/sqrt(m): compass deviation flips the heading error between reciprocal lines
 graph:
   dof: 4
   loss: cauchy

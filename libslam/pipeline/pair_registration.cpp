@@ -23,25 +23,29 @@ PairReport register_pair(const SubmapSet& set, const SubmapPair& pair,
   rep.T_target_source_init = T_init;
   const PointCloud& target = set.submaps[pair.target].cloud;
   const PointCloud& source = set.submaps[pair.source].cloud;
-  // Coarse alignment (if configured) searches the window around the prediction; the
-  // fine registration then starts from its answer, and the jump and basin checks are
-  // taken about that start: the coarse stage is bounded by its own window (set to
-  // >= 3 sigma of the prediction's error), the fine stage by max_translation_jump.
-  // A failed coarse alignment leaves the prediction as the start.
-  Eigen::Isometry3d T_start = T_init;
-  if (cfg.coarse.method != "none") {
+  rep.coarse.method = "none";
+  rep.coarse.T_target_source = T_init;
+  // Fine registration from the prediction, checked (jump and basin about its start).
+  auto fine = [&](const Eigen::Isometry3d& T_start, double overlap) {
+    rep.T_target_source_start = T_start;
+    rep.registration = register_clouds(target, source, T_start, cfg.registration);
+    rep.verdict = check_registration(rep.registration, T_start, overlap, cfg.validation);
+    if (rep.verdict.empty())
+      rep.verdict = check_basin(target, source, T_start, rep.registration, cfg.registration,
+                                cfg.validation);
+  };
+  fine(T_init, source_overlap);
+  // Only if that fails, coarse alignment (if configured) searches the window around the
+  // prediction and the fine registration starts again from its answer, checked about that
+  // start: the coarse stage is bounded by its own window (>= 3 sigma of the prediction's
+  // error), the fine stage by max_translation_jump. Measured: a coarse answer is good to
+  // 1-3 m, which on smooth seabed can leave the fine registration in a neighbouring
+  // minimum; a prediction the fine registration already accepts is the better start.
+  if (!rep.verdict.empty() && cfg.coarse.method != "none") {
     rep.coarse = coarse_align(target, source, T_init, cfg.coarse);
-    if (rep.coarse.success) {
-      T_start = rep.coarse.T_target_source;
-      source_overlap = std::max(source_overlap, rep.coarse.overlap);
-    }
+    if (rep.coarse.success)
+      fine(rep.coarse.T_target_source, std::max(source_overlap, rep.coarse.overlap));
   }
-  rep.T_target_source_start = T_start;
-  rep.registration = register_clouds(target, source, T_start, cfg.registration);
-  rep.verdict = check_registration(rep.registration, T_start, source_overlap, cfg.validation);
-  if (rep.verdict.empty())
-    rep.verdict = check_basin(target, source, T_start, rep.registration, cfg.registration,
-                              cfg.validation);
   rep.accepted = rep.verdict.empty();
   if (rep.accepted) rep.verdict = "accepted";
   std::tie(rep.truth_translation_error, rep.truth_rotation_error) =

@@ -17,8 +17,8 @@ struct PairReport {
   SubmapPair pair;
   RegistrationResult registration;
   Eigen::Isometry3d T_target_source_init = Eigen::Isometry3d::Identity();  ///< the prediction used
-  CoarseResult coarse;             ///< coarse alignment (method "none" when off)
-  /// Start of the fine registration: the coarse answer if it succeeded, else the prediction.
+  CoarseResult coarse;             ///< coarse alignment (method "none" when off or not needed)
+  /// Start of the reported fine registration: the coarse answer if it was used, else the prediction.
   Eigen::Isometry3d T_target_source_start = Eigen::Isometry3d::Identity();
   bool accepted = false;
   std::string verdict;             ///< "accepted" or why it was rejected
@@ -27,10 +27,11 @@ struct PairReport {
   double truth_rotation_error = -1;     ///< [deg]
 };
 
-/// Registers pair.source onto pair.target from T_target_source_init (after the
-/// configured coarse alignment, if any) and applies check_registration and check_basin
-/// about the fine registration's start. `source_overlap`: fraction of the source
-/// footprint shared with the target. accepted/verdict are set; chi2_after is not.
+/// Registers pair.source onto pair.target from T_target_source_init and applies
+/// check_registration and check_basin about the start; only if that fails and a coarse
+/// method is configured, coarse-aligns and registers again from the coarse answer.
+/// `source_overlap`: fraction of the source footprint shared with the target.
+/// accepted/verdict are set; chi2_after is not.
 PairReport register_pair(const SubmapSet& set, const SubmapPair& pair,
                          const Eigen::Isometry3d& T_target_source_init, double source_overlap,
                          const PipelineConfig& config);
