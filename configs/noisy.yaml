@@ -7,8 +7,9 @@ submaps:
   split: turns
   max_length: 260        # m
 filters:
-  # mls (settings below) is not in the chain: at full scale it cost ~19 s and the
-  # smoothed submaps registered worse (docs/results.md, Filters).
+  # mls (settings below) is not in the chain: it now costs ~6 s at full scale (~20 % of
+  # the run), but with max_shift 0.1 m the smoothed submaps register to a worse ATE on
+  # pockmarks-full (0.40 -> 0.64 m); max_shift 0.05 m gives 0.39 m (docs/results.md, Filters).
   order: [gates, spike, sor, time]
   gates:
     sonar_flags: true
