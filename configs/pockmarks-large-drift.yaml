@@ -2,6 +2,7 @@
 # coarse alignment before GICP and candidate pairs widened by 3 sigma of the odometry
 # chain's horizontal uncertainty. The odometry sigmas state the poorer dead reckoning.
 num_threads: 2
+refine_passes: 1         # register every pair again from the solved poses (docs/results.md)
 submaps:
   split: turns
   max_length: 130        # m: half of pockmarks.yaml (less drift bends a submap)

@@ -104,7 +104,7 @@ template <class V> void fields(V& v, ConsistencyConfig& c) {
   v("cell_size", c.cell_size), v("mode", c.mode);
 }
 template <class V> void fields(V& v, PipelineConfig& c) {
-  v("num_threads", c.num_threads);
+  v("num_threads", c.num_threads), v("refine_passes", c.refine_passes);
   v.section("submaps", c.submaps), v.section("spike_filter", c.spike_filter);
   v.section("filters", c.filters);
   v.section("overlap", c.overlap), v.section("registration", c.registration);
@@ -230,6 +230,8 @@ PipelineConfig load_pipeline_config(const std::filesystem::path& file,
   fields(r, config);
   r.finish();
   if (config.num_threads < 1) throw ConfigError("num_threads", "must be at least 1");
+  if (config.refine_passes < 0 || config.refine_passes > 10)
+    throw ConfigError("refine_passes", "must be 0 to 10");
   if (config.registration.max_correspondence_distance <= 0)
     throw ConfigError("registration.max_correspondence_distance", "must be positive");
   if (config.overlap.cell_size <= 0) throw ConfigError("overlap.cell_size", "must be positive");

@@ -1,5 +1,6 @@
 #include "pipeline/pipeline.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -160,6 +161,33 @@ PipelineResult run_pipeline(const Survey& survey, const PipelineConfig& cfg, con
       say(msg.str());
     }
     if (added) prune();
+  }
+  // 3b. Refinement passes: every pair registered again from the poses of the solved graph
+  //     (with large drift the first predictions were metres off; now they are decimetres
+  //     off, inside the fine registration's basin), its loop factors rebuilt and the graph
+  //     solved again. Every loop is judged afresh, including those switched off before.
+  for (int pass = 1; pass <= cfg.refine_passes && !pairs.empty(); ++pass) {
+    graph.edges.resize(static_cast<std::size_t>(std::max(0, n - 1)));  // the odometry factors
+    std::fill(edge_of_pair.begin(), edge_of_pair.end(), -1);
+    int accepted = 0;
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+      const int a = pairs[k].target, b = pairs[k].source;
+      const Eigen::Isometry3d T_init =
+          graph.nodes[a].T_world_node.inverse() * graph.nodes[b].T_world_node;
+      const double source_overlap = static_cast<double>(pairs[k].shared_cells) /
+                                    std::max<std::size_t>(1, footprints[b].cells.size());
+      out.pairs[k] = register_pair(set, pairs[k], T_init, source_overlap, cfg);
+      if (!out.pairs[k].accepted) continue;
+      edge_of_pair[k] = static_cast<int>(graph.edges.size());
+      graph.edges.push_back(registration_edge(a, b, out.pairs[k].registration, cfg.validation));
+      ++accepted;
+    }
+    prune();
+    int kept = 0;
+    for (const PairReport& r : out.pairs) kept += r.accepted;
+    say("refinement pass " + std::to_string(pass) + ": " + std::to_string(accepted) + " of " +
+        std::to_string(pairs.size()) + " pairs accepted from the solved poses, " +
+        std::to_string(kept) + " kept by the graph");
   }
   out.times.registration = since(t0);
   // Testing aid: deliberately wrong loop factors, to measure the outlier rejection.

@@ -73,6 +73,9 @@ struct PipelineConfig {
   ExportConfig output;
   ConsistencyConfig evaluation;
   int num_threads = 2;  ///< for every parallel stage; answers do not depend on it
+  /// After the incremental pass, register every pair again from the solved graph's poses
+  /// and re-solve, this many times (large drift: the first predictions were metres off).
+  int refine_passes = 0;
 };
 
 }  // namespace slam
