@@ -4,7 +4,7 @@
 // kd-tree implementation and (built with PCL) pcl::StatisticalOutlierRemoval and
 // pcl::MovingLeastSquares on the same clouds; and in the same run the whole pipeline's
 // time with the default filters and with the noisy-data chain (configs/noisy.yaml),
-// without and with MLS.
+// with and without its MLS stage.
 //
 //   bench_filters [--scene pockmarks|pipeline] [--scale full|small] [--threads N]
 //                 [--noise default|noisy|both] [--pipeline on|off]
@@ -227,7 +227,7 @@ void run(const std::string& scene, const std::string& scale, const std::string& 
   std::printf("\n| pipeline | total [s] | submaps [s] | filters [s] | filters share | removed | "
               "consistency [m] | submap ATE [m] |\n|---|---|---|---|---|---|---|---|\n");
   const std::vector<std::pair<std::string, std::string>> presets = {
-      {"pockmarks.yaml", ""}, {"noisy.yaml", ""}, {"noisy.yaml", "filters.order=[gates, spike, sor, time, mls]"}};
+      {"pockmarks.yaml", ""}, {"noisy.yaml", ""}, {"noisy.yaml", "filters.order=[gates, spike, sor, time]"}};
   for (const auto& [preset, extra] : presets) {
     std::vector<std::string> sets = {"num_threads=" + std::to_string(threads)};
     if (!extra.empty()) sets.push_back(extra);
@@ -236,7 +236,7 @@ void run(const std::string& scene, const std::string& scale, const std::string& 
     double filter_s = 0;
     for (const FilterStageReport& f : r.filters.stages) filter_s += f.seconds;
     std::printf("| configs/%s%s | %.2f | %.2f | %.2f | %.1f %% | %zu | %.4f | %.3f |\n", preset.c_str(),
-                extra.empty() ? "" : " + mls", r.times.total, r.times.submaps, filter_s,
+                extra.empty() ? "" : " without mls", r.times.total, r.times.submaps, filter_s,
                 100 * filter_s / r.times.total, r.filters.total_removed(),
                 r.metrics_optimized.consistency.rms, r.metrics_optimized.submap_ate.ate_rms);
   }

@@ -7,10 +7,10 @@ submaps:
   split: turns
   max_length: 260        # m
 filters:
-  # mls (settings below) is not in the chain: it now costs ~6 s at full scale (~20 % of
-  # the run), but with max_shift 0.1 m the smoothed submaps register to a worse ATE on
-  # pockmarks-full (0.40 -> 0.64 m); max_shift 0.05 m gives 0.39 m (docs/results.md, Filters).
-  order: [gates, spike, sor, time]
+  # mls with max_shift 0.05 m: on the noisy full pockmarks survey the submap ATE drops from
+  # 1.86 m (without mls) to 0.40 m, on the default-noise one it stays at 0.39 m (0.40 m
+  # without); max_shift 0.1 m made the default-noise ATE 0.64 m (docs/results.md, Filters).
+  order: [gates, spike, sor, time, mls]
   gates:
     sonar_flags: true
     max_beam_angle: 0    # deg, 0 = off
@@ -25,7 +25,7 @@ filters:
   mls:
     radius: 2.0          # m
     order: 2
-    max_shift: 0.1       # m
+    max_shift: 0.05      # m
 registration:
   method: gicp
   max_correspondence_distance: 2.0   # m
