@@ -126,6 +126,14 @@ PipelineResult run_pipeline(const Survey& survey, const PipelineConfig& cfg, con
         if (inj.edge == off.edge) inj.rejected = true, inj.verdict = off.reason;
     }
   };
+  // Pair k registered from the relative pose of its nodes in the graph as solved so far.
+  auto register_from_graph = [&](std::size_t k) {
+    const int a = pairs[k].target, b = pairs[k].source;
+    const Eigen::Isometry3d T_init = graph.nodes[a].T_world_node.inverse() * graph.nodes[b].T_world_node;
+    const double source_overlap = static_cast<double>(pairs[k].shared_cells) /
+                                  std::max<std::size_t>(1, footprints[b].cells.size());
+    return register_pair(set, pairs[k], T_init, source_overlap, cfg);
+  };
   std::vector<std::vector<std::size_t>> pairs_of_source(n);
   for (std::size_t k = 0; k < pairs.size(); ++k) pairs_of_source[pairs[k].source].push_back(k);
   for (int j = 1; j < n; ++j) {
@@ -133,11 +141,7 @@ PipelineResult run_pipeline(const Survey& survey, const PipelineConfig& cfg, con
     bool added = false;
     for (std::size_t k : pairs_of_source[j]) {
       const int a = pairs[k].target, b = pairs[k].source;
-      const Eigen::Isometry3d T_init =
-          graph.nodes[a].T_world_node.inverse() * graph.nodes[b].T_world_node;
-      const double source_overlap = static_cast<double>(pairs[k].shared_cells) /
-                                    std::max<std::size_t>(1, footprints[b].cells.size());
-      out.pairs[k] = register_pair(set, pairs[k], T_init, source_overlap, cfg);
+      out.pairs[k] = register_from_graph(k);
       const PairReport& rep = out.pairs[k];
       if (rep.accepted) {
         edge_of_pair[k] = static_cast<int>(graph.edges.size());
@@ -171,15 +175,11 @@ PipelineResult run_pipeline(const Survey& survey, const PipelineConfig& cfg, con
     std::fill(edge_of_pair.begin(), edge_of_pair.end(), -1);
     int accepted = 0;
     for (std::size_t k = 0; k < pairs.size(); ++k) {
-      const int a = pairs[k].target, b = pairs[k].source;
-      const Eigen::Isometry3d T_init =
-          graph.nodes[a].T_world_node.inverse() * graph.nodes[b].T_world_node;
-      const double source_overlap = static_cast<double>(pairs[k].shared_cells) /
-                                    std::max<std::size_t>(1, footprints[b].cells.size());
-      out.pairs[k] = register_pair(set, pairs[k], T_init, source_overlap, cfg);
+      out.pairs[k] = register_from_graph(k);
       if (!out.pairs[k].accepted) continue;
       edge_of_pair[k] = static_cast<int>(graph.edges.size());
-      graph.edges.push_back(registration_edge(a, b, out.pairs[k].registration, cfg.validation));
+      graph.edges.push_back(registration_edge(pairs[k].target, pairs[k].source,
+                                              out.pairs[k].registration, cfg.validation));
       ++accepted;
     }
     prune();
