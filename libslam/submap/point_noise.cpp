@@ -93,8 +93,8 @@ void attach_point_covariances(Submap& m, const Survey& survey, const std::vector
                        " names ping " + std::to_string(k) + " outside the submap");
     const Eigen::Isometry3d& T = T_submap_vehicle[k - first];
     const Eigen::Vector3d& p = m.cloud.points[i];
-    const Eigen::Vector3d p_vehicle = T.inverse() * p;
-    const Eigen::Matrix3d& R = T.linear();
+    const Eigen::Matrix3d R = T.linear();
+    const Eigen::Vector3d p_vehicle = R.transpose() * (p - T.translation());
     Eigen::Vector3d lever = p - T.translation();
     lever.z() = 0;
     m.cloud.sensor_covariances[i] = R * sonar_covariance(p_vehicle, c) * R.transpose() +
