@@ -43,8 +43,10 @@ PairReport register_pair(const SubmapSet& set, const SubmapPair& pair,
   // minimum; a prediction the fine registration already accepts is the better start.
   if (!rep.verdict.empty() && cfg.coarse.method != "none") {
     rep.coarse = coarse_align(target, source, T_init, cfg.coarse);
-    if (rep.coarse.success)
-      fine(rep.coarse.T_target_source, std::max(source_overlap, rep.coarse.overlap));
+    // After a move of up to search_radius the footprint overlap of the prediction says
+    // nothing; the pair must show the full min_inlier_ratio (measured at full scale: wrong
+    // coarse answers kept 7-23 % inliers, right ones 24-63 %).
+    if (rep.coarse.success) fine(rep.coarse.T_target_source, 1.0);
   }
   rep.accepted = rep.verdict.empty();
   if (rep.accepted) rep.verdict = "accepted";

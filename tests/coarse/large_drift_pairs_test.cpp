@@ -123,5 +123,45 @@ TEST(PairRegistration, CoarseOnlyWhenThePredictionFails) {
   EXPECT_GE(recovered, 1);
 }
 
+
+// After a coarse move the prediction's overlap says nothing: a coarse-started registration
+// must show the full validation.min_inlier_ratio of the source (at full scale wrong coarse
+// answers on pairs that barely overlap kept 7-23 % inliers and passed the overlap-scaled
+// check). Pairs of little true overlap, predicted 25-30 m off: nothing accepted below it,
+// and nothing accepted wrong.
+TEST(PairRegistration, CoarseAnswersNeedTheFullInlierRatio) {
+  SimulationConfig sc;
+  const SimulatedSurvey sim = simulate(sc);
+  const PipelineConfig cfg =
+      load_pipeline_config(std::string(BATHYSLAM_SOURCE_DIR) + "/configs/pockmarks-large-drift.yaml");
+  const SubmapSet set = build_submaps(sim.survey, cfg);
+  std::vector<Footprint> truth;
+  for (const Submap& t : set.truth_submaps)
+    truth.push_back(make_footprint(world_points(t, t.T_world_submap), cfg.overlap));
+  OverlapConfig loose = cfg.overlap;
+  loose.min_overlap = 0.0, loose.min_shared_cells = 1;
+  int coarse_tried = 0, below = 0;
+  for (const SubmapPair& p : find_overlapping_pairs(truth, loose)) {
+    if (p.overlap > 0.3) continue;
+    const Eigen::Isometry3d T_true =
+        set.truth_submaps[p.target].T_world_submap.inverse() * set.truth_submaps[p.source].T_world_submap;
+    Eigen::Isometry3d far = T_true;
+    far.pretranslate(Eigen::Vector3d(-18, 20, 0));
+    const PairReport r = register_pair(set, p, far, p.overlap, cfg);
+    if (!r.coarse.success) continue;
+    ++coarse_tried;
+    below += r.registration.inlier_ratio < cfg.validation.min_inlier_ratio;
+    if (r.registration.inlier_ratio < cfg.validation.min_inlier_ratio) {
+      EXPECT_FALSE(r.accepted) << p.target << "-" << p.source << " inliers " << r.registration.inlier_ratio;
+    }
+    if (r.accepted) {
+      EXPECT_LT(r.truth_translation_error, 2.0) << p.target << "-" << p.source;
+    }
+  }
+  std::cout << coarse_tried << " coarse answers on low-overlap pairs, " << below
+            << " of them below the inlier ratio\n";
+  EXPECT_GE(below, 1) << "the case this test is about did not occur";
+}
+
 }  // namespace
 }  // namespace slam
