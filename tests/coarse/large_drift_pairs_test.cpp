@@ -88,17 +88,29 @@ INSTANTIATE_TEST_SUITE_P(Scenes, LargeDriftPairs,
                                            DriftCase{"pipeline", 6.0, 6, 0}),
                          [](const auto& info) { return std::string(info.param.scene); });
 
+// The small pockmarks survey (seed 1) in submaps of the large-drift preset, with the
+// footprints of the truth-placed submaps.
+struct PresetScene {
+  PipelineConfig cfg;
+  SubmapSet set;
+  std::vector<Footprint> truth;
+};
+PresetScene pockmarks_large_drift_scene() {
+  PresetScene s;
+  s.cfg = load_pipeline_config(std::string(BATHYSLAM_SOURCE_DIR) + "/configs/pockmarks-large-drift.yaml");
+  s.set = build_submaps(simulate(SimulationConfig()).survey, s.cfg);
+  for (const Submap& t : s.set.truth_submaps)
+    s.truth.push_back(make_footprint(world_points(t, t.T_world_submap), s.cfg.overlap));
+  return s;
+}
+
 // register_pair: a prediction the fine registration accepts is kept (no coarse search);
 // one 30 m off is rejected by the fine stage and recovered through the coarse answer.
 TEST(PairRegistration, CoarseOnlyWhenThePredictionFails) {
-  SimulationConfig sc;
-  const SimulatedSurvey sim = simulate(sc);
-  const PipelineConfig cfg =
-      load_pipeline_config(std::string(BATHYSLAM_SOURCE_DIR) + "/configs/pockmarks-large-drift.yaml");
-  const SubmapSet set = build_submaps(sim.survey, cfg);
-  std::vector<Footprint> truth;
-  for (const Submap& t : set.truth_submaps)
-    truth.push_back(make_footprint(world_points(t, t.T_world_submap), cfg.overlap));
+  const PresetScene scene = pockmarks_large_drift_scene();
+  const PipelineConfig& cfg = scene.cfg;
+  const SubmapSet& set = scene.set;
+  const std::vector<Footprint>& truth = scene.truth;
   std::vector<SubmapPair> pairs;
   for (const SubmapPair& p : find_overlapping_pairs(truth, cfg.overlap))
     if (p.overlap > 0.4) pairs.push_back(p);
@@ -130,14 +142,10 @@ TEST(PairRegistration, CoarseOnlyWhenThePredictionFails) {
 // check). Pairs of little true overlap, predicted 25-30 m off: nothing accepted below it,
 // and nothing accepted wrong.
 TEST(PairRegistration, CoarseAnswersNeedTheFullInlierRatio) {
-  SimulationConfig sc;
-  const SimulatedSurvey sim = simulate(sc);
-  const PipelineConfig cfg =
-      load_pipeline_config(std::string(BATHYSLAM_SOURCE_DIR) + "/configs/pockmarks-large-drift.yaml");
-  const SubmapSet set = build_submaps(sim.survey, cfg);
-  std::vector<Footprint> truth;
-  for (const Submap& t : set.truth_submaps)
-    truth.push_back(make_footprint(world_points(t, t.T_world_submap), cfg.overlap));
+  const PresetScene scene = pockmarks_large_drift_scene();
+  const PipelineConfig& cfg = scene.cfg;
+  const SubmapSet& set = scene.set;
+  const std::vector<Footprint>& truth = scene.truth;
   OverlapConfig loose = cfg.overlap;
   loose.min_overlap = 0.0, loose.min_shared_cells = 1;
   int coarse_tried = 0, below = 0;
