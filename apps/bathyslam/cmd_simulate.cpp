@@ -1,5 +1,5 @@
 // bathyslam simulate --scene pockmarks|pipeline --out DIR [--seed N] [--scale small|full]
-//                    [--drift F] [--noise default|noisy]
+//                    [--drift F] [--bias F] [--noise default|noisy]
 #include <chrono>
 #include <iostream>
 
@@ -20,6 +20,8 @@ RegisterCommand reg("simulate", "Simulate a survey with known truth (interchange
   sub.add_option("--scale", cfg->scale, "small (tests) | full (benchmark)")
       ->check(CLI::IsMember({"small", "full"}));
   sub.add_option("--drift", cfg->drift_factor, "multiply every dead-reckoning error by this");
+  sub.add_option("--bias", cfg->bias_factor,
+                 "multiply only the systematic heading errors (compass bias, deviation) by this");
   sub.add_option("--noise", cfg->noise, "default | noisy (3 % spikes, 2 % water-column clutter)")
       ->check(CLI::IsMember({"default", "noisy"}));
   return [cfg, out]() {

@@ -86,6 +86,7 @@ template <class V> void fields(V& v, ValidationConfig& c) {
   v("min_sigma_z", c.min_sigma_z), v("min_sigma_rot", c.min_sigma_rot);
   v("basin_offset", c.basin_offset), v("basin_max_chi2", c.basin_max_chi2);
   v("loop_consistency", c.loop_consistency), v("loop_consistency_chi2", c.loop_consistency_chi2);
+  v("pose_vote", c.pose_vote), v("vote_distance", c.vote_distance), v("vote_yaw", c.vote_yaw);
   v("inject_wrong_loops", c.inject_wrong_loops), v("inject_seed", c.inject_seed);
 }
 template <class V> void fields(V& v, OdometryConfig& c) {
@@ -243,6 +244,9 @@ PipelineConfig load_pipeline_config(const std::filesystem::path& file,
     throw ConfigError("coarse.method", "unknown method '" + config.coarse.method +
                                            "' (expected none, landmark, heightfield or auto)");
   if (config.coarse.cell_size <= 0) throw ConfigError("coarse.cell_size", "must be positive");
+  if (config.validation.vote_distance <= 0)
+    throw ConfigError("validation.vote_distance", "must be positive");
+  if (config.validation.vote_yaw <= 0) throw ConfigError("validation.vote_yaw", "must be positive");
   if (config.coarse.levels < 1 || config.coarse.levels > 8)
     throw ConfigError("coarse.levels", "must be 1 to 8");
   if (config.coarse.min_landmark_matches < 2)

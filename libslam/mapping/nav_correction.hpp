@@ -1,8 +1,8 @@
 #pragma once
 // Corrected navigation from optimised submap poses. Inside a submap's ping span
 // the submap's rigid correction C = T_world_submap_opt * T_world_submap_dr^-1 is
-// applied; between submaps (transits) C is interpolated linearly in x, y, z and
-// yaw between the neighbouring submaps' corrections.
+// applied; between submaps (transits) the sample is corrected by both neighbouring
+// submaps' corrections and the two poses are blended linearly in time (x, y, z, yaw).
 #include <Eigen/Geometry>
 #include <vector>
 

@@ -3,6 +3,7 @@
 #include "pipeline/factor_builder.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace slam {
 
@@ -30,9 +31,17 @@ PairReport register_pair(const SubmapSet& set, const SubmapPair& pair,
     rep.T_target_source_start = T_start;
     rep.registration = register_clouds(target, source, T_start, cfg.registration);
     rep.verdict = check_registration(rep.registration, T_start, overlap, cfg.validation);
-    if (rep.verdict.empty())
+    rep.beyond_jump_only = false;
+    if (rep.verdict.empty()) {
       rep.verdict = check_basin(target, source, T_start, rep.registration, cfg.registration,
                                 cfg.validation);
+    } else if (cfg.validation.pose_vote) {
+      ValidationConfig unbounded = cfg.validation;
+      unbounded.max_translation_jump = unbounded.max_rotation_jump = HUGE_VAL;
+      rep.beyond_jump_only =
+          check_registration(rep.registration, T_start, overlap, unbounded).empty() &&
+          check_basin(target, source, T_start, rep.registration, cfg.registration, cfg.validation).empty();
+    }
   };
   fine(T_init, source_overlap);
   // Only if that fails, coarse alignment (if configured) searches the window around the

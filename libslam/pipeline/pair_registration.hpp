@@ -22,6 +22,10 @@ struct PairReport {
   Eigen::Isometry3d T_target_source_start = Eigen::Isometry3d::Identity();
   bool accepted = false;
   std::string verdict;             ///< "accepted" or why it was rejected
+  /// Rejected only because it moved further from its start than max_translation_jump /
+  /// max_rotation_jump allow (every other check, the basin test included, passed): a far
+  /// answer that the pose vote may weigh against the submap's other pairs.
+  bool beyond_jump_only = false;
   double chi2_after = 0;           ///< Mahalanobis residual of its factor after optimisation
   double truth_translation_error = -1;  ///< [m] vs true relative pose (simulated), -1 unknown
   double truth_rotation_error = -1;     ///< [deg]

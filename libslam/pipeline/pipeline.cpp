@@ -10,6 +10,7 @@
 #include "overlap/uncertain_pairs.hpp"
 #include "pipeline/factor_builder.hpp"
 #include "pipeline/graph_pruning.hpp"
+#include "pipeline/pose_vote.hpp"
 #include "pipeline/submap_builder.hpp"
 
 namespace slam {
@@ -136,12 +137,40 @@ PipelineResult run_pipeline(const Survey& survey, const PipelineConfig& cfg, con
   };
   std::vector<std::vector<std::size_t>> pairs_of_source(n);
   for (std::size_t k = 0; k < pairs.size(); ++k) pairs_of_source[pairs[k].source].push_back(k);
+  // When the registrations of submap j disagree on its pose: the pose vote decides.
+  PipelineConfig fine_only = cfg;
+  fine_only.coarse.method = "none";
+  auto vote = [&](int j) {
+    const std::vector<std::size_t>& ks = pairs_of_source[j];
+    std::vector<VotePair> vp;
+    for (std::size_t k : ks) vp.push_back({out.pairs[k], graph.nodes[pairs[k].target].T_world_node});
+    auto from = [&](std::size_t i, const Eigen::Isometry3d& T_world_source) {
+      const std::size_t k = ks[i];
+      const int a = pairs[k].target;
+      const double source_overlap = static_cast<double>(pairs[k].shared_cells) /
+                                    std::max<std::size_t>(1, footprints[j].cells.size());
+      return register_pair(set, pairs[k], graph.nodes[a].T_world_node.inverse() * T_world_source,
+                           source_overlap, fine_only);
+    };
+    const PoseVoteResult v = vote_submap_pose(vp, from, {cfg.validation.vote_distance, cfg.validation.vote_yaw});
+    if (!v.contested) return;
+    for (std::size_t i = 0; i < ks.size(); ++i) out.pairs[ks[i]] = v.reports[i];
+    ++out.pose_votes;
+    msg.str("");
+    msg << "  submap " << j << ": registrations disagree on its pose; vote between "
+        << v.hypotheses.size() << " poses:";
+    for (std::size_t h = 0; h < v.hypotheses.size(); ++h)
+      msg << (static_cast<int>(h) == v.winner ? " [" : " ") << v.hypotheses[h].confirmed_by.size()
+          << " pairs, score " << v.hypotheses[h].score << (static_cast<int>(h) == v.winner ? "]" : "");
+    say(msg.str());
+  };
   for (int j = 1; j < n; ++j) {
     if (pairs_of_source[j].empty()) continue;
+    for (std::size_t k : pairs_of_source[j]) out.pairs[k] = register_from_graph(k);
+    if (cfg.validation.pose_vote) vote(j);
     bool added = false;
     for (std::size_t k : pairs_of_source[j]) {
       const int a = pairs[k].target, b = pairs[k].source;
-      out.pairs[k] = register_from_graph(k);
       const PairReport& rep = out.pairs[k];
       if (rep.accepted) {
         edge_of_pair[k] = static_cast<int>(graph.edges.size());

@@ -24,6 +24,7 @@ struct PipelineResult {
   std::vector<Eigen::Isometry3d> T_world_submap_opt;
   std::vector<PairReport> pairs;
   std::vector<InjectedLoop> injected_loops;          ///< validation.inject_wrong_loops (tests)
+  int pose_votes = 0;                                ///< submaps whose registrations disagreed (pose vote)
   PoseGraphSummary graph;
   std::vector<NavSample> nav_corrected;             ///< one per survey nav sample
   std::size_t spikes_removed = 0;

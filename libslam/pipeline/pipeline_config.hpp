@@ -48,6 +48,12 @@ struct ValidationConfig {
   /// switched off. Bound on the cycle chi2 of a pair; 0 = the 99.9 % bound of graph.dof.
   bool loop_consistency = true;
   double loop_consistency_chi2 = 0.0;  ///< [-]
+  /// Pose vote (pipeline/pose_vote.hpp): when the accepted registrations of a new submap
+  /// imply poses further apart than vote_distance or vote_yaw, every pair of the submap is
+  /// registered again from each implied pose and the best-confirmed pose wins.
+  bool pose_vote = true;
+  double vote_distance = 2.0;          ///< [m]
+  double vote_yaw = 3.0;               ///< [deg]
   /// Testing aid only (posegraph/loop_injection.hpp): after the real registrations, add this
   /// many wrong loop factors per accepted registration (3-8 m, 3-8 deg off, confident).
   double inject_wrong_loops = 0.0;     ///< [-] fraction; 0 = off

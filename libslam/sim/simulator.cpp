@@ -64,12 +64,14 @@ SimulatedSurvey simulate(const SimulationConfig& c) {
     throw InputError("unknown noise '" + c.noise + "' (expected default or noisy)");
   }
   DeadReckoningConfig& dr = sim.dead_reckoning;
-  dr.heading_bias *= c.drift_factor;
+  if (!(c.drift_factor >= 0) || !(c.bias_factor >= 0))
+    throw InputError("drift and bias factors must be >= 0");
+  dr.heading_bias *= c.drift_factor * c.bias_factor;
   dr.heading_bias_walk *= c.drift_factor;
   dr.speed_scale_error *= c.drift_factor;
   dr.velocity_noise *= c.drift_factor;
-  dr.deviation_cos *= c.drift_factor;
-  dr.deviation_sin *= c.drift_factor;
+  dr.deviation_cos *= c.drift_factor * c.bias_factor;
+  dr.deviation_sin *= c.drift_factor * c.bias_factor;
 
   const TrueTrajectory truth = make_trajectory(sim.trajectory);
   Survey& s = sim.survey;
@@ -105,7 +107,7 @@ void write_simulation(const SimulatedSurvey& sim, const SimulationConfig& c,
   AtomicFile y(dir / "sim.yaml");
   y.stream() << "# bathyslam simulate: enough to rebuild the true seabed\n"
              << "scene: " << c.scene << "\nscale: " << c.scale << "\nseed: " << c.seed
-             << "\ndrift_factor: " << c.drift_factor << "\n";
+             << "\ndrift_factor: " << c.drift_factor << "\nbias_factor: " << c.bias_factor << "\n";
   if (c.noise != "default") y.stream() << "noise: " << c.noise << "\n";
   y.commit();
   AtomicFile sp(dir / "spikes.csv");
@@ -125,6 +127,7 @@ bool read_simulation_config(const std::filesystem::path& dir, SimulationConfig& 
     c.scale = n["scale"].as<std::string>();
     c.seed = n["seed"].as<std::uint64_t>();
     if (n["drift_factor"]) c.drift_factor = n["drift_factor"].as<double>();
+    if (n["bias_factor"]) c.bias_factor = n["bias_factor"].as<double>();
     if (n["noise"]) c.noise = n["noise"].as<std::string>();
   } catch (const YAML::Exception& e) {
     throw InputError::at_line(file.string(), e.mark.line + 1, e.msg);

@@ -19,6 +19,10 @@ struct SimulationConfig {
   std::string scale = "small";      ///< small (ctest) | full (benchmark size)
   std::uint64_t seed = 1;
   double drift_factor = 1.0;        ///< multiplies every dead-reckoning error (issue: large drift)
+  /// Multiplies only the systematic heading errors (initial compass bias and the
+  /// heading-dependent deviation): drift of tens of metres that moves each survey line
+  /// nearly rigidly, while the random errors that bend a submap stay as they are.
+  double bias_factor = 1.0;
   /// default | noisy: 10x the spikes (3 % of beams) plus 2 % water-column clutter
   std::string noise = "default";
 };
