@@ -1,7 +1,10 @@
-// Issue 5, large drift (small pockmarks scene, seed 1, drift x 2: 35 m of accumulated DR
-// error): the default preset fails (metres of ATE); configs/pockmarks-large-drift.yaml
-// (widened candidates, coarse alignment as fallback) recovers to decimetres, and its
-// refinement pass (every pair registered again from the solved poses) improves on that.
+// Issue 5, large drift (small scenes, seed 1).
+//  - Systematic heading drift (simulate --bias 8: the compass bias and deviation x 8,
+//    97 m / 40 m of accumulated DR error on pockmarks / pipeline): the default preset
+//    fails; configs/*-large-drift.yaml comes within 2x of the default preset's submap ATE
+//    on the default-drift survey, and without its pose vote it does not.
+//  - Refinement passes (every pair registered again from the solved poses) recover pairs
+//    the first pass lost, on a survey with every DR error x 2.
 #include <gtest/gtest.h>
 
 #include <iostream>
@@ -23,29 +26,65 @@ double submap_ate(const SimulatedSurvey& sim, const std::string& preset,
   return r.metrics_optimized.submap_ate.ate_rms;
 }
 
-TEST(LargeDrift, CoarseFallbackAndRefinementRecoverTheMap) {
+SimulatedSurvey survey(const std::string& scene, double bias, double drift = 1) {
   SimulationConfig sc;
-  sc.scene = "pockmarks";
+  sc.scene = scene;
   sc.scale = "small";
   sc.seed = 1;
-  sc.drift_factor = 2;
-  const SimulatedSurvey sim = simulate(sc);
+  sc.bias_factor = bias;
+  sc.drift_factor = drift;
+  return simulate(sc);
+}
+
+class SystematicDrift : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(SystematicDrift, LargeDriftPresetComesWithinTwiceTheSmallDriftAte) {
+  const std::string scene = GetParam();
+  const double reference = submap_ate(survey(scene, 1), scene + ".yaml", {});
+  const SimulatedSurvey sim = survey(scene, 8);
   double dr = 0;
-  const double plain = submap_ate(sim, "pockmarks.yaml", {}, &dr);
-  const double no_refine = submap_ate(sim, "pockmarks-large-drift.yaml", {"refine_passes=0"});
-  const double refined = submap_ate(sim, "pockmarks-large-drift.yaml", {});
-  std::cout << "submap ATE: DR " << dr << " m, pockmarks.yaml " << plain
-            << " m, large-drift preset without refinement " << no_refine << " m, with " << refined
-            << " m\n";
-  EXPECT_GT(dr, 5.0);
-  EXPECT_GT(plain, 1.5);  // beyond the fine registration's basin: the failure
-  EXPECT_LT(no_refine, 0.8);
-  EXPECT_LT(refined, no_refine);
+  const double plain = submap_ate(sim, scene + ".yaml", {}, &dr);
+  const double preset = submap_ate(sim, scene + "-large-drift.yaml", {});
+  const double no_vote = submap_ate(sim, scene + "-large-drift.yaml", {"validation.pose_vote=false"});
+  std::cout << scene << " submap ATE: small drift " << reference << " m; bias x8: DR " << dr
+            << " m, " << scene << ".yaml " << plain << " m, large-drift preset " << preset
+            << " m, without the pose vote " << no_vote << " m\n";
+  EXPECT_GT(dr, 8.0);
+  EXPECT_GT(plain, 5 * reference);  // beyond the fine registration's basin: the failure
+  EXPECT_LT(preset, 2 * reference);
+  EXPECT_GT(no_vote, 2 * reference);
+}
+
+INSTANTIATE_TEST_SUITE_P(BothScenes, SystematicDrift, ::testing::Values("pockmarks", "pipeline"));
+
+TEST(LargeDrift, RefinementPassRecoversPairsTheFirstPassLost) {
+  // Every DR error x 2 bends the submaps; the earlier large-drift configuration (130 m
+  // submaps, default degeneracy and loop-consistency bounds) loses pairs in its first pass.
+  const SimulatedSurvey sim = survey("pockmarks", 1, 2);
+  const std::vector<std::string> cfg{"submaps.max_length=130", "registration.degeneracy_ratio=1e-3",
+                                     "validation.loop_consistency_chi2=0"};
+  std::vector<std::string> refine = cfg;
+  refine.push_back("refine_passes=1");
+  const double first = submap_ate(sim, "pockmarks-large-drift.yaml", cfg);
+  const double refined = submap_ate(sim, "pockmarks-large-drift.yaml", refine);
+  std::cout << "pockmarks drift x2, 130 m submaps: first pass " << first << " m, refined " << refined << " m\n";
+  EXPECT_LT(refined, first);
 }
 
 TEST(LargeDrift, RefinePassesOutOfRangeIsAConfigError) {
   EXPECT_THROW(load_pipeline_config("", {"refine_passes=-1"}), ConfigError);
   EXPECT_THROW(load_pipeline_config("", {"refine_passes=11"}), ConfigError);
+}
+
+TEST(LargeDrift, PoseVoteBoundsMustBePositive) {
+  EXPECT_THROW(load_pipeline_config("", {"validation.vote_distance=0"}), ConfigError);
+  EXPECT_THROW(load_pipeline_config("", {"validation.vote_yaw=-1"}), ConfigError);
+}
+
+TEST(LargeDrift, NegativeDriftFactorsAreAnInputError) {
+  SimulationConfig sc;
+  sc.bias_factor = -1;
+  EXPECT_THROW(simulate(sc), InputError);
 }
 
 }  // namespace
