@@ -1,9 +1,11 @@
 # pipeline.yaml for surveys with large drift (tens of metres accumulated, beyond ICP's basin):
 # the same submaps, registration and graph, plus
 #  - candidate pairs widened by 3 sigma of the odometry chain's horizontal uncertainty,
+#    and looked for again at the poses solved so far,
 #  - coarse alignment when the fine registration from the graph's prediction is rejected,
 #  - the pose vote (on by default) deciding between disagreeing registrations of a submap,
-#  - odometry sigmas that admit the heading error flipping between reciprocal lines.
+#  - odometry sigmas and a rotation bound that admit the heading error flipping between
+#    reciprocal lines.
 # docs/results.md "Large drift and coarse alignment" measures it.
 num_threads: 2
 submaps:
@@ -30,9 +32,13 @@ validation:
   # model the submaps' DR bending only roughly); injected wrong loops score 150-6600.
   # 40 keeps every real loop and rejects every injected one (docs/results.md).
   loop_consistency_chi2: 40
+  # The heading error flips between reciprocal lines by twice the compass deviation
+  # (several degrees with large drift): 3 sigma of the odometry yaw over 260 m.
+  max_rotation_jump: 10  # deg
 overlap:
   uncertainty_sigmas: 3  # sigma
   max_dilation: 40       # m
+  predicted_poses: true  # also pairs that overlap at the poses solved so far
 coarse:
   method: auto
   search_radius: 40      # m

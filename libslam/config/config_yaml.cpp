@@ -45,6 +45,7 @@ template <class V> void fields(V& v, OverlapConfig& c) {
   v("cell_size", c.cell_size), v("min_points_per_cell", c.min_points_per_cell);
   v("min_overlap", c.min_overlap), v("min_shared_cells", c.min_shared_cells);
   v("uncertainty_sigmas", c.uncertainty_sigmas), v("max_dilation", c.max_dilation);
+  v("predicted_poses", c.predicted_poses);
 }
 template <class V> void fields(V& v, CoarseConfig& c) {
   v("method", c.method), v("search_radius", c.search_radius), v("yaw_range", c.yaw_range);

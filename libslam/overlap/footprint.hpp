@@ -18,6 +18,10 @@ struct OverlapConfig {
   /// of their relative horizontal uncertainty along the odometry chain. 0 = off.
   double uncertainty_sigmas = 0;  ///< [sigma]
   double max_dilation = 60;       ///< [m] cap on the dilation radius
+  /// Also look for pairs at the poses of the graph solved so far, as each submap is added
+  /// (pipeline step 3): with drift of tens of metres the dead-reckoning footprints miss
+  /// overlaps that the corrected poses show.
+  bool predicted_poses = false;
 };
 
 /// Covered cells of one submap, as sorted cell keys.

@@ -83,7 +83,7 @@ PipelineResult run_pipeline(const Survey& survey, const PipelineConfig& cfg, con
     const double s = std::max(cfg.odometry.sigma_xy_min, cfg.odometry.sigma_xy_per_m * track[i]);
     chain_variance[i + 1] = chain_variance[i] + s * s;
   }
-  const std::vector<SubmapPair> pairs = find_candidate_pairs(footprints, chain_variance, cfg.overlap);
+  std::vector<SubmapPair> pairs = find_candidate_pairs(footprints, chain_variance, cfg.overlap);
   out.times.pairs = since(t0);
   say("overlapping pairs: " + std::to_string(pairs.size()));
   if (pairs.empty())
@@ -164,7 +164,37 @@ PipelineResult run_pipeline(const Survey& survey, const PipelineConfig& cfg, con
           << " pairs, score " << v.hypotheses[h].score << (static_cast<int>(h) == v.winner ? "]" : "");
     say(msg.str());
   };
+  // Pairs that overlap at the poses of the graph solved so far (overlap.predicted_poses);
+  // footprints are recomputed only for submaps that moved by more than a quarter cell.
+  std::vector<Footprint> footprint_now = footprints;
+  std::vector<Eigen::Isometry3d> footprint_pose = T_dr;
+  auto add_predicted_pairs = [&](int j) {
+    for (int i = 0; i <= j; ++i) {
+      const Eigen::Isometry3d D = footprint_pose[i].inverse() * graph.nodes[i].T_world_node;
+      const double reach = 100.0;  // [m] a rotation moves a submap's far end by about this lever arm
+      if (D.translation().norm() + reach * Eigen::AngleAxisd(D.linear()).angle() < 0.25 * cfg.overlap.cell_size)
+        continue;
+      footprint_now[i] = make_footprint(world_points(set.submaps[i], graph.nodes[i].T_world_node), cfg.overlap);
+      footprint_pose[i] = graph.nodes[i].T_world_node;
+    }
+    for (int i = 0; i < j; ++i) {
+      bool known = false;
+      for (std::size_t k : pairs_of_source[j]) known |= pairs[k].target == i;
+      const std::size_t smaller = std::min(footprint_now[i].cells.size(), footprint_now[j].cells.size());
+      if (known || smaller == 0) continue;
+      const int shared = shared_cells(footprint_now[i], footprint_now[j]);
+      const double ratio = static_cast<double>(shared) / static_cast<double>(smaller);
+      if (shared < cfg.overlap.min_shared_cells || ratio < cfg.overlap.min_overlap) continue;
+      pairs.push_back({i, j, ratio, shared, j == i + 1});
+      pairs_of_source[j].push_back(pairs.size() - 1);
+      edge_of_pair.push_back(-1);
+      out.pairs.emplace_back();
+      say("  pair " + std::to_string(i) + "-" + std::to_string(j) +
+          ": a candidate at the poses solved so far (not at dead reckoning)");
+    }
+  };
   for (int j = 1; j < n; ++j) {
+    if (cfg.overlap.predicted_poses) add_predicted_pairs(j);
     if (pairs_of_source[j].empty()) continue;
     for (std::size_t k : pairs_of_source[j]) out.pairs[k] = register_from_graph(k);
     if (cfg.validation.pose_vote) vote(j);

@@ -67,8 +67,16 @@ PoseVoteResult vote_submap_pose(const std::vector<VotePair>& pairs, const Regist
   for (std::size_t k = 0; k < pairs.size(); ++k) {
     bool confirms = false;
     for (int c : win.confirmed_by) confirms |= c == static_cast<int>(k);
+    const PairReport& from_winner = again[out.winner][k];
     if (confirms) {
-      out.reports[k] = again[out.winner][k];
+      out.reports[k] = from_winner;
+    } else if (out.reports[k].accepted && from_winner.accepted &&
+               poses_agree(from_winner.registration.T_target_source,
+                           out.reports[k].registration.T_target_source, o)) {
+      // From the winner's start it returned to its own answer: a relative pose that does
+      // not depend on the start. Its disagreement lies in where the graph has its target
+      // so far, which the graph itself judges (loop consistency, robust loss).
+      out.reports[k].verdict = "accepted";
     } else if (out.reports[k].accepted) {
       out.reports[k].accepted = false;
       out.reports[k].verdict = "disagrees with the submap pose most of its pairs confirm (pose vote: " +

@@ -4,7 +4,10 @@
 // neighbouring minimum with as many inliers as the right answer), each implied pose is a
 // hypothesis. Every candidate pair of the submap is registered again from each hypothesis
 // (fine only); the hypothesis that the largest sum of inlier ratios confirms wins, and the
-// registrations that do not confirm it are rejected. The right pose is a fixed point of
+// registrations that do not confirm it are rejected — unless, started from the winner,
+// they return to their own first answer: then the relative pose does not depend on the
+// start, the disagreement is in where the graph has placed their targets so far, and the
+// graph judges it. The right pose is a fixed point of
 // all its pairs; a wrong minimum of one pair does not fit the others. A registration
 // rejected only for moving too far from its prediction (PairReport::beyond_jump_only)
 // also proposes a hypothesis, which must be confirmed by at least two pairs to win: a far

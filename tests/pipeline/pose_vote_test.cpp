@@ -64,9 +64,14 @@ TEST(PoseVote, TheRightPoseWinsATwoTwoSplit) {
 
 TEST(PoseVote, RegistrationsThatDoNotConfirmTheWinnerAreRejected) {
   int calls = 0;
-  // Pair 2's trap is the only minimum it has near kWrong and it cannot reach the truth.
+  // Pair 2 sits in its trap near kWrong; from the truth it lands somewhere else again:
+  // its answer depends on where it starts.
+  const Eigen::Isometry3d elsewhere = make_pose(93, 35, -30, 0, 0, 0.17);
   auto reg = [&](std::size_t k, const Eigen::Isometry3d& start) {
-    if (k == 2) { ++calls; return report(2, kWrong, true, 0.45); }
+    if (k == 2) {
+      ++calls;
+      return report(2, distance(start, kWrong) < 3 ? kWrong : elsewhere, true, 0.45);
+    }
     return registration_with_basins({}, &calls)(k, start);
   };
   const auto pairs = pairs_from({report(0, kTruth, true), report(1, kTruth, true), report(2, kWrong, true, 0.45)});
@@ -76,6 +81,22 @@ TEST(PoseVote, RegistrationsThatDoNotConfirmTheWinnerAreRejected) {
   EXPECT_TRUE(v.reports[1].accepted);
   EXPECT_FALSE(v.reports[2].accepted);
   EXPECT_NE(v.reports[2].verdict.find("pose vote"), std::string::npos);
+}
+
+TEST(PoseVote, AnAnswerThatDoesNotDependOnTheStartIsLeftToTheGraph) {
+  // Pair 2 finds the same relative pose from every start: its disagreement is where the
+  // graph has its target so far (here 17 m off), not a local minimum.
+  int calls = 0;
+  auto reg = [&](std::size_t k, const Eigen::Isometry3d& start) {
+    if (k == 2) { ++calls; return report(2, kWrong, true, 0.45); }
+    return registration_with_basins({}, &calls)(k, start);
+  };
+  const auto pairs = pairs_from({report(0, kTruth, true), report(1, kTruth, true), report(2, kWrong, true, 0.45)});
+  const PoseVoteResult v = vote_submap_pose(pairs, reg, {});
+  ASSERT_EQ(v.winner, 0);
+  EXPECT_EQ(v.hypotheses[0].confirmed_by.size(), 2u);
+  EXPECT_TRUE(v.reports[2].accepted);
+  EXPECT_LT(distance(implied_source_pose({v.reports[2], target_pose(2)}), kWrong), 1e-9);
 }
 
 TEST(PoseVote, AgreeingRegistrationsAreLeftAlone) {
