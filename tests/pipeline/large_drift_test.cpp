@@ -3,6 +3,8 @@
 //    97 m / 40 m of accumulated DR error on pockmarks / pipeline): the default preset
 //    fails; configs/*-large-drift.yaml comes within 2x of the default preset's submap ATE
 //    on the default-drift survey, and without its pose vote it does not.
+//  - Pairs looked for at the poses solved so far (overlap.predicted_poses) add real
+//    crossings that the dead-reckoning footprints miss.
 //  - Refinement passes (every pair registered again from the solved poses) recover pairs
 //    the first pass lost, on a survey with every DR error x 2.
 #include <gtest/gtest.h>
@@ -56,6 +58,33 @@ TEST_P(SystematicDrift, LargeDriftPresetComesWithinTwiceTheSmallDriftAte) {
 }
 
 INSTANTIATE_TEST_SUITE_P(BothScenes, SystematicDrift, ::testing::Values("pockmarks", "pipeline"));
+
+TEST(LargeDrift, PairsAreAlsoFoundAtThePosesSolvedSoFar) {
+  // Compass errors x 16 (189 m of accumulated DR error): by the end of the survey the DR
+  // footprints of real crossings no longer overlap, even widened by the 40 m cap.
+  const SimulatedSurvey sim = survey("pockmarks", 16);
+  PipelineConfig cfg = load_pipeline_config(
+      std::string(BATHYSLAM_SOURCE_DIR) + "/configs/pockmarks-large-drift.yaml", {});
+  const PipelineResult with = run_pipeline(sim.survey, cfg, nullptr);
+  cfg.overlap.predicted_poses = false;
+  const PipelineResult without = run_pipeline(sim.survey, cfg, nullptr);
+  auto has = [](const PipelineResult& r, int a, int b) {
+    for (const PairReport& p : r.pairs) if (p.pair.target == a && p.pair.source == b) return true;
+    return false;
+  };
+  int found = 0, right = 0;
+  for (const PairReport& p : with.pairs) {
+    if (has(without, p.pair.target, p.pair.source)) continue;
+    ++found;
+    right += p.accepted && p.truth_translation_error < 0.5;
+  }
+  std::cout << "pairs: " << with.pairs.size() << " with predicted poses, " << without.pairs.size()
+            << " without; " << found << " found only at the solved poses, " << right
+            << " of them accepted within 0.5 m of the truth\n";
+  EXPECT_GE(found, 1);
+  EXPECT_GE(right, 1);
+  EXPECT_EQ(with.pairs.size(), without.pairs.size() + found);
+}
 
 TEST(LargeDrift, RefinementPassRecoversPairsTheFirstPassLost) {
   // Every DR error x 2 bends the submaps; the earlier large-drift configuration (130 m
