@@ -106,8 +106,13 @@ PresetScene pockmarks_large_drift_scene() {
 
 // register_pair: a prediction the fine registration accepts is kept (no coarse search);
 // one 30 m off is rejected by the fine stage and recovered through the coarse answer.
+// The jump bound is 5 m here: the fine registration's own basin reaches 30 m on some
+// pairs, and on a crossing pair it can settle 6 m from such a start in a wrong minimum
+// that passes every check (inliers 49 %, rms 0.58 m, basin test) — in the pipeline the
+// pose vote and the graph's loop checks are what catch that.
 TEST(PairRegistration, CoarseOnlyWhenThePredictionFails) {
-  const PresetScene scene = pockmarks_large_drift_scene();
+  PresetScene scene = pockmarks_large_drift_scene();
+  scene.cfg.validation.max_translation_jump = 5;
   const PipelineConfig& cfg = scene.cfg;
   const SubmapSet& set = scene.set;
   const std::vector<Footprint>& truth = scene.truth;
