@@ -5,8 +5,9 @@
 //    on the default-drift survey, and without its pose vote it does not.
 //  - Pairs looked for at the poses solved so far (overlap.predicted_poses) add real
 //    crossings that the dead-reckoning footprints miss.
-//  - Refinement passes (every pair registered again from the solved poses) recover pairs
-//    the first pass lost, on a survey with every DR error x 2.
+//  - Refinement passes (every pair registered again from the solved poses) improve on the
+//    first pass of the earlier 130 m-submap configuration, on a survey with every DR error x 2
+//    (measured 0.627 -> 0.512 m).
 #include <gtest/gtest.h>
 
 #include <iostream>
@@ -86,9 +87,10 @@ TEST(LargeDrift, PairsAreAlsoFoundAtThePosesSolvedSoFar) {
   EXPECT_EQ(with.pairs.size(), without.pairs.size() + found);
 }
 
-TEST(LargeDrift, RefinementPassRecoversPairsTheFirstPassLost) {
+TEST(LargeDrift, RefinementPassImprovesOnTheFirstPass) {
   // Every DR error x 2 bends the submaps; the earlier large-drift configuration (130 m
-  // submaps, default degeneracy and loop-consistency bounds) loses pairs in its first pass.
+  // submaps, default degeneracy and loop-consistency bounds) starts its first pass from
+  // predictions metres off; a second pass from the solved poses does better.
   const SimulatedSurvey sim = survey("pockmarks", 1, 2);
   const std::vector<std::string> cfg{"submaps.max_length=130", "registration.degeneracy_ratio=1e-3",
                                      "validation.loop_consistency_chi2=0"};
