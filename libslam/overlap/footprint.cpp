@@ -38,18 +38,24 @@ int shared_cells(const Footprint& a, const Footprint& b) {
   return n;
 }
 
+bool overlapping_pair(const Footprint& a, const Footprint& b, int i, int j, const OverlapConfig& c,
+                      SubmapPair& pair) {
+  const std::size_t smaller = std::min(a.cells.size(), b.cells.size());
+  if (smaller == 0) return false;
+  const int n = shared_cells(a, b);
+  const double ratio = static_cast<double>(n) / static_cast<double>(smaller);
+  if (n < c.min_shared_cells || ratio < c.min_overlap) return false;
+  pair = SubmapPair{i, j, ratio, n, j == i + 1};
+  return true;
+}
+
 std::vector<SubmapPair> find_overlapping_pairs(const std::vector<Footprint>& fp,
                                                const OverlapConfig& c) {
   std::vector<SubmapPair> pairs;
+  SubmapPair p;
   for (std::size_t i = 0; i < fp.size(); ++i)
-    for (std::size_t j = i + 1; j < fp.size(); ++j) {
-      const std::size_t smaller = std::min(fp[i].cells.size(), fp[j].cells.size());
-      if (smaller == 0) continue;
-      const int n = shared_cells(fp[i], fp[j]);
-      const double ratio = static_cast<double>(n) / static_cast<double>(smaller);
-      if (n >= c.min_shared_cells && ratio >= c.min_overlap)
-        pairs.push_back({static_cast<int>(i), static_cast<int>(j), ratio, n, j == i + 1});
-    }
+    for (std::size_t j = i + 1; j < fp.size(); ++j)
+      if (overlapping_pair(fp[i], fp[j], static_cast<int>(i), static_cast<int>(j), c, p)) pairs.push_back(p);
   return pairs;
 }
 

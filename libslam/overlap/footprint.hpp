@@ -45,6 +45,11 @@ Footprint make_footprint(const std::vector<Eigen::Vector3d>& world_points, const
 /// Number of cells two footprints share.
 int shared_cells(const Footprint& a, const Footprint& b);
 
+/// Whether footprints a (target) and b (source) overlap by at least the configured amount;
+/// if so, `pair` is filled with their indices i < j and the overlap.
+bool overlapping_pair(const Footprint& a, const Footprint& b, int i, int j, const OverlapConfig& config,
+                      SubmapPair& pair);
+
 /// All pairs whose footprints overlap by at least the configured amount.
 std::vector<SubmapPair> find_overlapping_pairs(const std::vector<Footprint>& footprints,
                                                const OverlapConfig& config);

@@ -100,6 +100,9 @@ PipelineResult run_pipeline(const Survey& survey, const PipelineConfig& cfg, con
   // 3. Register pairs in time order. Each submap's pose is predicted from the graph
   //    solved so far (its predecessor's optimised pose plus odometry), so late
   //    crossings start from a corrected guess instead of the full accumulated drift.
+  //    When the registrations of a new submap disagree on its pose, the pose vote decides
+  //    (pipeline/pose_vote.hpp); with overlap.predicted_poses its pairs are also looked for
+  //    at the poses solved so far.
   //    Every registration is checked before it becomes a factor; after each solve,
   //    loop factors inconsistent with the rest (chi2 above the 99.9 % bound of
   //    their DOF) are switched off one at a time.
@@ -128,12 +131,15 @@ PipelineResult run_pipeline(const Survey& survey, const PipelineConfig& cfg, con
     }
   };
   // Pair k registered from the relative pose of its nodes in the graph as solved so far.
+  // Fraction of pair k's source footprint shared with its target (dead reckoning).
+  auto source_overlap = [&](std::size_t k) {
+    return static_cast<double>(pairs[k].shared_cells) /
+           static_cast<double>(std::max<std::size_t>(1, footprints[pairs[k].source].cells.size()));
+  };
   auto register_from_graph = [&](std::size_t k) {
     const int a = pairs[k].target, b = pairs[k].source;
     const Eigen::Isometry3d T_init = graph.nodes[a].T_world_node.inverse() * graph.nodes[b].T_world_node;
-    const double source_overlap = static_cast<double>(pairs[k].shared_cells) /
-                                  std::max<std::size_t>(1, footprints[b].cells.size());
-    return register_pair(set, pairs[k], T_init, source_overlap, cfg);
+    return register_pair(set, pairs[k], T_init, source_overlap(k), cfg);
   };
   std::vector<std::vector<std::size_t>> pairs_of_source(n);
   for (std::size_t k = 0; k < pairs.size(); ++k) pairs_of_source[pairs[k].source].push_back(k);
@@ -147,10 +153,8 @@ PipelineResult run_pipeline(const Survey& survey, const PipelineConfig& cfg, con
     auto from = [&](std::size_t i, const Eigen::Isometry3d& T_world_source) {
       const std::size_t k = ks[i];
       const int a = pairs[k].target;
-      const double source_overlap = static_cast<double>(pairs[k].shared_cells) /
-                                    std::max<std::size_t>(1, footprints[j].cells.size());
       return register_pair(set, pairs[k], graph.nodes[a].T_world_node.inverse() * T_world_source,
-                           source_overlap, fine_only);
+                           source_overlap(k), fine_only);
     };
     const PoseVoteResult v = vote_submap_pose(vp, from, {cfg.validation.vote_distance, cfg.validation.vote_yaw});
     if (!v.contested) return;
@@ -180,12 +184,9 @@ PipelineResult run_pipeline(const Survey& survey, const PipelineConfig& cfg, con
     for (int i = 0; i < j; ++i) {
       bool known = false;
       for (std::size_t k : pairs_of_source[j]) known |= pairs[k].target == i;
-      const std::size_t smaller = std::min(footprint_now[i].cells.size(), footprint_now[j].cells.size());
-      if (known || smaller == 0) continue;
-      const int shared = shared_cells(footprint_now[i], footprint_now[j]);
-      const double ratio = static_cast<double>(shared) / static_cast<double>(smaller);
-      if (shared < cfg.overlap.min_shared_cells || ratio < cfg.overlap.min_overlap) continue;
-      pairs.push_back({i, j, ratio, shared, j == i + 1});
+      SubmapPair p;
+      if (known || !overlapping_pair(footprint_now[i], footprint_now[j], i, j, cfg.overlap, p)) continue;
+      pairs.push_back(p);
       pairs_of_source[j].push_back(pairs.size() - 1);
       edge_of_pair.push_back(-1);
       out.pairs.emplace_back();
