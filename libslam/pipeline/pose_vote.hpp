@@ -23,7 +23,7 @@ namespace slam {
 
 struct PoseVoteOptions {
   double agree_distance = 2.0;  ///< [m] two implied poses closer than this (and agree_yaw) agree
-  double agree_yaw = 3.0;       ///< [deg]
+  double agree_yaw = 3.0;       ///< [deg] rotation angle between them (yaw in a 4-DOF graph)
 };
 
 /// One candidate pair of the submap being placed: its report from the first registration,
