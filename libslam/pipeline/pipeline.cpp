@@ -130,16 +130,19 @@ PipelineResult run_pipeline(const Survey& survey, const PipelineConfig& cfg, con
         if (inj.edge == off.edge) inj.rejected = true, inj.verdict = off.reason;
     }
   };
-  // Pair k registered from the relative pose of its nodes in the graph as solved so far.
   // Fraction of pair k's source footprint shared with its target (dead reckoning).
   auto source_overlap = [&](std::size_t k) {
     return static_cast<double>(pairs[k].shared_cells) /
            static_cast<double>(std::max<std::size_t>(1, footprints[pairs[k].source].cells.size()));
   };
+  // Pair k registered from a world pose of its source, its target where the graph has it.
+  auto register_at = [&](std::size_t k, const Eigen::Isometry3d& T_world_source, const PipelineConfig& c) {
+    const Eigen::Isometry3d T_init = graph.nodes[pairs[k].target].T_world_node.inverse() * T_world_source;
+    return register_pair(set, pairs[k], T_init, source_overlap(k), c);
+  };
+  // Pair k registered from the relative pose of its nodes in the graph as solved so far.
   auto register_from_graph = [&](std::size_t k) {
-    const int a = pairs[k].target, b = pairs[k].source;
-    const Eigen::Isometry3d T_init = graph.nodes[a].T_world_node.inverse() * graph.nodes[b].T_world_node;
-    return register_pair(set, pairs[k], T_init, source_overlap(k), cfg);
+    return register_at(k, graph.nodes[pairs[k].source].T_world_node, cfg);
   };
   std::vector<std::vector<std::size_t>> pairs_of_source(n);
   for (std::size_t k = 0; k < pairs.size(); ++k) pairs_of_source[pairs[k].source].push_back(k);
@@ -151,10 +154,7 @@ PipelineResult run_pipeline(const Survey& survey, const PipelineConfig& cfg, con
     std::vector<VotePair> vp;
     for (std::size_t k : ks) vp.push_back({out.pairs[k], graph.nodes[pairs[k].target].T_world_node});
     auto from = [&](std::size_t i, const Eigen::Isometry3d& T_world_source) {
-      const std::size_t k = ks[i];
-      const int a = pairs[k].target;
-      return register_pair(set, pairs[k], graph.nodes[a].T_world_node.inverse() * T_world_source,
-                           source_overlap(k), fine_only);
+      return register_at(ks[i], T_world_source, fine_only);
     };
     const PoseVoteResult v = vote_submap_pose(vp, from, {cfg.validation.vote_distance, cfg.validation.vote_yaw});
     if (!v.contested) return;
