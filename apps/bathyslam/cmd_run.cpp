@@ -5,6 +5,7 @@
 #include "config/config_yaml.hpp"
 #include "io/load_survey.hpp"
 #include "pipeline/run_outputs.hpp"
+#include "pipeline/survey_defaults.hpp"
 #include "sim/simulator.hpp"
 
 namespace bathyslam_app {
@@ -20,22 +21,38 @@ RegisterCommand reg("run", "Run the whole pipeline on a survey and export the co
                     [](CLI::App& sub) {
   auto a = std::make_shared<RunArgs>();
   sub.add_option("--survey", a->survey, "interchange directory or vendor file(s)")->required();
-  sub.add_option("--config", a->config, "YAML configuration (configs/*.yaml)");
+  sub.add_option("--config", a->config,
+                 "YAML configuration (configs/*.yaml); without it the settings are derived from "
+                 "the survey (swath width, sounding spacing, depth noise) and recorded in config.yaml");
   sub.add_option("--out", a->out, "output directory")->required();
   sub.add_option("--set", a->set, "override a configuration key: section.key=value");
   sub.add_flag("--quiet", a->quiet, "print only the summary");
   return [a]() {
-    const slam::PipelineConfig cfg = slam::load_pipeline_config(a->config, a->set);
-    slam::prepare_output_dir(a->out);
+    // A configuration file is checked before the survey is read (fail fast); without one,
+    // the survey is read first and the settings derived from it.
+    slam::PipelineConfig cfg;
+    if (!a->config.empty()) cfg = slam::load_pipeline_config(a->config, a->set);
+    else slam::load_pipeline_config("", a->set);  // --set errors before the (slow) read
     const slam::Survey survey = slam::load_survey(a->survey);
     std::cerr << "survey " << survey.name << ": " << survey.pings.size() << " pings, "
               << survey.sounding_count() << " valid soundings, " << survey.nav.size()
               << " nav samples" << (survey.nav_truth ? " (with ground truth)" : "") << "\n";
+    std::string config_comment;
+    if (a->config.empty()) {
+      const slam::SurveyGeometry g = slam::measure_survey(survey);
+      const std::vector<slam::DerivedSetting> derived = slam::derive_settings(g);
+      std::vector<std::string> overrides = slam::as_overrides(derived);
+      overrides.insert(overrides.end(), a->set.begin(), a->set.end());
+      cfg = slam::load_pipeline_config("", overrides);
+      config_comment = slam::as_comment(g, derived);
+      if (!a->quiet) std::cerr << config_comment;
+    }
+    slam::prepare_output_dir(a->out);
     const std::function<double(double, double)> seabed = slam::simulated_seabed(a->survey);
     const bool quiet = a->quiet;
     const slam::PipelineResult r = slam::run_pipeline(
         survey, cfg, [quiet](const std::string& s) { if (!quiet) std::cerr << s << "\n"; }, seabed);
-    slam::write_run_outputs(a->out, survey, cfg, r);
+    slam::write_run_outputs(a->out, survey, cfg, r, config_comment);
     for (const std::string& w : r.warnings) std::cout << "warning: " << w << "\n";
     int accepted = 0;
     for (const auto& p : r.pairs) accepted += p.accepted;

@@ -1,6 +1,7 @@
-// bathyslam simulate --scene pockmarks|pipeline --out DIR [--seed N] [--scale small|full]
+// bathyslam simulate --scene pockmarks|pipeline|random|dem:FILE --out DIR [--seed N] [--scale small|full]
 //                    [--drift F] [--bias F] [--noise default|noisy]
 #include <chrono>
+#include <filesystem>
 #include <iostream>
 
 #include "command.hpp"
@@ -13,8 +14,14 @@ RegisterCommand reg("simulate", "Simulate a survey with known truth (interchange
                     [](CLI::App& sub) {
   auto cfg = std::make_shared<slam::SimulationConfig>();
   auto out = std::make_shared<std::string>();
-  sub.add_option("--scene", cfg->scene, "pockmarks | pipeline")
-      ->check(CLI::IsMember({"pockmarks", "pipeline"}));
+  sub.add_option("--scene", cfg->scene,
+                 "pockmarks | pipeline | random (seabed, sonar, platform, pattern and DR errors "
+                 "drawn from the seed; docs/simulator.md) | dem:FILE (a real seabed grid)")
+      ->check([](const std::string& v) {
+        if (v == "pockmarks" || v == "pipeline" || v == "random") return std::string();
+        if (v.rfind("dem:", 0) == 0 && v.size() > 4) return std::string();
+        return "unknown scene '" + v + "' (expected pockmarks, pipeline, random or dem:FILE)";
+      });
   sub.add_option("--out", *out, "output survey directory")->required();
   sub.add_option("--seed", cfg->seed, "random seed (same seed, same survey)");
   sub.add_option("--scale", cfg->scale, "small (tests) | full (benchmark)")
@@ -26,6 +33,9 @@ RegisterCommand reg("simulate", "Simulate a survey with known truth (interchange
       ->check(CLI::IsMember({"default", "noisy"}));
   return [cfg, out]() {
     const auto t0 = std::chrono::steady_clock::now();
+    // A DEM is named by its absolute path: sim.yaml must rebuild the seabed from anywhere.
+    if (cfg->scene.rfind("dem:", 0) == 0)
+      cfg->scene = "dem:" + std::filesystem::absolute(cfg->scene.substr(4)).lexically_normal().string();
     const slam::SimulatedSurvey sim = slam::simulate(*cfg);
     slam::write_simulation(sim, *cfg, *out);
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -37,6 +47,11 @@ RegisterCommand reg("simulate", "Simulate a survey with known truth (interchange
               << "): " << sim.survey.pings.size() << " pings, " << sim.survey.sounding_count(false)
               << " soundings, " << sim.survey.nav.size() << " nav samples, max DR drift "
               << drift << " m, in " << s << " s -> " << *out << "\n";
+    if (!sim.drawn.empty()) {
+      std::cout << "drawn:";
+      for (const auto& [key, value] : sim.drawn) std::cout << " " << key << "=" << value;
+      std::cout << "\n";
+    }
     return 0;
   };
 });

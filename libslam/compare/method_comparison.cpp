@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "eval/nees.hpp"
 #include "pipeline/factor_builder.hpp"
 #include "pipeline/pair_registration.hpp"
 #include "pipeline/submap_builder.hpp"
@@ -24,28 +25,6 @@ double pair_consistency(const Submap& target, const Eigen::Isometry3d& T_world_t
                             world_points(source, T_world_target * T_target_source)},
                            config)
       .rms;
-}
-
-// Left-perturbation error d with T_est = exp(d) * T_true (the registration covariance's
-// convention), over the estimated components: x, y, z, yaw (4-DOF) or all six.
-double nees_of(const Eigen::Isometry3d& T_true, const Eigen::Isometry3d& T_est,
-               const Matrix6d& covariance, bool four_dof) {
-  const Eigen::Matrix3d dR = T_est.linear() * T_true.linear().transpose();
-  Vector6d d;
-  d.head<3>() = T_est.translation() - dR * T_true.translation();
-  d.tail<3>() = so3_log(dR);
-  const std::vector<int> idx = four_dof ? std::vector<int>{0, 1, 2, 5}
-                                        : std::vector<int>{0, 1, 2, 3, 4, 5};
-  const int n = static_cast<int>(idx.size());
-  Eigen::MatrixXd C(n, n);
-  Eigen::VectorXd e(n);
-  for (int i = 0; i < n; ++i) {
-    e[i] = d[idx[i]];
-    for (int j = 0; j < n; ++j) C(i, j) = covariance(idx[i], idx[j]);
-  }
-  const Eigen::LDLT<Eigen::MatrixXd> ldlt(C);
-  if (ldlt.info() != Eigen::Success || !ldlt.isPositive()) return -1;
-  return e.dot(ldlt.solve(e));
 }
 
 double median(std::vector<double> v) {
@@ -192,8 +171,8 @@ ComparisonResult compare_methods(const Survey& survey, const PipelineConfig& cfg
       // PCL's methods estimate no covariance (they return the "unknown" one): no NEES.
       const bool has_covariance = method.rfind("pcl-", 0) != 0;
       if (out.has_truth && r.accepted && has_covariance) {
-        r.nees = nees_of(T_true, T, rep.registration.covariance, four_dof);
-        r.nees_factor = nees_of(T_true, T, factor_covariance(rep.registration, cfg.validation), four_dof);
+        r.nees = relative_pose_nees(T_true, T, rep.registration.covariance, four_dof);
+        r.nees_factor = relative_pose_nees(T_true, T, factor_covariance(rep.registration, cfg.validation), four_dof);
       }
       r.iterations = rep.registration.iterations;
       r.inlier_ratio = rep.registration.inlier_ratio;

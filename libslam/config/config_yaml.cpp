@@ -86,8 +86,11 @@ template <class V> void fields(V& v, ValidationConfig& c) {
   v("covariance_scale", c.covariance_scale), v("min_sigma_xy", c.min_sigma_xy);
   v("min_sigma_z", c.min_sigma_z), v("min_sigma_rot", c.min_sigma_rot);
   v("basin_offset", c.basin_offset), v("basin_max_chi2", c.basin_max_chi2);
+  v("basin_covariance", c.basin_covariance);
   v("loop_consistency", c.loop_consistency), v("loop_consistency_chi2", c.loop_consistency_chi2);
   v("pose_vote", c.pose_vote), v("vote_distance", c.vote_distance), v("vote_yaw", c.vote_yaw);
+  v("solution_check", c.solution_check), v("check_folds", c.check_folds);
+  v("check_tolerance", c.check_tolerance);
   v("inject_wrong_loops", c.inject_wrong_loops), v("inject_seed", c.inject_seed);
 }
 template <class V> void fields(V& v, OdometryConfig& c) {
@@ -248,6 +251,10 @@ PipelineConfig load_pipeline_config(const std::filesystem::path& file,
   if (config.validation.vote_distance <= 0)
     throw ConfigError("validation.vote_distance", "must be positive");
   if (config.validation.vote_yaw <= 0) throw ConfigError("validation.vote_yaw", "must be positive");
+  if (config.validation.check_folds < 2 || config.validation.check_folds > 20)
+    throw ConfigError("validation.check_folds", "must be 2 to 20");
+  if (!(config.validation.check_tolerance >= 0 && config.validation.check_tolerance <= 1))
+    throw ConfigError("validation.check_tolerance", "must be 0 to 1");
   if (config.coarse.levels < 1 || config.coarse.levels > 8)
     throw ConfigError("coarse.levels", "must be 1 to 8");
   if (config.coarse.min_landmark_matches < 2)

@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <sstream>
+#include <vector>
 
 namespace slam {
 namespace {
@@ -77,18 +78,40 @@ Matrix6d factor_covariance(const RegistrationResult& reg, const ValidationConfig
   return cov;
 }
 
-std::string check_basin(const PointCloud& target, const PointCloud& source,
-                        const Eigen::Isometry3d& T_init, const RegistrationResult& reg,
-                        const RegistrationSettings& settings, const ValidationConfig& c) {
-  if (c.basin_offset <= 0) return "";
-  // x, y, z, yaw components of the left difference, under the factor's covariance.
-  const Matrix6d cov = factor_covariance(reg, c);
+namespace {
+
+// chi2 of each x, y, z, yaw difference under `cov`; "" or why the largest fails.
+std::string basin_chi2(const std::vector<Eigen::Vector4d>& diffs, const Matrix6d& cov, double d,
+                       double max_chi2) {
   const int idx[4] = {0, 1, 2, 5};
   Eigen::Matrix4d cov4;
   for (int i = 0; i < 4; ++i)
     for (int j = 0; j < 4; ++j) cov4(i, j) = cov(idx[i], idx[j]);
   const Eigen::Matrix4d info4 = cov4.inverse();
+  for (const Eigen::Vector4d& e : diffs) {
+    const double chi2 = e.dot(info4 * e);
+    if (chi2 > max_chi2) {
+      std::ostringstream why;
+      why << "basin test: from a start " << d << " m away it converged " << e.head<3>().norm()
+          << " m / " << rad2deg(std::abs(e[3])) << " deg apart (chi2 " << chi2 << ")";
+      return why.str();
+    }
+  }
+  return "";
+}
+
+}  // namespace
+
+std::string check_basin(const PointCloud& target, const PointCloud& source,
+                        const Eigen::Isometry3d& T_init, const RegistrationResult& reg,
+                        const RegistrationSettings& settings, const ValidationConfig& c,
+                        Matrix6d* spread_out) {
+  if (spread_out) spread_out->setZero();
+  if (c.basin_offset <= 0) return "";
   const double d = c.basin_offset;
+  const Matrix6d cov = factor_covariance(reg, c);
+  // x, y, z, yaw components of the left difference of each start's answer from `reg`.
+  std::vector<Eigen::Vector4d> diffs;
   for (const Eigen::Vector3d& shift : {Eigen::Vector3d(d, d, 0), Eigen::Vector3d(-d, d, 0)}) {
     Eigen::Isometry3d start = T_init;
     start.pretranslate(shift);
@@ -98,15 +121,31 @@ std::string check_basin(const PointCloud& target, const PointCloud& source,
     const Eigen::Isometry3d D = other.T_target_source * reg.T_target_source.inverse();
     Eigen::Vector4d e;
     e << D.translation(), rpy_of(D.linear())[2];
-    const double chi2 = e.dot(info4 * e);
-    if (chi2 > c.basin_max_chi2) {
-      std::ostringstream why;
-      why << "basin test: from a start " << d << " m away it converged " << e.head<3>().norm()
-          << " m / " << rad2deg(std::abs(e[3])) << " deg apart (chi2 " << chi2 << ")";
-      return why.str();
+    diffs.push_back(e);
+    if (!c.basin_covariance) {  // judged under the registration's own covariance, start by start
+      const std::string why = basin_chi2({e}, cov, d, c.basin_max_chi2);
+      if (!why.empty()) return why;
     }
   }
-  return "";
+  if (!c.basin_covariance) return "";
+  // The spread of the answers is itself a measured covariance.
+  Eigen::Matrix4d spread = Eigen::Matrix4d::Zero();
+  for (const Eigen::Vector4d& e : diffs) spread += 0.5 * e * e.transpose();
+  const double weakest =
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(spread.topLeftCorner<2, 2>()).eigenvalues().minCoeff();
+  if (weakest > 0.25 * d * d) {
+    std::ostringstream why;
+    why << "basin test: no horizontal basin (answers from starts " << d << " m away spread "
+        << std::sqrt(weakest) << " m in every horizontal direction)";
+    return why.str();
+  }
+  const int idx[4] = {0, 1, 2, 5};
+  Matrix6d spread6 = Matrix6d::Zero();
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) spread6(idx[i], idx[j]) = spread(i, j);
+  const std::string why = basin_chi2(diffs, cov + spread6, d, c.basin_max_chi2);
+  if (why.empty() && spread_out) *spread_out = spread6;
+  return why;
 }
 
 PoseGraphEdge registration_edge(int target, int source, const RegistrationResult& reg,

@@ -23,10 +23,13 @@ std::string check_registration(const RegistrationResult& reg,
 Matrix6d factor_covariance(const RegistrationResult& reg, const ValidationConfig& config);
 
 /// Basin test (ValidationConfig::basin_offset): "" if registrations started
-/// basin_offset away from `T_init` come back to `reg`, else why not.
+/// basin_offset away from `T_init` come back to `reg`, else why not. With
+/// config.basin_covariance, `spread` (if given) receives the answers' spread about `reg`
+/// (left perturbation, x, y, z, yaw; see ValidationConfig::basin_covariance).
 std::string check_basin(const PointCloud& target, const PointCloud& source,
                         const Eigen::Isometry3d& T_init, const RegistrationResult& reg,
-                        const RegistrationSettings& settings, const ValidationConfig& config);
+                        const RegistrationSettings& settings, const ValidationConfig& config,
+                        Matrix6d* spread = nullptr);
 
 /// Registration factor target -> source. The registration's covariance (left
 /// perturbation in the target frame) is scaled, floored and moved into the

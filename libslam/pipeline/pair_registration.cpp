@@ -1,5 +1,6 @@
 #include "pipeline/pair_registration.hpp"
 
+#include "eval/nees.hpp"
 #include "pipeline/factor_builder.hpp"
 
 #include <algorithm>
@@ -33,8 +34,10 @@ PairReport register_pair(const SubmapSet& set, const SubmapPair& pair,
     rep.verdict = check_registration(rep.registration, T_start, overlap, cfg.validation);
     rep.beyond_jump_only = false;
     if (rep.verdict.empty()) {
+      Matrix6d spread;
       rep.verdict = check_basin(target, source, T_start, rep.registration, cfg.registration,
-                                cfg.validation);
+                                cfg.validation, &spread);
+      if (rep.verdict.empty()) rep.registration.covariance += spread;  // zero unless basin_covariance
     } else if (cfg.validation.pose_vote) {
       ValidationConfig unbounded = cfg.validation;
       unbounded.max_translation_jump = unbounded.max_rotation_jump = HUGE_VAL;
@@ -61,6 +64,13 @@ PairReport register_pair(const SubmapSet& set, const SubmapPair& pair,
   if (rep.accepted) rep.verdict = "accepted";
   std::tie(rep.truth_translation_error, rep.truth_rotation_error) =
       truth_error(set, pair.target, pair.source, rep.registration.T_target_source);
+  if (!set.truth_submaps.empty()) {
+    const Eigen::Isometry3d T_true = set.truth_submaps[pair.target].T_world_submap.inverse() *
+                                     set.truth_submaps[pair.source].T_world_submap;
+    rep.truth_nees = relative_pose_nees(T_true, rep.registration.T_target_source,
+                                        factor_covariance(rep.registration, cfg.validation),
+                                        cfg.graph.dof == PoseGraphOptions::Dof::kFour);
+  }
   return rep;
 }
 

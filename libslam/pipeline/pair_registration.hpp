@@ -29,6 +29,10 @@ struct PairReport {
   double chi2_after = 0;           ///< Mahalanobis residual of its factor after optimisation
   double truth_translation_error = -1;  ///< [m] vs true relative pose (simulated), -1 unknown
   double truth_rotation_error = -1;     ///< [deg]
+  /// NEES of the factor covariance (factor_covariance) against the true relative pose, over
+  /// the graph's DOF (simulated surveys); -1 unknown. Its mean over accepted pairs should be
+  /// about the DOF: larger means the graph is handed over-confident factors.
+  double truth_nees = -1;
 };
 
 /// Registers pair.source onto pair.target from T_target_source_init and applies

@@ -262,6 +262,15 @@ PipelineResult run_pipeline(const Survey& survey, const PipelineConfig& cfg, con
   // 4. Final solve of the whole graph (and pruning) from the incremental estimate.
   t0 = Clock::now();
   prune();
+  // 4b. Truth-free check that the solution beats dead reckoning (loop cross-validation);
+  //     if it does not, the result is dead reckoning, loudly.
+  out.solution_check = check_solution(graph, T_dr, set.submaps, cfg);
+  if (out.solution_check.ran) say("solution check: " + out.solution_check.reason);
+  if (!out.solution_check.passed) {
+    for (int i = 0; i < n; ++i) graph.nodes[i].T_world_node = T_dr[i];
+    out.warnings.push_back("solution check failed: " + out.solution_check.reason +
+                           "; the result is dead reckoning");
+  }
   out.T_world_submap_opt.resize(n);
   for (int i = 0; i < n; ++i) out.T_world_submap_opt[i] = graph.nodes[i].T_world_node;
   std::vector<SubmapCorrection> corr(n);

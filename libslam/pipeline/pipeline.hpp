@@ -11,6 +11,7 @@
 #include "eval/map_metrics.hpp"
 #include "pipeline/pair_registration.hpp"
 #include "pipeline/pipeline_config.hpp"
+#include "pipeline/solution_check.hpp"
 #include "posegraph/loop_injection.hpp"
 
 namespace slam {
@@ -26,6 +27,7 @@ struct PipelineResult {
   std::vector<InjectedLoop> injected_loops;          ///< validation.inject_wrong_loops (tests)
   int pose_votes = 0;                                ///< submaps whose registrations disagreed (pose vote)
   PoseGraphSummary graph;
+  SolutionCheck solution_check;                     ///< truth-free: better than dead reckoning?
   std::vector<NavSample> nav_corrected;             ///< one per survey nav sample
   std::size_t spikes_removed = 0;
   FilterReport filters;                             ///< what each filter stage removed

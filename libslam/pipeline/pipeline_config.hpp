@@ -43,6 +43,13 @@ struct ValidationConfig {
   /// basin_max_chi2) sat in a local minimum and is rejected. 0 = off.
   double basin_offset = 1.0;           ///< [m]
   double basin_max_chi2 = 9.0;         ///< [-]
+  /// The basin test's answers as a measured covariance: their spread about the answer
+  /// (1/2 sum of e e^T over the two starts, x, y, z, yaw) is added to the registration's
+  /// covariance, so that a direction the seabed does not constrain (along a pipeline or
+  /// sand-wave crests: the answers stay where they started) gets the variance it shows.
+  /// The pair is then refused only when no horizontal direction has a basin (the smaller
+  /// horizontal spread eigenvalue above (basin_offset / 2)^2).
+  bool basin_covariance = false;
   /// Pairwise consistency of the loop factors before each graph solve (PCM,
   /// posegraph/loop_consistency.hpp): loops outside the largest mutually consistent set are
   /// switched off. Bound on the cycle chi2 of a pair; 0 = the 99.9 % bound of graph.dof.
@@ -54,6 +61,13 @@ struct ValidationConfig {
   bool pose_vote = true;
   double vote_distance = 2.0;          ///< [m]
   double vote_yaw = 3.0;               ///< [deg]
+  /// Truth-free check of the solution (pipeline/solution_check.hpp): cross-validation over
+  /// the loop closures in check_folds folds; a solution whose held-out (or solved) loop pairs
+  /// fit the seabed worse than dead reckoning by more than check_tolerance is replaced by
+  /// dead reckoning.
+  bool solution_check = true;
+  int check_folds = 5;                 ///< [-]
+  double check_tolerance = 0.0;        ///< [-] relative
   /// Testing aid only (posegraph/loop_injection.hpp): after the real registrations, add this
   /// many wrong loop factors per accepted registration (3-8 m, 3-8 deg off, confident).
   double inject_wrong_loops = 0.0;     ///< [-] fraction; 0 = off

@@ -1,6 +1,8 @@
 #include "pipeline/run_outputs.hpp"
 
+#include <algorithm>
 #include <cstdio>
+#include <numeric>
 #include <sstream>
 
 #include "config/config_yaml.hpp"
@@ -67,8 +69,27 @@ std::string metrics_json(const PipelineResult& r) {
   std::ostringstream o;
   int accepted = 0;
   for (const auto& p : r.pairs) accepted += p.accepted;
+  // Calibration of the factors the graph was given (simulated surveys): NEES of each
+  // accepted pair's factor covariance against the true relative pose.
+  std::vector<double> nees;
+  for (const auto& p : r.pairs)
+    if (p.accepted && p.truth_nees >= 0) nees.push_back(p.truth_nees);
+  std::sort(nees.begin(), nees.end());
+  std::ostringstream nees_json;
+  if (!nees.empty())
+    nees_json << ",\n  \"factor_nees\": {\"pairs\": " << nees.size() << ", \"mean\": "
+              << fmt(std::accumulate(nees.begin(), nees.end(), 0.0) / static_cast<double>(nees.size()), 3)
+              << ", \"median\": " << fmt(nees[nees.size() / 2], 3) << "}";
   o << "{\n  \"submaps\": " << r.submaps.size() << ",\n  \"pairs\": " << r.pairs.size()
-    << ",\n  \"pairs_accepted\": " << accepted << ",\n  \"spikes_removed\": " << r.spikes_removed
+    << ",\n  \"pairs_accepted\": " << accepted << nees_json.str();
+  const SolutionCheck& c = r.solution_check;
+  o << ",\n  \"solution_check\": {\"ran\": " << (c.ran ? "true" : "false") << ", \"loops\": " << c.loops
+    << ", \"folds\": " << c.folds << ", \"improved_pairs\": " << c.improved_pairs
+    << ", \"consistency_dr\": " << fmt(c.consistency_dr, 6)
+    << ", \"consistency_held_out\": " << fmt(c.consistency_held_out, 6)
+    << ", \"consistency_solved\": " << fmt(c.consistency_solved, 6) << ", \"passed\": "
+    << (c.passed ? "true" : "false") << ", \"decision\": \"" << c.decision << "\"}";
+  o << ",\n  \"spikes_removed\": " << r.spikes_removed
     << ",\n  \"filters\": {" << filters_json(r.filters) << "}"
     << ",\n  \"graph\": {\"converged\": " << (r.graph.converged ? "true" : "false")
     << ", \"iterations\": " << r.graph.iterations << ", \"initial_cost\": " << fmt(r.graph.initial_cost, 6)
@@ -111,7 +132,7 @@ std::string summary_table(const PipelineResult& r, const std::string& label) {
 }
 
 void write_run_outputs(const fs::path& dir, const Survey& survey, const PipelineConfig& cfg,
-                       const PipelineResult& r) {
+                       const PipelineResult& r, const std::string& config_comment) {
   write_nav_csv(dir / "nav_corrected.csv", r.nav_corrected, survey.nav_latlon, survey.geo);
   {
     AtomicFile f(dir / "submaps.csv");
@@ -169,7 +190,7 @@ void write_run_outputs(const fs::path& dir, const Survey& survey, const Pipeline
   {
     AtomicFile f(dir / "config.yaml");
     f.stream() << "# resolved configuration of this run (every key, defaults included)\n"
-               << pipeline_config_yaml(cfg);
+               << config_comment << pipeline_config_yaml(cfg);
     f.commit();
   }
 }

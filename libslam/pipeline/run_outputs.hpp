@@ -14,7 +14,8 @@ void prepare_output_dir(const std::filesystem::path& dir);
 /// nav_corrected.csv, submaps.csv, pairs.csv, map.ply, dem.tif, metrics.json,
 /// config.yaml (the resolved configuration).
 void write_run_outputs(const std::filesystem::path& dir, const Survey& survey,
-                       const PipelineConfig& config, const PipelineResult& result);
+                       const PipelineConfig& config, const PipelineResult& result,
+                       const std::string& config_comment = {});
 
 /// The before/after table printed at the end of a run (markdown); `label` names the
 /// row of result.metrics_optimized.

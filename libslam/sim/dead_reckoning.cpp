@@ -15,6 +15,7 @@ std::vector<NavSample> dead_reckon(const std::vector<NavSample>& truth,
   if (truth.empty()) return dr;
   double bias = c.heading_bias;
   double x = truth[0].x, y = truth[0].y;
+  double bias_fwd = 0, bias_stbd = 0;  // [m/s] DVL velocity bias (vehicle frame)
   for (std::size_t i = 0; i < truth.size(); ++i) {
     if (i > 0) {
       const double dt = truth[i].time - truth[i - 1].time;
@@ -24,8 +25,15 @@ std::vector<NavSample> dead_reckon(const std::vector<NavSample>& truth,
       const double dev = c.deviation_cos * std::cos(h) + c.deviation_sin * std::sin(h);
       const double b = deg2rad(-(bias + dev));  // heading is clockwise; rotation is counter-clockwise
       const double s = 1 + c.speed_scale_error;
-      const double mx = s * (std::cos(b) * vx - std::sin(b) * vy) + c.velocity_noise * N(rng);
-      const double my = s * (std::sin(b) * vx + std::cos(b) * vy) + c.velocity_noise * N(rng);
+      double mx = s * (std::cos(b) * vx - std::sin(b) * vy) + c.velocity_noise * N(rng);
+      double my = s * (std::sin(b) * vx + std::cos(b) * vy) + c.velocity_noise * N(rng);
+      if (c.velocity_random_walk > 0) {  // drawn only when on: the default scenes stay identical
+        bias_fwd += c.velocity_random_walk * std::sqrt(dt) * N(rng);
+        bias_stbd += c.velocity_random_walk * std::sqrt(dt) * N(rng);
+        // forward (sin h, cos h) and starboard (cos h, -sin h) in east, north
+        mx += bias_fwd * std::sin(h) + bias_stbd * std::cos(h);
+        my += bias_fwd * std::cos(h) - bias_stbd * std::sin(h);
+      }
       x += mx * dt;
       y += my * dt;
     }

@@ -5,6 +5,7 @@
 // sensor (white noise, no drift). Drift therefore grows with distance travelled.
 // A heading-dependent bias models compass deviation (magnetic compass) or the
 // speed error of a gyrocompass: constant along a line, opposite on reciprocal lines.
+// A DVL velocity bias can wander as a random walk (velocity_random_walk).
 #include <cstdint>
 #include <vector>
 
@@ -21,6 +22,9 @@ struct DeadReckoningConfig {
   double heading_noise = 0.01;          ///< [deg] white noise on the reported heading
   double deviation_cos = 0.25;          ///< [deg] heading bias term proportional to cos(heading)
   double deviation_sin = 0.15;          ///< [deg] heading bias term proportional to sin(heading)
+  /// A DVL velocity bias (forward, starboard) that wanders as a random walk from zero:
+  /// position error then grows like t^1.5. 0 = off (the default scenes have none).
+  double velocity_random_walk = 0;      ///< [m/s/sqrt(s)]
 };
 
 /// DR navigation sampled at the same times as `truth`; starts at the true pose.

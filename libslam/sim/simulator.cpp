@@ -9,6 +9,7 @@
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "io/survey_csv.hpp"
+#include "sim/random_scene.hpp"
 
 namespace slam {
 namespace {
@@ -34,15 +35,28 @@ SimulatedSurvey simulate(const SimulationConfig& c) {
     throw InputError("unknown scale '" + c.scale + "' (expected small or full)");
   const bool full = c.scale == "full";
   SimulatedSurvey sim;
-  sim.terrain = Terrain::scene(c.scene, c.seed);
-  if (c.scene == "pockmarks") {
+  if (c.scene == "random" || is_dem_scene(c.scene)) {
+    // Everything drawn from the seed; the scale only sets the soundings budget (the ping
+    // rate is lowered to meet it, the rest of the draw is the same at both scales).
+    SceneDraw d = draw_scene(c.scene, c.seed);
+    const double f = limit_soundings(d, full ? 2.5e6 : 0.6e6);
+    sim.terrain = std::move(d.terrain);
+    sim.trajectory = d.trajectory;
+    sim.mbes = d.mbes;
+    sim.dead_reckoning = d.dead_reckoning;
+    sim.ping_rate = d.ping_rate;
+    sim.drawn = std::move(d.facts);
+    if (f < 1) sim.drawn.emplace_back("ping_rate_used_hz", std::to_string(sim.ping_rate));
+  } else if (c.scene == "pockmarks") {
+    sim.terrain = Terrain::scene(c.scene, c.seed);
     // AUV at 40 m depth, 20-28 m altitude: ~17 submaps, 30+ overlapping pairs.
     sim.trajectory.lines = lawn_mower(7, 0, 480, 0, 45, {120, 360}, -30, 300);
     sim.trajectory.speed = 1.5;
     sim.trajectory.vehicle_depth = 40;
     sim.ping_rate = full ? 2.5 : 1.0;
     sim.mbes.beams = full ? 256 : 96;
-  } else {
+  } else if (c.scene == "pipeline") {
+    sim.terrain = Terrain::scene(c.scene, c.seed);
     // Ship over ~30 m of water along a pipeline: ~7 long submaps, ~12+ pairs.
     sim.trajectory.lines = lawn_mower(5, 0, 800, 0, 40, {230, 380}, -60, 220);
     sim.trajectory.speed = 4.0;
@@ -56,6 +70,8 @@ SimulatedSurvey simulate(const SimulationConfig& c) {
     sim.dead_reckoning.deviation_cos = 0.4;
     sim.dead_reckoning.deviation_sin = 0.0;
     sim.dead_reckoning.velocity_noise = 0.05;
+  } else {
+    throw InputError("unknown scene '" + c.scene + "' (expected pockmarks, pipeline, random or dem:FILE)");
   }
   if (c.noise == "noisy") {
     sim.mbes.spike_fraction = 0.03;
@@ -72,6 +88,7 @@ SimulatedSurvey simulate(const SimulationConfig& c) {
   dr.velocity_noise *= c.drift_factor;
   dr.deviation_cos *= c.drift_factor * c.bias_factor;
   dr.deviation_sin *= c.drift_factor * c.bias_factor;
+  dr.velocity_random_walk *= c.drift_factor;
 
   const TrueTrajectory truth = make_trajectory(sim.trajectory);
   Survey& s = sim.survey;
@@ -109,6 +126,10 @@ void write_simulation(const SimulatedSurvey& sim, const SimulationConfig& c,
              << "scene: " << c.scene << "\nscale: " << c.scale << "\nseed: " << c.seed
              << "\ndrift_factor: " << c.drift_factor << "\nbias_factor: " << c.bias_factor << "\n";
   if (c.noise != "default") y.stream() << "noise: " << c.noise << "\n";
+  if (!sim.drawn.empty()) {
+    y.stream() << "# what the scene drew (docs/simulator.md); the seabed is rebuilt from scene + seed\ndrawn:\n";
+    for (const auto& [key, value] : sim.drawn) y.stream() << "  " << key << ": " << value << "\n";
+  }
   y.commit();
   AtomicFile sp(dir / "spikes.csv");
   sp.stream() << "ping,beam\n";

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/survey.hpp"
@@ -15,7 +16,9 @@
 namespace slam {
 
 struct SimulationConfig {
-  std::string scene = "pockmarks";  ///< pockmarks | pipeline
+  /// pockmarks | pipeline | random (everything drawn from the seed, sim/random_scene.hpp) |
+  /// dem:FILE (a real gridded seabed, the rest drawn as for random)
+  std::string scene = "pockmarks";
   std::string scale = "small";      ///< small (ctest) | full (benchmark size)
   std::uint64_t seed = 1;
   double drift_factor = 1.0;        ///< multiplies every dead-reckoning error (issue: large drift)
@@ -35,6 +38,8 @@ struct SimulatedSurvey {
   MbesConfig mbes;
   DeadReckoningConfig dead_reckoning;
   double ping_rate = 1;             ///< [Hz]
+  /// What a random or dem scene drew (written to sim.yaml under `drawn:`); empty otherwise.
+  std::vector<std::pair<std::string, std::string>> drawn;
 };
 
 SimulatedSurvey simulate(const SimulationConfig& config);
