@@ -90,7 +90,7 @@ template <class V> void fields(V& v, ValidationConfig& c) {
   v("loop_consistency", c.loop_consistency), v("loop_consistency_chi2", c.loop_consistency_chi2);
   v("pose_vote", c.pose_vote), v("vote_distance", c.vote_distance), v("vote_yaw", c.vote_yaw);
   v("solution_check", c.solution_check), v("check_folds", c.check_folds);
-  v("check_tolerance", c.check_tolerance);
+  v("check_min_gain", c.check_min_gain);
   v("inject_wrong_loops", c.inject_wrong_loops), v("inject_seed", c.inject_seed);
 }
 template <class V> void fields(V& v, OdometryConfig& c) {
@@ -253,8 +253,8 @@ PipelineConfig load_pipeline_config(const std::filesystem::path& file,
   if (config.validation.vote_yaw <= 0) throw ConfigError("validation.vote_yaw", "must be positive");
   if (config.validation.check_folds < 2 || config.validation.check_folds > 20)
     throw ConfigError("validation.check_folds", "must be 2 to 20");
-  if (!(config.validation.check_tolerance >= 0 && config.validation.check_tolerance <= 1))
-    throw ConfigError("validation.check_tolerance", "must be 0 to 1");
+  if (!(config.validation.check_min_gain >= 0 && config.validation.check_min_gain < 1))
+    throw ConfigError("validation.check_min_gain", "must be at least 0 and below 1");
   if (config.coarse.levels < 1 || config.coarse.levels > 8)
     throw ConfigError("coarse.levels", "must be 1 to 8");
   if (config.coarse.min_landmark_matches < 2)

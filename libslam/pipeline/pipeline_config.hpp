@@ -62,12 +62,12 @@ struct ValidationConfig {
   double vote_distance = 2.0;          ///< [m]
   double vote_yaw = 3.0;               ///< [deg]
   /// Truth-free check of the solution (pipeline/solution_check.hpp): cross-validation over
-  /// the loop closures in check_folds folds; a solution whose held-out (or solved) loop pairs
-  /// fit the seabed worse than dead reckoning by more than check_tolerance is replaced by
-  /// dead reckoning.
+  /// the loop closures in check_folds folds; a solution whose held-out loop pairs do not fit
+  /// the seabed better than at dead reckoning by at least check_min_gain (or whose solved
+  /// loop pairs fit worse) is replaced by dead reckoning.
   bool solution_check = true;
   int check_folds = 5;                 ///< [-]
-  double check_tolerance = 0.0;        ///< [-] relative
+  double check_min_gain = 0.01;        ///< [-] relative
   /// Testing aid only (posegraph/loop_injection.hpp): after the real registrations, add this
   /// many wrong loop factors per accepted registration (3-8 m, 3-8 deg off, confident).
   double inject_wrong_loops = 0.0;     ///< [-] fraction; 0 = off

@@ -1,6 +1,7 @@
 #include "pipeline/solution_check.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <sstream>
 
 #include "eval/consistency.hpp"
@@ -47,14 +48,18 @@ SolutionCheck check_solution(const PoseGraph& graph, const std::vector<Eigen::Is
   if (loops.empty()) return c;
   c.ran = true;
   c.folds = std::min<int>(cfg.validation.check_folds, c.loops);
+  // The surface metric (distance to the other submap's local plane): the point metric's
+  // floor is the sounding spacing, which hides decimetre misalignments on a good survey.
+  ConsistencyConfig metric = cfg.evaluation;
+  metric.mode = "surface";
   auto node_pose = [&](const PoseGraph& g, int id) -> const Eigen::Isometry3d& {
     return g.nodes[static_cast<std::size_t>(id)].T_world_node;
   };
   std::vector<double> fit_dr(loops.size()), fit_cv(loops.size()), fit_solved(loops.size());
   for (std::size_t k = 0; k < loops.size(); ++k) {
     const PoseGraphEdge& e = graph.edges[static_cast<std::size_t>(loops[k])];
-    fit_dr[k] = pair_fit(submaps, e.from, e.to, T_dr[e.from], T_dr[e.to], cfg.evaluation);
-    fit_solved[k] = pair_fit(submaps, e.from, e.to, node_pose(graph, e.from), node_pose(graph, e.to), cfg.evaluation);
+    fit_dr[k] = pair_fit(submaps, e.from, e.to, T_dr[e.from], T_dr[e.to], metric);
+    fit_solved[k] = pair_fit(submaps, e.from, e.to, node_pose(graph, e.from), node_pose(graph, e.to), metric);
   }
   // Fold f holds loops f, f + folds, f + 2 folds, ... (time order: each fold spans the survey).
   for (int f = 0; f < c.folds; ++f) {
@@ -65,7 +70,7 @@ SolutionCheck check_solution(const PoseGraph& graph, const std::vector<Eigen::Is
     optimize_pose_graph(g, cfg.graph);
     for (std::size_t k = static_cast<std::size_t>(f); k < loops.size(); k += static_cast<std::size_t>(c.folds)) {
       const PoseGraphEdge& e = graph.edges[static_cast<std::size_t>(loops[k])];
-      fit_cv[k] = pair_fit(submaps, e.from, e.to, node_pose(g, e.from), node_pose(g, e.to), cfg.evaluation);
+      fit_cv[k] = pair_fit(submaps, e.from, e.to, node_pose(g, e.from), node_pose(g, e.to), metric);
     }
   }
   auto mean = [](const std::vector<double>& v) {
@@ -77,16 +82,17 @@ SolutionCheck check_solution(const PoseGraph& graph, const std::vector<Eigen::Is
   c.consistency_dr = mean(fit_dr);
   c.consistency_held_out = mean(fit_cv);
   c.consistency_solved = mean(fit_solved);
-  const double bound = c.consistency_dr * (1 + cfg.validation.check_tolerance);
-  if (c.consistency_solved > bound) {
+  if (c.consistency_solved > c.consistency_dr) {
     c.passed = false;
     c.reason = "the solved loop pairs fit the seabed worse than at dead reckoning (" +
                fixed(c.consistency_solved) + " vs " + fixed(c.consistency_dr) + " m)";
-  } else if (c.folds >= 2 && c.consistency_held_out > bound) {
+  } else if (c.folds >= 2 && c.consistency_held_out > c.consistency_dr * (1 - cfg.validation.check_min_gain)) {
     c.passed = false;
-    c.reason = "loop pairs held out of the solve fit the seabed worse than at dead reckoning (" +
+    c.reason = "loop pairs held out of the solve fit the seabed no better than at dead reckoning (" +
                fixed(c.consistency_held_out) + " vs " + fixed(c.consistency_dr) + " m over " +
-               std::to_string(c.folds) + " folds)";
+               std::to_string(c.folds) + " folds; at least " +
+               std::to_string(static_cast<int>(std::round(100 * cfg.validation.check_min_gain))) +
+               " % better needed)";
   } else {
     c.reason = "held-out loop pairs fit " + fixed(c.consistency_held_out) + " m vs " +
                fixed(c.consistency_dr) + " m at dead reckoning (" + std::to_string(c.improved_pairs) +

@@ -2,9 +2,10 @@
 // Pipeline step 4b: is the optimised navigation better than dead reckoning? Decided
 // without the truth, by cross-validation over the loop closures: the loops are dealt into
 // folds; for each fold the graph is solved from dead reckoning without that fold's loops,
-// and the held-out pairs' map consistency (eval/consistency.hpp, the two submaps alone) is
-// compared with their consistency at dead reckoning. A solution whose held-out pairs fit
-// worse than dead reckoning does not generalise — its registrations contradict the seabed —
+// and the held-out pairs' map consistency (eval/consistency.hpp in surface mode, the two
+// submaps alone) is
+// compared with their consistency at dead reckoning. A solution whose held-out pairs do not
+// fit clearly better than at dead reckoning (validation.check_min_gain) does not generalise — its registrations contradict the seabed —
 // and the run falls back to dead reckoning, says so and records the decision. The solved
 // graph's own loop pairs (in-sample) must not fit worse than dead reckoning either.
 #include <Eigen/Geometry>

@@ -111,6 +111,9 @@ std::vector<DerivedSetting> derive_settings(const SurveyGeometry& g) {
   s.push_back({"registration.max_correspondence_distance", num(4 * voxel), "4 x the voxel size"});
   s.push_back({"registration.max_iterations", "100", "fixed"});
   s.push_back({"registration.four_dof", "true", "roll and pitch come from the attitude sensor"});
+  s.push_back({"registration.degeneracy_ratio", "1e-05",
+               "use weak seabed texture too; the basin spread (below) puts what it cannot pin into "
+               "the covariance"});
   s.push_back({"graph.dof", "4", "x, y, z, yaw: what dead reckoning gets wrong"});
   // Submaps: long enough to hold a few swath widths of seabed, short enough that the DR
   // bending inside one stays small; never longer than a line.
@@ -137,6 +140,8 @@ std::vector<DerivedSetting> derive_settings(const SurveyGeometry& g) {
                "max(0.8 m, 6 x the depth noise " + num(g.depth_noise) + " m, the voxel size)"});
   s.push_back({"validation.basin_covariance", "true",
                "the covariance shows the degenerate directions the basin test measures"});
+  s.push_back({"validation.basin_offset", "2",
+               "restarts 2 m away probe the flat directions of the registration's minimum"});
   s.push_back({"validation.loop_consistency_chi2", "40", "as the presets (docs/results.md)"});
   return s;
 }
