@@ -3,11 +3,13 @@
 // guess and prints a table in the style of Table I of the MBES registration comparison.
 // With --out: compare.md, compare.csv (the table) and compare_pairs.csv (every pair).
 #include <iostream>
+#include <optional>
 
 #include "command.hpp"
 #include "compare/method_comparison.hpp"
 #include "config/config_yaml.hpp"
 #include "core/atomic_file.hpp"
+#include "core/output_dir.hpp"
 #include "io/load_survey.hpp"
 #include "pipeline/run_outputs.hpp"
 
@@ -39,17 +41,19 @@ RegisterCommand reg("compare", "Compare registration methods on every overlappin
   return [a]() {
     const slam::PipelineConfig cfg = slam::load_pipeline_config(a->config, a->set);
     slam::check_method_names(a->methods);
-    if (!a->out.empty()) slam::prepare_output_dir(a->out);
+    std::optional<slam::OutputDir> out;  // locked; --out untouched unless the command succeeds
+    if (!a->out.empty()) out.emplace(a->out);
     const slam::Survey survey = slam::load_survey(a->survey);
     const bool quiet = a->quiet;
     const slam::ComparisonResult r = slam::compare_methods(
         survey, cfg, a->methods, [quiet](const std::string& s) { if (!quiet) std::cerr << s << "\n"; });
     const std::string md = slam::comparison_markdown(r);
     if (!a->out.empty()) {
-      const std::filesystem::path dir(a->out);
+      const std::filesystem::path dir = out->staging();
       write_text(dir / "compare.csv", slam::comparison_csv(r));
       write_text(dir / "compare_pairs.csv", slam::comparison_pairs_csv(r));
       write_text(dir / "compare.md", md);
+      out->commit();
     }
     std::cout << md;
     if (!a->out.empty()) std::cout << "\noutputs in " << a->out << ": compare.md compare.csv compare_pairs.csv\n";

@@ -3,6 +3,7 @@
 
 #include "command.hpp"
 #include "config/config_yaml.hpp"
+#include "core/output_dir.hpp"
 #include "io/load_survey.hpp"
 #include "pipeline/run_outputs.hpp"
 #include "pipeline/survey_defaults.hpp"
@@ -33,6 +34,7 @@ RegisterCommand reg("run", "Run the whole pipeline on a survey and export the co
     slam::PipelineConfig cfg;
     if (!a->config.empty()) cfg = slam::load_pipeline_config(a->config, a->set);
     else slam::load_pipeline_config("", a->set);  // --set errors before the (slow) read
+    slam::OutputDir out(a->out);  // locked; --out untouched unless the run succeeds
     const slam::Survey survey = slam::load_survey(a->survey);
     std::cerr << "survey " << survey.name << ": " << survey.pings.size() << " pings, "
               << survey.sounding_count() << " valid soundings, " << survey.nav.size()
@@ -47,13 +49,15 @@ RegisterCommand reg("run", "Run the whole pipeline on a survey and export the co
       config_comment = slam::as_comment(g, derived);
       if (!a->quiet) std::cerr << config_comment;
     }
-    slam::prepare_output_dir(a->out);
     const std::function<double(double, double)> seabed = slam::simulated_seabed(a->survey);
     const bool quiet = a->quiet;
     const slam::PipelineResult r = slam::run_pipeline(
         survey, cfg, [quiet](const std::string& s) { if (!quiet) std::cerr << s << "\n"; }, seabed);
-    slam::write_run_outputs(a->out, survey, cfg, r, config_comment);
+    const std::vector<std::string> output_warnings =
+        slam::write_run_outputs(out.staging(), survey, cfg, r, config_comment);
+    out.commit();
     for (const std::string& w : r.warnings) std::cout << "warning: " << w << "\n";
+    for (const std::string& w : output_warnings) std::cout << "warning: " << w << "\n";
     int accepted = 0;
     for (const auto& p : r.pairs) accepted += p.accepted;
     std::cout << r.submaps.size() << " submaps, " << r.pairs.size() << " overlapping pairs, "

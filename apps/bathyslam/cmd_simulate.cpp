@@ -4,6 +4,8 @@
 #include <filesystem>
 #include <iostream>
 
+#include "core/output_dir.hpp"
+#include "io/survey_csv.hpp"
 #include "command.hpp"
 #include "sim/simulator.hpp"
 
@@ -36,8 +38,11 @@ RegisterCommand reg("simulate", "Simulate a survey with known truth (interchange
     // A DEM is named by its absolute path: sim.yaml must rebuild the seabed from anywhere.
     if (cfg->scene.rfind("dem:", 0) == 0)
       cfg->scene = "dem:" + std::filesystem::absolute(cfg->scene.substr(4)).lexically_normal().string();
+    slam::OutputDir dir(*out);  // locked; --out untouched unless the command succeeds
     const slam::SimulatedSurvey sim = slam::simulate(*cfg);
-    slam::write_simulation(sim, *cfg, *out);
+    slam::write_simulation(sim, *cfg, dir.staging());
+    for (const std::string& f : slam::survey_dir_files()) dir.remove_on_commit(f);  // no stale file
+    dir.commit();
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     double drift = 0;
     for (std::size_t i = 0; i < sim.survey.nav.size(); ++i)

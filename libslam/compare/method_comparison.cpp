@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/text_format.hpp"
 #include "eval/nees.hpp"
 #include "pipeline/factor_builder.hpp"
 #include "pipeline/pair_registration.hpp"
@@ -81,18 +82,9 @@ MethodSummary summarise(const std::string& method, const std::vector<PairMethodR
   return s;
 }
 
-std::string fmt(double v, int prec) {
-  if (v < 0) return "—";
-  char b[64];
-  std::snprintf(b, sizeof b, "%.*f", prec, v);
-  return b;
-}
+std::string fmt(double v, int prec) { return v < 0 ? "—" : fixed(v, prec); }
 
-std::string csv_num(double v, int prec) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.*f", prec, v);
-  return b;
-}
+std::string csv_num(double v, int prec) { return fixed(v, prec); }
 
 }  // namespace
 

@@ -11,6 +11,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/text_format.hpp"
 
 namespace slam {
 
@@ -76,10 +77,23 @@ DemInfo write_dem_geotiff(const std::filesystem::path& file,
       ymin = std::min(ymin, p.y()), ymax = std::max(ymax, p.y());
     }
   if (xmin > xmax) throw InputError::in_file(file.string(), "no soundings to grid");
+  if (!(cell > 0) || !std::isfinite(xmin) || !std::isfinite(xmax) || !std::isfinite(ymin) ||
+      !std::isfinite(ymax))
+    throw InputError::in_file(file.string(), "soundings or cell size are not finite");
   info.x_min = std::floor(xmin / cell) * cell;
   info.y_max = std::ceil(ymax / cell) * cell;
-  info.width = static_cast<int>(std::floor((xmax - info.x_min) / cell)) + 1;
-  info.height = static_cast<int>(std::floor((info.y_max - ymin) / cell)) + 1;
+  // Size checked in floating point before any cast or allocation.
+  const double w = std::floor((xmax - info.x_min) / cell) + 1;
+  const double h = std::floor((info.y_max - ymin) / cell) + 1;
+  if (!(w * h <= kMaxDemCells))
+    throw InputError::in_file(
+        file.string(), "DEM of " + fixed(w, 0) + " x " + fixed(h, 0) + " cells at " +
+                           fixed(cell, 3) + " m exceeds the limit of " + fixed(kMaxDemCells, 0) +
+                           " cells: the soundings span " + fixed(xmax - xmin, 1) + " x " +
+                           fixed(ymax - ymin, 1) +
+                           " m (raise output.dem_cell_size, or remove outlying soundings)");
+  info.width = static_cast<int>(w);
+  info.height = static_cast<int>(h);
   const std::size_t N = static_cast<std::size_t>(info.width) * info.height;
   std::vector<double> sum(N, 0);
   std::vector<int> cnt(N, 0);

@@ -30,6 +30,10 @@ struct DemHeader {
 };
 DemHeader read_dem_header(const std::filesystem::path& file);
 
+/// Largest DEM written (cells); a larger grid is an InputError naming its size and span,
+/// raised before anything is allocated.
+constexpr double kMaxDemCells = 100e6;
+
 /// Mean depth (positive down, metres) per cell; nodata = -9999.
 DemInfo write_dem_geotiff(const std::filesystem::path& file,
                           const std::vector<std::vector<Eigen::Vector3d>>& maps, double cell_size,

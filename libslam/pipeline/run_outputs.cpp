@@ -1,13 +1,14 @@
 #include "pipeline/run_outputs.hpp"
 
 #include <algorithm>
-#include <cstdio>
 #include <numeric>
 #include <sstream>
 
 #include "config/config_yaml.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/json_writer.hpp"
+#include "core/text_format.hpp"
 #include "io/survey_csv.hpp"
 #include "mapping/map_writers.hpp"
 
@@ -15,38 +16,18 @@ namespace slam {
 namespace fs = std::filesystem;
 namespace {
 
-std::string fmt(double v, int prec = 4) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.*f", prec, v);
-  return b;
-}
+std::string fmt(double v, int prec = 4) { return fixed(v, prec); }
 
-void json_metrics(std::ostringstream& o, const char* name, const MapMetrics& m) {
-  o << "    \"" << name << "\": {\n";
-  o << "      \"consistency_rms\": " << fmt(m.consistency.rms, 6)
-    << ", \"consistency_mean\": " << fmt(m.consistency.mean, 6)
-    << ", \"consistency_max\": " << fmt(m.consistency.max, 6)
-    << ", \"consistency_cells\": " << m.consistency.cells;
-  if (m.has_truth)
-    o << ",\n      \"submap_ate_rms\": " << fmt(m.submap_ate.ate_rms, 6)
-      << ", \"submap_ate_max\": " << fmt(m.submap_ate.ate_max, 6)
-      << ", \"nav_ate_rms\": " << fmt(m.nav_ate.ate_rms, 6)
-      << ", \"nav_ate_max\": " << fmt(m.nav_ate.ate_max, 6);
-  if (m.has_height)
-    o << ",\n      \"height_rms\": " << fmt(m.height.rms, 6) << ", \"height_mean\": " << fmt(m.height.mean, 6);
-  o << "\n    }";
-}
-
-// "stage": {"removed": n, ["moved": n,] "time_s": t}, ... in the configured order.
-std::string filters_json(const FilterReport& f) {
-  std::ostringstream o;
-  for (std::size_t i = 0; i < f.stages.size(); ++i) {
-    const FilterStageReport& s = f.stages[i];
-    o << (i ? ", " : "") << "\"" << s.stage << "\": {\"removed\": " << s.removed;
-    if (s.stage == "mls") o << ", \"moved\": " << s.moved;
-    o << ", \"time_s\": " << fmt(s.seconds, 3) << "}";
+void json_metrics(JsonWriter& j, const char* name, const MapMetrics& m) {
+  j.begin_object(name);
+  j.value("consistency_rms", m.consistency.rms).value("consistency_mean", m.consistency.mean);
+  j.value("consistency_max", m.consistency.max).value("consistency_cells", m.consistency.cells);
+  if (m.has_truth) {
+    j.value("submap_ate_rms", m.submap_ate.ate_rms).value("submap_ate_max", m.submap_ate.ate_max);
+    j.value("nav_ate_rms", m.nav_ate.ate_rms).value("nav_ate_max", m.nav_ate.ate_max);
   }
-  return o.str();
+  if (m.has_height) j.value("height_rms", m.height.rms).value("height_mean", m.height.mean);
+  j.end_object();
 }
 
 }  // namespace
@@ -65,52 +46,57 @@ void prepare_output_dir(const fs::path& dir) {
   fs::remove(probe, ec);
 }
 
-std::string metrics_json(const PipelineResult& r) {
-  std::ostringstream o;
+MetricsJson metrics_json_document(const PipelineResult& r) {
   int accepted = 0;
   for (const auto& p : r.pairs) accepted += p.accepted;
+  JsonWriter j;
+  j.begin_object();
+  j.value("submaps", r.submaps.size()).value("pairs", r.pairs.size());
+  j.value("pairs_accepted", accepted);
   // Calibration of the factors the graph was given (simulated surveys): NEES of each
   // accepted pair's factor covariance against the true relative pose.
   std::vector<double> nees;
   for (const auto& p : r.pairs)
     if (p.accepted && p.truth_nees >= 0) nees.push_back(p.truth_nees);
   std::sort(nees.begin(), nees.end());
-  std::ostringstream nees_json;
-  if (!nees.empty())
-    nees_json << ",\n  \"factor_nees\": {\"pairs\": " << nees.size() << ", \"mean\": "
-              << fmt(std::accumulate(nees.begin(), nees.end(), 0.0) / static_cast<double>(nees.size()), 3)
-              << ", \"median\": " << fmt(nees[nees.size() / 2], 3) << "}";
-  o << "{\n  \"submaps\": " << r.submaps.size() << ",\n  \"pairs\": " << r.pairs.size()
-    << ",\n  \"pairs_accepted\": " << accepted << nees_json.str();
-  const SolutionCheck& c = r.solution_check;
-  o << ",\n  \"solution_check\": {\"ran\": " << (c.ran ? "true" : "false") << ", \"loops\": " << c.loops
-    << ", \"folds\": " << c.folds << ", \"improved_pairs\": " << c.improved_pairs
-    << ", \"consistency_dr\": " << fmt(c.consistency_dr, 6)
-    << ", \"consistency_held_out\": " << fmt(c.consistency_held_out, 6)
-    << ", \"consistency_solved\": " << fmt(c.consistency_solved, 6) << ", \"passed\": "
-    << (c.passed ? "true" : "false") << ", \"decision\": \"" << c.decision << "\"}";
-  o << ",\n  \"spikes_removed\": " << r.spikes_removed
-    << ",\n  \"filters\": {" << filters_json(r.filters) << "}"
-    << ",\n  \"graph\": {\"converged\": " << (r.graph.converged ? "true" : "false")
-    << ", \"iterations\": " << r.graph.iterations << ", \"initial_cost\": " << fmt(r.graph.initial_cost, 6)
-    << ", \"final_cost\": " << fmt(r.graph.final_cost, 6) << "},\n  \"time_s\": {\"submaps\": "
-    << fmt(r.times.submaps, 3) << ", \"pairs\": " << fmt(r.times.pairs, 3)
-    << ", \"registration\": " << fmt(r.times.registration, 3) << ", \"graph\": " << fmt(r.times.graph, 3)
-    << ", \"evaluation\": " << fmt(r.times.evaluation, 3) << ", \"total\": " << fmt(r.times.total, 3)
-    << "},\n  \"maps\": {\n";
-  json_metrics(o, "dead_reckoning", r.metrics_dr);
-  o << ",\n";
-  json_metrics(o, "optimized", r.metrics_optimized);
-  if (r.metrics_truth.valid) {
-    o << ",\n";
-    json_metrics(o, "ground_truth", r.metrics_truth);
+  if (!nees.empty()) {
+    j.begin_object("factor_nees").value("pairs", nees.size());
+    j.value("mean", std::accumulate(nees.begin(), nees.end(), 0.0) / static_cast<double>(nees.size()), 3);
+    j.value("median", nees[nees.size() / 2], 3).end_object();
   }
-  o << "\n  },\n  \"warnings\": [";
-  for (std::size_t i = 0; i < r.warnings.size(); ++i)
-    o << (i ? ", " : "") << "\"" << r.warnings[i] << "\"";
-  o << "]\n}\n";
-  return o.str();
+  const SolutionCheck& c = r.solution_check;
+  j.begin_object("solution_check").value("ran", c.ran).value("loops", c.loops);
+  j.value("folds", c.folds).value("improved_pairs", c.improved_pairs);
+  j.value("consistency_dr", c.consistency_dr).value("consistency_held_out", c.consistency_held_out);
+  j.value("consistency_solved", c.consistency_solved).value("passed", c.passed);
+  j.value("decision", c.decision).end_object();
+  j.value("spikes_removed", static_cast<long long>(r.spikes_removed));
+  j.begin_object("filters");  // "stage": {"removed": n, ["moved": n,] "time_s": t}, in order
+  for (const FilterStageReport& s : r.filters.stages) {
+    j.begin_object(s.stage).value("removed", static_cast<long long>(s.removed));
+    if (s.stage == "mls") j.value("moved", static_cast<long long>(s.moved));
+    j.value("time_s", s.seconds, 3).end_object();
+  }
+  j.end_object();
+  j.begin_object("graph").value("converged", r.graph.converged);
+  j.value("iterations", r.graph.iterations).value("initial_cost", r.graph.initial_cost);
+  j.value("final_cost", r.graph.final_cost).end_object();
+  j.begin_object("time_s").value("submaps", r.times.submaps, 3).value("pairs", r.times.pairs, 3);
+  j.value("registration", r.times.registration, 3).value("graph", r.times.graph, 3);
+  j.value("evaluation", r.times.evaluation, 3).value("total", r.times.total, 3).end_object();
+  j.begin_object("maps");
+  json_metrics(j, "dead_reckoning", r.metrics_dr);
+  json_metrics(j, "optimized", r.metrics_optimized);
+  if (r.metrics_truth.valid) json_metrics(j, "ground_truth", r.metrics_truth);
+  j.end_object();
+  j.begin_array("warnings");
+  for (const std::string& w : r.warnings) j.element(w);
+  j.end_array();
+  j.end_object();
+  return {j.str(), j.non_finite()};
 }
+
+std::string metrics_json(const PipelineResult& r) { return metrics_json_document(r).text; }
 
 std::string summary_table(const PipelineResult& r, const std::string& label) {
   std::ostringstream o;
@@ -131,8 +117,10 @@ std::string summary_table(const PipelineResult& r, const std::string& label) {
   return o.str();
 }
 
-void write_run_outputs(const fs::path& dir, const Survey& survey, const PipelineConfig& cfg,
-                       const PipelineResult& r, const std::string& config_comment) {
+std::vector<std::string> write_run_outputs(const fs::path& dir, const Survey& survey,
+                                           const PipelineConfig& cfg, const PipelineResult& r,
+                                           const std::string& config_comment) {
+  std::vector<std::string> warnings;
   write_nav_csv(dir / "nav_corrected.csv", r.nav_corrected, survey.nav_latlon, survey.geo);
   {
     AtomicFile f(dir / "submaps.csv");
@@ -183,8 +171,11 @@ void write_run_outputs(const fs::path& dir, const Survey& survey, const Pipeline
   if (cfg.output.write_map) write_map_ply(dir / "map.ply", maps);
   if (!maps.empty()) write_dem_geotiff(dir / "dem.tif", maps, cfg.output.dem_cell_size, survey.geo);
   {
+    const MetricsJson m = metrics_json_document(r);
+    for (const std::string& key : m.null_keys)
+      warnings.push_back("metrics.json: " + key + " is not finite; written as null");
     AtomicFile f(dir / "metrics.json");
-    f.stream() << metrics_json(r);
+    f.stream() << m.text;
     f.commit();
   }
   {
@@ -193,6 +184,7 @@ void write_run_outputs(const fs::path& dir, const Survey& survey, const Pipeline
                << config_comment << pipeline_config_yaml(cfg);
     f.commit();
   }
+  return warnings;
 }
 
 }  // namespace slam

@@ -3,6 +3,7 @@
 // name and renamed; the directory is checked for writability before any work.
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "pipeline/pipeline.hpp"
 
@@ -12,16 +13,24 @@ namespace slam {
 void prepare_output_dir(const std::filesystem::path& dir);
 
 /// nav_corrected.csv, submaps.csv, pairs.csv, map.ply, dem.tif, metrics.json,
-/// config.yaml (the resolved configuration).
-void write_run_outputs(const std::filesystem::path& dir, const Survey& survey,
-                       const PipelineConfig& config, const PipelineResult& result,
-                       const std::string& config_comment = {});
+/// config.yaml (the resolved configuration). Returns warnings (a metric that is not finite,
+/// written to metrics.json as null).
+std::vector<std::string> write_run_outputs(const std::filesystem::path& dir, const Survey& survey,
+                                           const PipelineConfig& config,
+                                           const PipelineResult& result,
+                                           const std::string& config_comment = {});
 
 /// The before/after table printed at the end of a run (markdown); `label` names the
 /// row of result.metrics_optimized.
 std::string summary_table(const PipelineResult& result, const std::string& label = "optimized");
 
-/// metrics.json text.
-std::string metrics_json(const PipelineResult& result);
+/// metrics.json: always valid JSON; a non-finite number is written as null and its key
+/// listed in null_keys ("maps.optimized.submap_ate_rms").
+struct MetricsJson {
+  std::string text;
+  std::vector<std::string> null_keys;
+};
+MetricsJson metrics_json_document(const PipelineResult& result);
+std::string metrics_json(const PipelineResult& result);  ///< metrics_json_document().text
 
 }  // namespace slam
