@@ -5,6 +5,7 @@
 
 #include "command.hpp"
 #include "core/error.hpp"
+#include "core/output_dir.hpp"
 #include "io/survey_csv.hpp"
 #include "io/vendor.hpp"
 
@@ -28,30 +29,58 @@ std::vector<fs::path> expand(const std::vector<std::string>& args) {
   return out;
 }
 
+/// A survey directory is never mixed with an older one: a non-empty --out needs --force.
+void refuse_non_empty(const fs::path& out, bool force) {
+  std::error_code ec;
+  if (force || !fs::is_directory(out, ec) || fs::is_empty(out, ec)) return;
+  std::string names;
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(out, ec))
+    if (n++ < 5) names += (names.empty() ? "" : ", ") + e.path().filename().string();
+  throw slam::InputError::in_file(out.string(),
+                                  "output directory is not empty (holds " + names +
+                                      (n > 5 ? ", ..." : "") +
+                                      "): use --force to replace the survey it holds");
+}
+
 RegisterCommand reg_import(
     "import", "Convert Kongsberg .all/.kmall or GSF files to an interchange survey directory",
     [](CLI::App& sub) {
       auto files = std::make_shared<std::vector<std::string>>();
       auto out = std::make_shared<std::string>();
       auto zone = std::make_shared<int>(0);
+      auto force = std::make_shared<bool>(false);
       sub.add_option("files", *files, "Vendor files or directories of them")->required();
       sub.add_option("--out", *out, "Output survey directory")->required();
       sub.add_option("--utm-zone", *zone, "UTM zone 1..60 (default: zone of the first position)")
           ->check(CLI::Range(0, 60));
-      return std::function<int()>([files, out, zone]() {
+      sub.add_flag("--force", *force,
+                   "write into a non-empty --out, replacing the survey files it holds (nav.csv, "
+                   "pings.csv, survey.yaml, nav_truth.csv, sim.yaml, spikes.csv)");
+      return std::function<int()>([files, out, zone, force]() {
+        refuse_non_empty(*out, *force);
+        slam::OutputDir dir(*out);  // locked; --out untouched unless the import succeeds
         slam::VendorReadOptions options;
         options.utm_zone = *zone;
         slam::VendorReadReport report;
         const slam::Survey survey = slam::read_vendor_files(expand(*files), options, &report);
-        if (survey.pings.empty()) throw slam::InputError("no pings in the given files");
+        if (survey.pings.empty()) {
+          std::string names;
+          for (const auto& f : report.files) names += (names.empty() ? "" : ", ") + f.path;
+          throw slam::InputError("no readable pings in " + names);
+        }
         for (const auto& f : report.files)
           std::cout << f.path << ": " << f.format << " " << (f.sonar.empty() ? "?" : f.sonar)
                     << ", " << f.records_read << " records, " << f.pings << " pings, " << f.fixes
                     << " position fixes\n";
+        for (const auto& f : report.files)
+          if (f.gates.total() > 0) std::cerr << "bathyslam: warning: " << f.gates.summary() << "\n";
         for (const auto& s : report.skipped)
           std::cerr << "bathyslam: warning: " << s.file << ": byte " << s.offset << ": " << s.why
                     << " (skipped)\n";
-        slam::write_survey_dir(survey, *out);
+        slam::write_survey_dir(survey, dir.staging());
+        for (const std::string& f : slam::survey_dir_files()) dir.remove_on_commit(f);
+        dir.commit();
         std::cout << "wrote " << *out << ": " << survey.pings.size() << " pings, "
                   << survey.sounding_count(true) << " valid soundings, " << survey.nav.size()
                   << " nav samples, EPSG:" << survey.geo.epsg() << " (" << report.records_skipped()

@@ -17,6 +17,8 @@ RegisterCommand reg_info("info", "Summarise Kongsberg .all/.kmall or GSF files",
     for (const std::string& path : *files) {
       all.push_back(slam::read_vendor_file(path));
       std::cout << slam::format_summary(slam::summarize(all.back()), all.back());
+      if (all.back().gates.total() > 0)
+        std::cout << "  rejected     " << all.back().gates.summary() << "\n";
     }
     if (all.size() > 1) {  // the merged survey, as `import` and `run` see it
       const slam::Survey s = slam::georeference_vendor_files(std::move(all));

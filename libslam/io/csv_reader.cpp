@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/text_format.hpp"
 
 namespace slam {
 namespace {
@@ -36,16 +37,20 @@ CsvReader::CsvReader(const std::filesystem::path& file) : file_(file.string()) {
   std::ostringstream ss;
   ss << in.rdbuf();
   data_ = ss.str();
+  if (data_.compare(0, 3, "\xEF\xBB\xBF") == 0) pos_ = 3;  // UTF-8 byte order mark
+  if (data_.find('\0') != std::string::npos)
+    throw InputError::in_file(file_, "binary data (a NUL byte at byte " +
+                                         std::to_string(data_.find('\0')) + "), not a CSV text file");
   std::string_view line;
   if (!next_line(line)) throw InputError::in_file(file_, "empty file (a header row is required)");
   split(line, fields_);
   for (std::string_view f : fields_) {
-    if (f.empty()) fail("empty column name in header");
+    if (f.empty()) fail("empty column name in header '" + echo(line) + "'");
     header_.emplace_back(f);
   }
   for (std::size_t i = 0; i < header_.size(); ++i)
     for (std::size_t j = i + 1; j < header_.size(); ++j)
-      if (header_[i] == header_[j]) fail("duplicate column '" + header_[i] + "' in header");
+      if (header_[i] == header_[j]) fail("duplicate column '" + echo(header_[i]) + "' in header");
 }
 
 bool CsvReader::next_line(std::string_view& out) {
@@ -74,7 +79,7 @@ int CsvReader::require(const std::string& name) const {
     std::string have;
     for (const auto& h : header_) have += (have.empty() ? "" : ",") + h;
     throw InputError::in_file(file_, "missing required column '" + name + "' (header has: " +
-                                         have + ")");
+                                         echo(have) + ")");
   }
   return c;
 }
@@ -100,8 +105,8 @@ double CsvReader::number(int col) const {
   if (!f.empty() && *first == '+') ++first;
   const auto [ptr, ec] = std::from_chars(first, f.data() + f.size(), v);
   if (f.empty() || ec != std::errc() || ptr != f.data() + f.size())
-    fail("column '" + header_[col] + "': not a number: '" + std::string(f) + "'");
-  if (!std::isfinite(v)) fail("column '" + header_[col] + "': not finite: '" + std::string(f) + "'");
+    fail("column '" + echo(header_[col], 64) + "': not a number: '" + echo(f) + "'");
+  if (!std::isfinite(v)) fail("column '" + echo(header_[col], 64) + "': not finite: '" + echo(f) + "'");
   return v;
 }
 
@@ -110,7 +115,7 @@ long CsvReader::integer(int col) const {
   long v = 0;
   const auto [ptr, ec] = std::from_chars(f.data(), f.data() + f.size(), v);
   if (f.empty() || ec != std::errc() || ptr != f.data() + f.size())
-    fail("column '" + header_[col] + "': not an integer: '" + std::string(f) + "'");
+    fail("column '" + echo(header_[col], 64) + "': not an integer: '" + echo(f) + "'");
   return v;
 }
 

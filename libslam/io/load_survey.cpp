@@ -11,7 +11,7 @@ namespace fs = std::filesystem;
 
 Survey load_survey(const fs::path& path) {
   if (!fs::exists(path)) throw InputError::in_file(path.string(), "no such file or directory");
-  if (fs::is_directory(path) && fs::exists(path / "nav.csv")) return read_survey_dir(path);
+  if (fs::is_directory(path) && fs::exists(path / "nav.csv")) return read_survey_dir(path, &std::cerr);
   if ((fs::is_directory(path) && !vendor_files_in(path).empty()) ||
       (fs::is_regular_file(path) && is_vendor_file(path)))
     return load_vendor_survey(path, {}, &std::cerr);

@@ -2,17 +2,25 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include <cstdio>
+#include <cmath>
+#include <ostream>
+
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/georef.hpp"
+#include "core/text_format.hpp"
 #include "io/csv_reader.hpp"
+#include "io/plausibility.hpp"
 
 namespace slam {
 namespace fs = std::filesystem;
 
-std::vector<NavSample> read_nav_csv(const fs::path& file, GeoReference& geo, bool* latlon_out) {
+std::vector<NavSample> read_nav_csv(const fs::path& file, GeoReference& geo, bool* latlon_out,
+                                    GateReport* gates) {
+  GateReport local;
+  if (!gates) gates = &local;
+  gates->file = file.string();
   CsvReader csv(file);
   const bool has_xy = csv.column("x") >= 0 || csv.column("y") >= 0;
   const bool has_ll = csv.column("lat") >= 0 || csv.column("lon") >= 0;
@@ -50,6 +58,10 @@ std::vector<NavSample> read_nav_csv(const fs::path& file, GeoReference& geo, boo
     s.heading_deg = csv.number(c_heading);
     if (c_roll >= 0) s.roll_deg = csv.number(c_roll);
     if (c_pitch >= 0) s.pitch_deg = csv.number(c_pitch);
+    if (const char* why = nav_problem(s)) {
+      gates->add(why, "line " + std::to_string(csv.line()));
+      continue;
+    }
     nav.push_back(s);
   }
   if (nav.size() < 2) throw InputError::in_file(csv.file(), "needs at least two navigation rows");
@@ -94,8 +106,9 @@ GeoReference read_survey_yaml(const fs::path& file) {
   }
 }
 
-std::vector<Ping> read_pings_csv(const fs::path& file) {
+std::vector<Ping> read_pings_csv(const fs::path& file, GateReport& gates) {
   CsvReader csv(file);
+  gates.file = file.string();
   const int c_ping = csv.require("ping"), c_time = csv.require("time");
   const int c_beam = csv.require("beam"), c_along = csv.require("along");
   const int c_across = csv.require("across"), c_depth = csv.require("depth");
@@ -117,10 +130,20 @@ std::vector<Ping> read_pings_csv(const fs::path& file) {
     }
     Beam b;
     b.beam = static_cast<int>(csv.integer(c_beam));
-    b.along = static_cast<float>(csv.number(c_along));
-    b.across = static_cast<float>(csv.number(c_across));
-    b.depth = static_cast<float>(csv.number(c_depth));
     b.flag = c_flag >= 0 ? static_cast<int>(csv.integer(c_flag)) : 0;
+    const double along = csv.number(c_along), across = csv.number(c_across);
+    const double depth = csv.number(c_depth);
+    const bool fits_float = std::abs(along) < 1e30 && std::abs(across) < 1e30 && std::abs(depth) < 1e30;
+    if (fits_float) {  // a double beyond float's range would not convert
+      b.along = static_cast<float>(along);
+      b.across = static_cast<float>(across);
+      b.depth = static_cast<float>(depth);
+    }
+    const char* why = fits_float ? beam_problem(b) : "beam value out of range";
+    if (why) {
+      gates.add(why, "line " + std::to_string(csv.line()));
+      continue;
+    }
     pings.back().beams.push_back(b);
   }
   if (pings.empty()) throw InputError::in_file(csv.file(), "no pings");
@@ -129,13 +152,14 @@ std::vector<Ping> read_pings_csv(const fs::path& file) {
 
 }  // namespace
 
-Survey read_survey_dir(const fs::path& dir) {
+Survey read_survey_dir(const fs::path& dir, std::ostream* log) {
   if (!fs::is_directory(dir)) throw InputError::in_file(dir.string(), "not a survey directory");
   Survey s;
   s.name = dir.filename().string();
   if (fs::exists(dir / "survey.yaml")) s.geo = read_survey_yaml(dir / "survey.yaml");
-  s.nav = read_nav_csv(dir / "nav.csv", s.geo, &s.nav_latlon);
-  s.pings = read_pings_csv(dir / "pings.csv");
+  GateReport nav_gates, ping_gates, truth_gates;
+  s.nav = read_nav_csv(dir / "nav.csv", s.geo, &s.nav_latlon, &nav_gates);
+  s.pings = read_pings_csv(dir / "pings.csv", ping_gates);
   const double t0 = s.nav.front().time, t1 = s.nav.back().time;
   for (const Ping& p : s.pings)
     if (p.time < t0 || p.time > t1)
@@ -144,8 +168,21 @@ Survey read_survey_dir(const fs::path& dir) {
                                     std::to_string(p.time) + " is outside the nav.csv time span [" +
                                     std::to_string(t0) + ", " + std::to_string(t1) + "]");
   if (fs::exists(dir / "nav_truth.csv")) {
-    s.nav_truth = read_nav_csv(dir / "nav_truth.csv", s.geo);
+    const fs::path truth = dir / "nav_truth.csv";
+    s.nav_truth = read_nav_csv(truth, s.geo, nullptr, &truth_gates);
+    // Scoring against a truth that does not cover the survey (stale, truncated) is refused.
+    constexpr double kTolerance = 1e-3;  // [s]
+    const double u0 = s.nav_truth->front().time, u1 = s.nav_truth->back().time;
+    if (u0 > t0 + kTolerance || u1 < t1 - kTolerance)
+      throw InputError::in_file(
+          truth.string(), "covers times [" + fixed(u0, 3) + ", " + fixed(u1, 3) + "] (" +
+                              std::to_string(s.nav_truth->size()) +
+                              " rows), not the nav.csv time span [" + fixed(t0, 3) + ", " +
+                              fixed(t1, 3) + "]: a truncated or stale ground truth");
   }
+  if (log)
+    for (const GateReport* g : {&nav_gates, &ping_gates, &truth_gates})
+      if (g->total() > 0) *log << "warning: " << g->summary() << "\n";
   return s;
 }
 
@@ -154,22 +191,31 @@ void write_nav_csv(const fs::path& file, const std::vector<NavSample>& nav, bool
   if (latlon && !geo.valid)
     throw InputError::in_file(file.string(), "lat/lon output needs a georeference");
   AtomicFile out(file);
-  auto& os = out.stream();
-  os << (latlon ? "time,lat,lon,depth,heading,roll,pitch\n" : "time,x,y,depth,heading,roll,pitch\n");
-  char buf[256];
+  std::string text = latlon ? "time,lat,lon,depth,heading,roll,pitch\n"
+                            : "time,x,y,depth,heading,roll,pitch\n";
   for (const NavSample& n : nav) {
     double a = n.x, b = n.y;
+    int ab_decimals = 4;
     if (latlon) {
       const Eigen::Vector2d ll = local_to_latlon(geo, n.x, n.y);
-      std::snprintf(buf, sizeof buf, "%.4f,%.9f,%.9f,%.4f,%.5f,%.4f,%.4f\n", n.time, ll.x(), ll.y(),
-                    n.depth, n.heading_deg, n.roll_deg, n.pitch_deg);
-    } else {
-      std::snprintf(buf, sizeof buf, "%.4f,%.4f,%.4f,%.4f,%.5f,%.4f,%.4f\n", n.time, a, b, n.depth,
-                    n.heading_deg, n.roll_deg, n.pitch_deg);
+      a = ll.x(), b = ll.y(), ab_decimals = 9;
     }
-    os << buf;
+    append_fixed(text, n.time, 4), text += ',';
+    append_fixed(text, a, ab_decimals), text += ',';
+    append_fixed(text, b, ab_decimals), text += ',';
+    append_fixed(text, n.depth, 4), text += ',';
+    append_fixed(text, n.heading_deg, 5), text += ',';
+    append_fixed(text, n.roll_deg, 4), text += ',';
+    append_fixed(text, n.pitch_deg, 4), text += '\n';
   }
+  out.stream() << text;
   out.commit();
+}
+
+const std::vector<std::string>& survey_dir_files() {
+  static const std::vector<std::string> files = {"survey.yaml",   "nav.csv",  "pings.csv",
+                                                  "nav_truth.csv", "sim.yaml", "spikes.csv"};
+  return files;
 }
 
 void write_survey_dir(const Survey& survey, const fs::path& dir) {
@@ -191,12 +237,15 @@ void write_survey_dir(const Survey& survey, const fs::path& dir) {
   os << "ping,time,beam,along,across,depth,flag\n";
   std::string chunk;
   chunk.reserve(1 << 20);
-  char buf[160];
   for (const Ping& p : survey.pings) {
     for (const Beam& b : p.beams) {
-      const int n = std::snprintf(buf, sizeof buf, "%ld,%.4f,%d,%.3f,%.3f,%.3f,%d\n", p.id, p.time,
-                                  b.beam, b.along, b.across, b.depth, b.flag);
-      chunk.append(buf, static_cast<std::size_t>(n));
+      append_int(chunk, p.id), chunk += ',';
+      append_fixed(chunk, p.time, 4), chunk += ',';
+      append_int(chunk, b.beam), chunk += ',';
+      append_fixed(chunk, b.along, 3), chunk += ',';
+      append_fixed(chunk, b.across, 3), chunk += ',';
+      append_fixed(chunk, b.depth, 3), chunk += ',';
+      append_int(chunk, b.flag), chunk += '\n';
     }
     if (chunk.size() > (1 << 20) - 4096) {
       os << chunk;

@@ -14,6 +14,7 @@
 #include "io/gsf.hpp"
 #include "io/kmall.hpp"
 #include "io/kongsberg_all.hpp"
+#include "io/vendor_gates.hpp"
 
 namespace slam {
 namespace {
@@ -168,13 +169,17 @@ VendorFile read_vendor_file(const std::filesystem::path& file) {
   VendorFormat f = format_by_magic(data.data(), data.size());
   if (f == VendorFormat::kUnknown) f = format_by_extension(file);
   const std::string name = file.string();
+  auto gated = [](VendorFile v) {
+    gate_vendor_file(v);
+    return v;
+  };
   switch (f) {
     case VendorFormat::kKongsbergAll:
-      return parse_kongsberg_all(data.data(), data.size(), name);
+      return gated(parse_kongsberg_all(data.data(), data.size(), name));
     case VendorFormat::kKmall:
-      return parse_kmall(data.data(), data.size(), name);
+      return gated(parse_kmall(data.data(), data.size(), name));
     case VendorFormat::kGsf:
-      return parse_gsf(data.data(), data.size(), name);
+      return gated(parse_gsf(data.data(), data.size(), name));
     default:
       break;
   }
@@ -246,6 +251,7 @@ Survey read_vendor_files(const std::vector<std::filesystem::path>& paths,
       r.pings = static_cast<long>(f.pings.size());
       r.fixes = static_cast<long>(f.fixes.size());
       r.attitude_samples = static_cast<long>(f.attitude.size());
+      r.gates = f.gates;
       report->files.push_back(std::move(r));
       report->skipped.insert(report->skipped.end(), f.skipped.begin(), f.skipped.end());
     }
@@ -276,9 +282,12 @@ Survey load_vendor_survey(const std::filesystem::path& path, const VendorReadOpt
                               "directory holding such files");
   VendorReadReport report;
   Survey s = read_vendor_files(files, options, &report);
-  if (log)
+  if (log) {
     for (const SkippedRecord& r : report.skipped)
       *log << "warning: " << r.file << ": byte " << r.offset << ": " << r.why << " (skipped)\n";
+    for (const VendorFileReport& f : report.files)
+      if (f.gates.total() > 0) *log << "warning: " << f.gates.summary() << "\n";
+  }
   return s;
 }
 

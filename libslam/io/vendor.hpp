@@ -29,6 +29,7 @@ struct VendorFileReport {
   long records_read = 0;  ///< records parsed and used or counted
   long pings = 0, fixes = 0, attitude_samples = 0;
   std::map<std::string, long> records;  ///< by record type name
+  GateReport gates;                     ///< implausible values dropped (never kept)
 };
 
 struct VendorReadReport {
@@ -41,7 +42,8 @@ struct VendorReadOptions {
   int utm_zone = 0;  ///< 1..60 to force a zone; 0: the zone of the first position
 };
 
-/// Reads and parses one file (no georeferencing). Throws InputError naming the file if
+/// Reads and parses one file (no georeferencing) and applies the plausibility gates
+/// (io/vendor_gates.hpp; what they dropped is in the result's `gates`). Throws InputError naming the file if
 /// it cannot be read or is not one of the formats at all.
 VendorFile read_vendor_file(const std::filesystem::path& file);
 

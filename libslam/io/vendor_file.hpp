@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/survey.hpp"
+#include "io/plausibility.hpp"
 
 namespace slam {
 
@@ -62,6 +63,7 @@ struct VendorFile {
   std::map<std::string, std::string> installation;  ///< installation / processing parameters
   std::map<std::string, long> records;              ///< records read, by type name
   std::vector<SkippedRecord> skipped;
+  GateReport gates;  ///< implausible values dropped after parsing (io/vendor_gates.hpp)
   long svp_profiles = 0;
 };
 
