@@ -2,12 +2,17 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
+#include <map>
 #include <set>
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/text_format.hpp"
+#include "registration/registration.hpp"
 
 namespace slam {
+namespace fs = std::filesystem;
 namespace {
 
 // ---- One function per struct: the list of its keys. -------------------------------
@@ -126,6 +131,17 @@ class Reader {
     if (node_ && !node_.IsNull() && !node_.IsMap())
       throw ConfigError(prefix_.empty() ? "(top level)" : prefix_.substr(0, prefix_.size() - 1),
                         "expected a mapping");
+    if (!node_ || !node_.IsMap()) return;
+    std::map<std::string, int> seen;  // yaml-cpp keeps the first of duplicated keys silently
+    for (const auto& kv : node_) {
+      if (!kv.first.IsScalar()) throw ConfigError(prefix_ + "?", "a key must be a name");
+      const std::string k = kv.first.as<std::string>();
+      const int line = kv.first.Mark().line + 1;
+      const auto [it, fresh] = seen.emplace(k, line);
+      if (!fresh)
+        throw ConfigError(prefix_ + k, "given twice (lines " + std::to_string(it->second) +
+                                           " and " + std::to_string(line) + ")");
+    }
   }
   template <class T> void operator()(const char* key, T& value) {
     known_.insert(key);
@@ -133,8 +149,9 @@ class Reader {
     try {
       convert(node_[key], value);
     } catch (const YAML::Exception&) {
-      throw ConfigError(prefix_ + key, "bad value '" + YAML::Dump(node_[key]) + "'");
+      throw ConfigError(prefix_ + key, "bad value '" + echo(YAML::Dump(node_[key])) + "'");
     }
+    check_number(prefix_ + key, value);
   }
   template <class S> void section(const char* key, S& s) {
     known_.insert(key);
@@ -151,6 +168,14 @@ class Reader {
   }
 
  private:
+  // Every number is finite and every count non-negative (ranges per key: validate_ranges()).
+  static void check_number(const std::string& key, double v) {
+    if (!std::isfinite(v)) throw ConfigError(key, "must be a finite number");
+  }
+  static void check_number(const std::string& key, int v) {
+    if (v < 0) throw ConfigError(key, "must not be negative");
+  }
+  template <class T> static void check_number(const std::string&, const T&) {}
   template <class T> static void convert(const YAML::Node& n, T& v) {
     if (!n.IsScalar()) throw YAML::Exception(YAML::Mark(), "not a scalar");
     v = n.as<T>();
@@ -196,18 +221,82 @@ class Writer {
   YAML::Emitter& out_;
 };
 
+/// An enum-like key: the value must be one of `allowed`, listed in the error.
+void one_of(const char* key, const std::string& value, const std::vector<std::string>& allowed) {
+  for (const std::string& a : allowed)
+    if (value == a) return;
+  std::string list;
+  for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
+  throw ConfigError(key, "unknown value '" + echo(value) + "' (allowed: " + list + ")");
+}
+
+void validate_choices(const PipelineConfig& c) {
+  one_of("submaps.split", c.submaps.split, {"turns", "pings", "length"});
+  one_of("registration.method", c.registration.method, registration_methods());
+  one_of("registration.robust_kernel", c.registration.robust_kernel,
+         {"none", "huber", "cauchy", "geman-mcclure"});
+  one_of("registration.covariance_model", c.registration.covariance_model,
+         {"censi", "point-to-plane", "hessian"});
+  one_of("coarse.method", c.coarse.method, {"none", "landmark", "heightfield", "auto"});
+  one_of("point_noise.attach", c.point_noise.attach, {"auto", "always", "never"});
+  one_of("graph.loss", c.graph.loss, {"none", "huber", "cauchy"});
+  one_of("evaluation.mode", c.evaluation.mode, {"point", "surface"});
+}
+
+void at_least(const char* key, double v, double min) {
+  if (!(v >= min)) throw ConfigError(key, "must be at least " + fixed(min, min == std::floor(min) ? 0 : 3));
+}
+void positive(const char* key, double v) {
+  if (!(v > 0)) throw ConfigError(key, "must be positive");
+}
+
+/// Counts that must be positive and sizes that must be > 0 (finiteness and non-negative
+/// integers are checked for every key as it is read).
+void validate_ranges(const PipelineConfig& c) {
+  at_least("submaps.max_pings", c.submaps.max_pings, 1);
+  positive("submaps.max_length", c.submaps.max_length);
+  positive("submaps.turn_threshold", c.submaps.turn_threshold);
+  positive("submaps.max_time_gap", c.submaps.max_time_gap);
+  positive("spike_filter.cell_size", c.spike_filter.cell_size);
+  positive("spike_filter.k_mad", c.spike_filter.k_mad);
+  const RegistrationSettings& r = c.registration;
+  at_least("registration.max_iterations", r.max_iterations, 1);
+  at_least("registration.inner_iterations", r.inner_iterations, 1);
+  at_least("registration.num_neighbors", r.num_neighbors, 3);
+  at_least("registration.voxel_size", r.voxel_size, 0);
+  positive("registration.kernel_scale", r.kernel_scale);
+  positive("registration.trim_fraction", r.trim_fraction);
+  if (r.trim_fraction > 1) throw ConfigError("registration.trim_fraction", "must be at most 1");
+  positive("registration.ndt_resolution", r.ndt_resolution);
+  positive("registration.covariance_scale", r.covariance_scale);
+  at_least("graph.max_iterations", c.graph.max_iterations, 1);
+  positive("graph.loss_scale", c.graph.loss_scale);
+  positive("graph.function_tolerance", c.graph.function_tolerance);
+  positive("validation.covariance_scale", c.validation.covariance_scale);
+  if (c.validation.inject_wrong_loops > 1)
+    throw ConfigError("validation.inject_wrong_loops", "must be a fraction 0 to 1");
+}
+
 }  // namespace
 
 PipelineConfig load_pipeline_config(const std::filesystem::path& file,
                                     const std::vector<std::string>& overrides) {
   YAML::Node root;
   if (!file.empty()) {
+    std::error_code ec;
+    if (fs::is_directory(file, ec))
+      throw InputError::in_file(file.string(), "is a directory, not a configuration file");
+    if (!fs::exists(file, ec))
+      throw InputError::in_file(file.string(), "no such configuration file");
     try {
       root = YAML::LoadFile(file.string());
     } catch (const YAML::BadFile&) {
       throw InputError::in_file(file.string(), "cannot read configuration file");
     } catch (const YAML::Exception& e) {
       throw InputError::at_line(file.string(), e.mark.line + 1, e.msg);
+    } catch (const std::exception& e) {  // e.g. basic_filebuf::underflow on an unreadable file
+      throw InputError::in_file(file.string(), std::string("cannot read configuration file: ") +
+                                                   e.what());
     }
   }
   if (!root || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
@@ -216,6 +305,8 @@ PipelineConfig load_pipeline_config(const std::filesystem::path& file,
     if (eq == std::string::npos || eq == 0)
       throw ConfigError(o, "--set expects key=value (e.g. registration.method=icp)");
     const std::string key = o.substr(0, eq), value = o.substr(eq + 1);
+    if (o.find_first_of("\n\r") != std::string::npos)
+      throw ConfigError(echo(key), "--set value must be one line (it contains a newline)");
     std::vector<std::string> parts;
     std::stringstream ss(key);
     for (std::string p; std::getline(ss, p, '.');) parts.push_back(p);
@@ -228,13 +319,25 @@ PipelineConfig load_pipeline_config(const std::filesystem::path& file,
       n.reset(child);
       if (!n.IsMap()) throw ConfigError(key, "'" + parts[i] + "' is not a section");
     }
-    n[parts.back()] = YAML::Load(value);
+    YAML::Node parsed;
+    try {
+      parsed = YAML::Load(value);
+    } catch (const YAML::Exception& e) {
+      throw ConfigError(key, "--set value '" + echo(value) + "' is not valid YAML: " + e.msg);
+    }
+    if (!parsed.IsScalar() && !parsed.IsSequence() && !parsed.IsNull())
+      throw ConfigError(key, "--set value '" + echo(value) + "' must be a scalar or a [list]");
+    n[parts.back()] = parsed;
   }
   PipelineConfig config;
   Reader r(root, "");
   fields(r, config);
   r.finish();
-  if (config.num_threads < 1) throw ConfigError("num_threads", "must be at least 1");
+  if (config.num_threads < 1 || config.num_threads > kMaxThreads)
+    throw ConfigError("num_threads", "must be 1 to " + std::to_string(kMaxThreads) + ", got " +
+                                         std::to_string(config.num_threads));
+  validate_choices(config);
+  validate_ranges(config);
   if (config.refine_passes < 0 || config.refine_passes > 10)
     throw ConfigError("refine_passes", "must be 0 to 10");
   if (config.registration.max_correspondence_distance <= 0)

@@ -79,6 +79,10 @@ struct ExportConfig {
   bool write_map = true;       ///< map.ply (can be large)
 };
 
+/// Largest num_threads accepted (docs/configuration.md): more threads than this only add
+/// arenas and stacks on any machine bathyslam targets.
+constexpr int kMaxThreads = 256;
+
 struct PipelineConfig {
   SubmapConfig submaps;
   SpikeFilterConfig spike_filter;  ///< settings of the filters' "spike" stage
@@ -92,7 +96,7 @@ struct PipelineConfig {
   PoseGraphOptions graph;
   ExportConfig output;
   ConsistencyConfig evaluation;
-  int num_threads = 2;  ///< for every parallel stage; answers do not depend on it
+  int num_threads = 2;  ///< for every parallel stage, 1..kMaxThreads; answers do not depend on it
   /// After the incremental pass, register every pair again from the solved graph's poses
   /// and re-solve, this many times (large drift: the first predictions were metres off).
   int refine_passes = 0;
