@@ -3,11 +3,14 @@
 // Optimises a g2o 3-D pose graph (VERTEX_SE3:QUAT / EDGE_SE3:QUAT / FIX) with the project's
 // back-end and reports initial and final cost, g2o's chi2, SE-Sync's objective, iterations
 // and time.
+#include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 
 #include "command.hpp"
 #include "config/config_yaml.hpp"
+#include "core/error.hpp"
 #include "posegraph/g2o_io.hpp"
 #include "posegraph/global_solve.hpp"
 #include "posegraph/sesync_objective.hpp"
@@ -75,13 +78,31 @@ RegisterCommand reg(
         options.objective = a->objective == "ml" ? slam::GlobalSolveOptions::Objective::kMl
                                                  : slam::GlobalSolveOptions::Objective::kChordal;
         options.chordal_init = a->init == "chordal";
-        slam::PoseGraph graph = slam::read_g2o(a->in);
+        std::error_code ec;
+        if (std::filesystem::equivalent(a->in, a->out, ec) || a->in == a->out)
+          throw slam::InputError::in_file(a->out, "--out is the input file; choose another name");
+        slam::G2oReadReport read;
+        slam::PoseGraph graph = slam::read_g2o(a->in, &read);
+        if (read.repaired_information > 0)
+          std::cerr << "bathyslam optimize: warning: " << a->in << ": " << read.repaired_information
+                    << " edge(s) with an information matrix that is not positive definite (first "
+                       "at line "
+                    << read.first_repaired_line
+                    << "): translation-rotation cross terms dropped, blocks kept\n";
         const double chi2_0 = slam::g2o_chi2(graph), f_0 = slam::sesync_objective(graph);
         const slam::GlobalSolveResult r = slam::solve_pose_graph_globally(graph, options);
-        slam::write_g2o(graph, a->out);
+        bool finite = std::isfinite(r.g2o_chi2);
+        for (const slam::PoseGraphNode& n : graph.nodes)
+          finite = finite && n.T_world_node.matrix().allFinite();
         print_report(a->in, graph, *a, chi2_0, f_0, r);
+        if (!r.converged || !finite) {  // the help promises: written only on success
+          std::printf("not written  %s (%s)\n", a->out.c_str(),
+                      finite ? "did not converge" : "the solution is not finite");
+          return 3;
+        }
+        slam::write_g2o(graph, a->out);
         std::printf("wrote        %s\n", a->out.c_str());
-        return r.converged ? 0 : 3;
+        return 0;
       };
     });
 

@@ -3,6 +3,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
@@ -72,7 +73,7 @@ void write_pose(std::ostream& out, const Eigen::Isometry3d& T) {
 
 }  // namespace
 
-PoseGraph parse_g2o(std::istream& in, const std::string& name) {
+PoseGraph parse_g2o(std::istream& in, const std::string& name, G2oReadReport* report) {
   PoseGraph g;
   std::unordered_map<int, size_t> index;
   std::vector<long> edge_lines;
@@ -105,7 +106,16 @@ PoseGraph parse_g2o(std::istream& in, const std::string& name) {
       Matrix6d I;
       for (int row = 0, k = 10; row < 6; ++row)
         for (int col = row; col < 6; ++col, ++k) I(row, col) = I(col, row) = r.number(k);
-      if (!is_valid_information(I)) throw r.error("information matrix is not positive definite");
+      if (!is_valid_information(I)) {
+        // Indefinite cross terms with usable diagonal blocks: keep the blocks.
+        const Matrix6d B = block_diagonal_information(I);
+        if (!is_valid_information(B))
+          throw r.error(
+              "information matrix is not positive definite, nor are its translation and "
+              "rotation blocks");
+        I = B;
+        if (report && report->repaired_information++ == 0) report->first_repaired_line = r.line;
+      }
       e.information = information_from_g2o(I);
       e.is_loop = std::abs(e.to - e.from) != 1;
       e.label = "g2o " + std::to_string(e.from) + "-" + std::to_string(e.to);
@@ -134,10 +144,12 @@ PoseGraph parse_g2o(std::istream& in, const std::string& name) {
   return g;
 }
 
-PoseGraph read_g2o(const std::string& path) {
+PoseGraph read_g2o(const std::string& path, G2oReadReport* report) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw InputError::in_file(path, "is a directory");
   std::ifstream in(path);
   if (!in) throw InputError::in_file(path, "cannot open");
-  return parse_g2o(in, path);
+  return parse_g2o(in, path, report);
 }
 
 void write_g2o(const PoseGraph& graph, std::ostream& out) {

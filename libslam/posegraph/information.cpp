@@ -31,6 +31,13 @@ bool is_valid_information(const Matrix6d& information) {
   return llt.info() == Eigen::Success && llt.matrixL().toDenseMatrix().diagonal().minCoeff() > 0;
 }
 
+Matrix6d block_diagonal_information(const Matrix6d& information) {
+  Matrix6d B = information;
+  B.topRightCorner<3, 3>().setZero();
+  B.bottomLeftCorner<3, 3>().setZero();
+  return B;
+}
+
 template <int N>
 static Eigen::Matrix<double, N, N> sqrt_upper(const Eigen::Matrix<double, N, N>& information) {
   Eigen::LLT<Eigen::Matrix<double, N, N>> llt(information);

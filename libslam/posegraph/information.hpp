@@ -17,6 +17,10 @@ Matrix6d information_to_g2o(const Matrix6d& information_ours);
 /// True if symmetric (relative 1e-9) and positive definite.
 bool is_valid_information(const Matrix6d& information);
 
+/// The information with its translation-rotation cross terms (blocks (0..2, 3..5) and
+/// (3..5, 0..2)) set to zero.
+Matrix6d block_diagonal_information(const Matrix6d& information);
+
 /// Upper square-root factor U = L^T of information = L L^T, so |U e|^2 = e^T information e.
 Matrix6d information_sqrt_upper(const Matrix6d& information);
 Eigen::Matrix4d information_sqrt_upper(const Eigen::Matrix4d& information);

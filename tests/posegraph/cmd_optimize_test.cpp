@@ -87,10 +87,11 @@ TEST_F(CmdOptimize, ConfigGraphSectionApplies) {
   const Outcome o =
       run("optimize --g2o " + in + " --out " + out.string() + " --config " + cfg.string(),
           dir_ / "log.txt");
-  EXPECT_EQ(o.code, 3) << o.out;  // one iteration: not converged, result still written
+  EXPECT_EQ(o.code, 3) << o.out;  // one iteration: not converged, nothing written
   EXPECT_NE(o.out.find("iterations   1\n"), std::string::npos) << o.out;
   EXPECT_NE(o.out.find("converged    no"), std::string::npos) << o.out;
-  EXPECT_TRUE(fs::exists(out));
+  EXPECT_NE(o.out.find("not written"), std::string::npos) << o.out;
+  EXPECT_FALSE(fs::exists(out));
 
   std::ofstream(cfg) << "graph:\n  max_iteration: 5\n";
   const fs::path out2 = dir_ / "never.g2o";
