@@ -1,6 +1,7 @@
-# libFuzzer targets, one per vendor reader (option BATHYSLAM_BUILD_FUZZERS, clang only).
-# Each target compiles the reader sources itself with AddressSanitizer + UBSan, so the
-# rest of the library (Ceres, GDAL, ...) is not rebuilt instrumented. Run: scripts/fuzz.sh
+# libFuzzer targets (option BATHYSLAM_BUILD_FUZZERS, clang only): one per vendor reader, the
+# interchange CSV survey, the YAML configuration and the g2o reader. Each target compiles the
+# sources under test itself with AddressSanitizer + UBSan; the rest of the library (Ceres,
+# GDAL, ...) is linked uninstrumented. Run: scripts/fuzz.sh
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "BATHYSLAM_BUILD_FUZZERS needs clang: configure with CC=clang CXX=clang++")
 endif()
@@ -10,7 +11,8 @@ set(FUZZ_SOURCES
     ${PROJECT_SOURCE_DIR}/libslam/io/kongsberg_all.cpp ${PROJECT_SOURCE_DIR}/libslam/io/kmall.cpp
     ${PROJECT_SOURCE_DIR}/libslam/io/gsf.cpp ${PROJECT_SOURCE_DIR}/libslam/io/vendor.cpp
     ${PROJECT_SOURCE_DIR}/libslam/io/vendor_summary.cpp ${PROJECT_SOURCE_DIR}/libslam/core/georef.cpp
-    ${PROJECT_SOURCE_DIR}/libslam/core/survey.cpp)
+    ${PROJECT_SOURCE_DIR}/libslam/core/survey.cpp ${PROJECT_SOURCE_DIR}/libslam/io/vendor_gates.cpp
+    ${PROJECT_SOURCE_DIR}/libslam/io/plausibility.cpp)
 add_library(fuzz_readers OBJECT ${FUZZ_SOURCES})
 target_include_directories(fuzz_readers PRIVATE ${PROJECT_SOURCE_DIR}/libslam
                                                 ${GEOGRAPHICLIB_INCLUDE_DIR})
@@ -26,4 +28,22 @@ foreach(reader kongsberg_all kmall gsf)
                                                bathyslam_warnings)
   target_compile_options(fuzz_${reader} PRIVATE ${FUZZ_FLAGS})
   target_link_options(fuzz_${reader} PRIVATE ${FUZZ_FLAGS})
+endforeach()
+
+# Targets over parts that need the rest of the library: the instrumented sources are linked
+# before libslam, so their symbols are the ones used.
+set(FUZZ_LIB_TARGETS
+    "survey_csv:io/survey_csv.cpp io/csv_reader.cpp io/plausibility.cpp"
+    "config_yaml:config/config_yaml.cpp"
+    "g2o:posegraph/g2o_io.cpp posegraph/information.cpp")
+foreach(entry ${FUZZ_LIB_TARGETS})
+  string(REPLACE ":" ";" parts "${entry}")
+  list(GET parts 0 name)
+  list(GET parts 1 files)
+  separate_arguments(files)
+  list(TRANSFORM files PREPEND ${PROJECT_SOURCE_DIR}/libslam/)
+  add_executable(fuzz_${name} fuzz_${name}.cpp ${files})
+  target_link_libraries(fuzz_${name} PRIVATE slam::slam yaml-cpp bathyslam_warnings)
+  target_compile_options(fuzz_${name} PRIVATE ${FUZZ_FLAGS})
+  target_link_options(fuzz_${name} PRIVATE ${FUZZ_FLAGS})
 endforeach()

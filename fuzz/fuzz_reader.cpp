@@ -1,5 +1,5 @@
 // libFuzzer entry for one vendor reader (FUZZ_PARSE = parse_kongsberg_all, parse_kmall or
-// parse_gsf): parse, summarise and georeference arbitrary bytes. An InputError (not the
+// parse_gsf): parse, gate, summarise and georeference arbitrary bytes. An InputError (not the
 // format, nothing to georeference) is a valid outcome; anything else, a sanitizer report
 // or a broken invariant is a bug.
 #include <cmath>
@@ -11,6 +11,7 @@
 #include "io/kmall.hpp"
 #include "io/kongsberg_all.hpp"
 #include "io/vendor.hpp"
+#include "io/vendor_gates.hpp"
 #include "io/vendor_summary.hpp"
 
 namespace {
@@ -28,6 +29,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       check(std::isfinite(p.time));
       for (const slam::Beam& b : p.beams) check(std::isfinite(b.depth) && std::isfinite(b.across));
     }
+    slam::gate_vendor_file(f);  // as read_vendor_file() does
+    for (const slam::VendorPing& p : f.pings)
+      for (const slam::Beam& b : p.beams) check(slam::beam_problem(b) == nullptr);
     slam::summarize(f);
     std::vector<slam::VendorFile> files;
     files.push_back(std::move(f));
