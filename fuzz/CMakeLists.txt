@@ -30,20 +30,26 @@ foreach(reader kongsberg_all kmall gsf)
   target_link_options(fuzz_${reader} PRIVATE ${FUZZ_FLAGS})
 endforeach()
 
-# Targets over parts that need the rest of the library: the instrumented sources are linked
-# before libslam, so their symbols are the ones used.
-set(FUZZ_LIB_TARGETS
-    "survey_csv:io/survey_csv.cpp io/csv_reader.cpp io/plausibility.cpp"
-    "config_yaml:config/config_yaml.cpp"
-    "g2o:posegraph/g2o_io.cpp posegraph/information.cpp")
-foreach(entry ${FUZZ_LIB_TARGETS})
+# Targets over other parts: the CSV survey and g2o readers compile their (few) sources
+# instrumented; the YAML configuration validates through most modules, so the instrumented
+# config_yaml.cpp is linked before the uninstrumented library (its symbols are the ones used).
+set(FUZZ_OTHER_TARGETS
+    "survey_csv:io/survey_csv.cpp io/csv_reader.cpp io/plausibility.cpp core/atomic_file.cpp core/georef.cpp core/survey.cpp"
+    "g2o:posegraph/g2o_io.cpp posegraph/information.cpp posegraph/pose_graph.cpp posegraph/solver_threads.cpp core/atomic_file.cpp"
+    "config_yaml:config/config_yaml.cpp")
+foreach(entry ${FUZZ_OTHER_TARGETS})
   string(REPLACE ":" ";" parts "${entry}")
   list(GET parts 0 name)
   list(GET parts 1 files)
   separate_arguments(files)
   list(TRANSFORM files PREPEND ${PROJECT_SOURCE_DIR}/libslam/)
   add_executable(fuzz_${name} fuzz_${name}.cpp ${files})
-  target_link_libraries(fuzz_${name} PRIVATE slam::slam yaml-cpp bathyslam_warnings)
+  target_include_directories(fuzz_${name} PRIVATE ${PROJECT_SOURCE_DIR}/libslam
+                                                  ${GEOGRAPHICLIB_INCLUDE_DIR})
+  target_link_libraries(fuzz_${name} PRIVATE Eigen3::Eigen yaml-cpp ${GEOGRAPHICLIB_LIBRARY}
+                                             bathyslam_warnings)
   target_compile_options(fuzz_${name} PRIVATE ${FUZZ_FLAGS})
   target_link_options(fuzz_${name} PRIVATE ${FUZZ_FLAGS})
 endforeach()
+target_link_libraries(fuzz_g2o PRIVATE Ceres::ceres OpenMP::OpenMP_CXX)
+target_link_libraries(fuzz_config_yaml PRIVATE slam::slam)

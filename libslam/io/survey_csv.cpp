@@ -46,8 +46,16 @@ std::vector<NavSample> read_nav_csv(const fs::path& file, GeoReference& geo, boo
     if (latlon) {
       if (a < -90 || a > 90) csv.fail("column 'lat': out of range");
       if (b < -180 || b > 180) csv.fail("column 'lon': out of range");
-      if (!geo.valid) geo = make_georeference(a, b);
-      const Eigen::Vector2d xy = latlon_to_local(geo, a, b);
+      Eigen::Vector2d xy;
+      try {
+        if (!geo.valid) geo = make_georeference(a, b);
+        xy = latlon_to_local(geo, a, b);
+      } catch (const InputError& e) {
+        csv.fail(e.what());
+      } catch (const std::exception& e) {  // GeographicLib: outside the survey's UTM zone
+        csv.fail("lat, lon cannot be projected into UTM zone " + std::to_string(geo.utm_zone) +
+                 ": " + e.what());
+      }
       s.x = xy.x();
       s.y = xy.y();
     } else {
@@ -197,7 +205,13 @@ void write_nav_csv(const fs::path& file, const std::vector<NavSample>& nav, bool
     double a = n.x, b = n.y;
     int ab_decimals = 4;
     if (latlon) {
-      const Eigen::Vector2d ll = local_to_latlon(geo, n.x, n.y);
+      Eigen::Vector2d ll;
+      try {
+        ll = local_to_latlon(geo, n.x, n.y);
+      } catch (const std::exception& e) {  // GeographicLib: far outside the UTM zone
+        throw InputError::in_file(file.string(), "position at time " + fixed(n.time, 3) +
+                                                     " cannot be written as lat, lon: " + e.what());
+      }
       a = ll.x(), b = ll.y(), ab_decimals = 9;
     }
     append_fixed(text, n.time, 4), text += ',';

@@ -162,6 +162,15 @@ TEST(HostileCsv, LongTextFieldIsEchoedCapped) {
   EXPECT_LT(e.size(), 600u);
 }
 
+TEST(HostileCsv, PositionOutsideTheSurveysUtmZoneNamesItsLine) {
+  TempDir d;
+  write_file(d / "nav.csv", "time,lat,lon,depth,heading\n100,51.1,2.9,0,0\n101,89.5,2.9,0,0\n");
+  write_file(d / "pings.csv", kPings);
+  const std::string e = error_of([&] { read_survey_dir(d.path()); });
+  EXPECT_NE(e.find("nav.csv:3: lat, lon cannot be projected into UTM zone 31"), std::string::npos)
+      << e;
+}
+
 TEST(HostileCsv, GroundTruthNotCoveringTheNavigationIsRefused) {
   TempDir d;
   write_file(d / "nav.csv", kNav);
