@@ -35,7 +35,7 @@ endforeach()
 # config_yaml.cpp is linked before the uninstrumented library (its symbols are the ones used).
 set(FUZZ_OTHER_TARGETS
     "survey_csv:io/survey_csv.cpp io/csv_reader.cpp io/plausibility.cpp core/atomic_file.cpp core/georef.cpp core/survey.cpp"
-    "g2o:posegraph/g2o_io.cpp posegraph/information.cpp posegraph/pose_graph.cpp posegraph/solver_threads.cpp core/atomic_file.cpp"
+    "g2o:posegraph/g2o_io.cpp posegraph/information.cpp posegraph/pose_graph.cpp posegraph/solver_threads.cpp posegraph/edge_residual.cpp posegraph/sesync_objective.cpp core/atomic_file.cpp"
     "config_yaml:config/config_yaml.cpp")
 foreach(entry ${FUZZ_OTHER_TARGETS})
   string(REPLACE ":" ";" parts "${entry}")

@@ -16,6 +16,12 @@
 #include "io/survey_csv.hpp"
 
 namespace {
+/// tmpfs when there is one: one input is a few file writes and reads.
+std::filesystem::path scratch() {
+  std::error_code ec;
+  return std::filesystem::is_directory("/dev/shm", ec) ? std::filesystem::path("/dev/shm")
+                                                      : std::filesystem::temp_directory_path();
+}
 void check(bool ok) {
   if (!ok) std::abort();
 }
@@ -27,7 +33,7 @@ void put(const std::filesystem::path& p, const char* data, std::size_t n) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / ("bathyslam-fuzz-csv-" + std::to_string(::getpid()));
+      scratch() / ("bathyslam-fuzz-csv-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const char* text = reinterpret_cast<const char*>(data);
   const std::string_view all(text, size);
