@@ -118,7 +118,7 @@ void put_bytes(const fs::path& p, const std::vector<char>& b) {
   write_file(p, std::string(b.begin(), b.end()));
 }
 
-TEST(HostileVendor, ImplausiblePingTimesAndTransducerDepthAreDroppedWithOffsets) {
+TEST(HostileVendor, ImplausibleTimesDepthAndAcrossDistanceAreDroppedWithOffsets) {
   const fs::path src = sample("kongsberg-kmall/em2042_ostend.kmall");
   REQUIRE_FILE(src);
   const slam::VendorFile clean = slam::read_vendor_file(src);
@@ -133,11 +133,28 @@ TEST(HostileVendor, ImplausiblePingTimesAndTransducerDepthAreDroppedWithOffsets)
   std::memcpy(&info, &b[clean.pings[5].offset + 24], 2);
   const float big = 1e30f;
   std::memcpy(&b[clean.pings[5].offset + 24 + info + 104], &big, 4);
+  // Ping 2, first sounding: across-track 4.5e19 m (one flipped exponent bit). Offsets as in
+  // the #MRZ layout: pingInfo, sectors, rxInfo, extra classes, soundings (y at +100).
+  auto u16 = [&](std::size_t at) {
+    std::uint16_t v = 0;
+    std::memcpy(&v, &b[at], 2);
+    return std::size_t{v};
+  };
+  const std::size_t body = clean.pings[2].offset + 24, pinfo = u16(body);
+  const std::size_t rx = pinfo + u16(body + pinfo) + u16(body + pinfo + 92) * u16(body + pinfo + 94);
+  const std::size_t snd = rx + u16(body + rx) + u16(body + rx + 28) * u16(body + rx + 30);
+  const float far = 4.5e19f;
+  std::memcpy(&b[body + snd + 100], &far, 4);
   TempDir d;
   put_bytes(d / "damaged.kmall", b);
   const auto r = run_bathyslam("info " + q(d / "damaged.kmall"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find(std::to_string(clean.gates.total() + 3) + " implausible value(s) rejected"),
+  EXPECT_NE(r.output.find("byte " + std::to_string(clean.pings[2].offset) + " (ping " +
+                          std::to_string(clean.pings[2].id) +
+                          ", beam 0): across-track distance impossible at its depth"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find(std::to_string(clean.gates.total() + 4) + " implausible value(s) rejected"),
             std::string::npos)
       << r.output;
   EXPECT_NE(r.output.find("byte " + std::to_string(clean.pings[1].offset) +
@@ -150,6 +167,7 @@ TEST(HostileVendor, ImplausiblePingTimesAndTransducerDepthAreDroppedWithOffsets)
       << r.output;
   const slam::VendorFile gated = slam::read_vendor_file(d / "damaged.kmall");
   EXPECT_EQ(gated.pings.size(), clean.pings.size() - 3);
+  EXPECT_EQ(gated.pings[1].beams.size() + 1, clean.pings[2].beams.size());
 }
 
 TEST(HostileVendor, FileConcatenatedWithItselfGivesEachPingOnce) {
