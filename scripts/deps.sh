@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages bathyslam needs, only those missing. Idempotent.
+# usage: scripts/deps.sh [--tests]
 set -euo pipefail
 PACKAGES=(
   cmake make g++ pkg-config
@@ -8,6 +9,11 @@ PACKAGES=(
   libgeographiclib-dev libyaml-cpp-dev libgdal-dev
   libnanoflann-dev libtbb-dev libcli11-dev libgtest-dev
 )
+# With --tests also what only the test suite needs: the report_in_chromium test opens
+# report.html in headless Chromium (scripts/test.sh asks for these; the demo does not).
+if [ "${1:-}" = "--tests" ]; then
+  PACKAGES+=(chromium python3)
+fi
 missing=()
 for p in "${PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -20,3 +20,23 @@ foreach(dir ${TEST_MODULES})
     endif()
   endif()
 endforeach()
+
+# test_report decodes the map images again (GDAL's PNG driver).
+if(TARGET test_report)
+  target_link_libraries(test_report PRIVATE GDAL::GDAL)
+endif()
+
+# The QC report in a real browser: a small pockmarks survey simulated and run, its
+# report.html drawn again by `bathyslam report` (byte-identical), then opened in headless
+# Chromium (tests/browser/check_report.py). Skipped, loudly, where Chromium is missing.
+# Screenshots stay in build/tests/report_in_chromium/screenshots for a person to look at.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME report_in_chromium
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/browser/report_in_chromium.sh
+                   $<TARGET_FILE:bathyslam> ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/report_in_chromium)
+  set_tests_properties(report_in_chromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+else()
+  message(WARNING "python3 not found: the report_in_chromium test is not registered")
+endif()

@@ -3,9 +3,11 @@
 
 #include "command.hpp"
 #include "config/config_yaml.hpp"
+#include "core/progress.hpp"
 #include "io/load_survey.hpp"
 #include "pipeline/run_outputs.hpp"
 #include "pipeline/survey_defaults.hpp"
+#include "report/report.hpp"
 #include "sim/simulator.hpp"
 
 namespace bathyslam_app {
@@ -16,6 +18,25 @@ struct RunArgs {
   std::vector<std::string> set;
   bool quiet = false;
 };
+
+// Shell-quoted if needed, so the line in the report can be pasted back.
+std::string quoted(const std::string& s) {
+  if (!s.empty() && s.find_first_of(" \t'\"\\$`;&|<>()*?") == std::string::npos) return s;
+  std::string q = "'";
+  for (const char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+slam::RunInfo run_info(const RunArgs& a) {
+  slam::RunInfo info;
+  info.survey_path = a.survey;
+  info.command_line = "bathyslam run --survey " + quoted(a.survey);
+  if (!a.config.empty()) info.command_line += " --config " + quoted(a.config);
+  info.command_line += " --out " + quoted(a.out);
+  for (const std::string& s : a.set) info.command_line += " --set " + quoted(s);
+  if (a.quiet) info.command_line += " --quiet";
+  return info;
+}
 
 RegisterCommand reg("run", "Run the whole pipeline on a survey and export the corrected map",
                     [](CLI::App& sub) {
@@ -33,6 +54,7 @@ RegisterCommand reg("run", "Run the whole pipeline on a survey and export the co
     slam::PipelineConfig cfg;
     if (!a->config.empty()) cfg = slam::load_pipeline_config(a->config, a->set);
     else slam::load_pipeline_config("", a->set);  // --set errors before the (slow) read
+    slam::set_progress_style(slam::progress_style_for_stderr(a->quiet));
     const slam::Survey survey = slam::load_survey(a->survey);
     std::cerr << "survey " << survey.name << ": " << survey.pings.size() << " pings, "
               << survey.sounding_count() << " valid soundings, " << survey.nav.size()
@@ -51,8 +73,9 @@ RegisterCommand reg("run", "Run the whole pipeline on a survey and export the co
     const std::function<double(double, double)> seabed = slam::simulated_seabed(a->survey);
     const bool quiet = a->quiet;
     const slam::PipelineResult r = slam::run_pipeline(
-        survey, cfg, [quiet](const std::string& s) { if (!quiet) std::cerr << s << "\n"; }, seabed);
+        survey, cfg, [quiet](const std::string& s) { if (!quiet) slam::progress_message(s); }, seabed);
     slam::write_run_outputs(a->out, survey, cfg, r, config_comment);
+    const slam::ReportSummary report = slam::write_run_report(a->out, survey, cfg, r, run_info(*a));
     for (const std::string& w : r.warnings) std::cout << "warning: " << w << "\n";
     int accepted = 0;
     for (const auto& p : r.pairs) accepted += p.accepted;
@@ -60,7 +83,9 @@ RegisterCommand reg("run", "Run the whole pipeline on a survey and export the co
               << accepted << " registrations accepted, " << r.times.total << " s\n\n"
               << slam::summary_table(r) << "\noutputs in " << a->out
               << ": nav_corrected.csv submaps.csv pairs.csv"
-              << (cfg.output.write_map ? " map.ply" : "") << " dem.tif metrics.json config.yaml\n";
+              << (cfg.output.write_map ? " map.ply" : "") << " dem.tif metrics.json config.yaml\n"
+              << "QC report: " << report.file.string() << " (open it in a web browser; drawn in "
+              << report.seconds << " s)\n";
     return 0;
   };
 });

@@ -126,9 +126,13 @@ ConsistencyResult consistency_error(const std::vector<std::vector<Eigen::Vector3
     cell_err[static_cast<std::size_t>(k)] = worst;
   }
   ConsistencyResult r;
+  r.cell_size = c.cell_size;
   double ss = 0, s1 = 0;
-  for (double v : cell_err) {
+  for (std::size_t k = 0; k < keys.size(); ++k) {
+    const double v = cell_err[k];
     if (v < 0) continue;
+    r.per_cell.push_back({static_cast<std::int32_t>(keys[k] >> 32),
+                          static_cast<std::int32_t>(keys[k] & 0xffffffff), static_cast<float>(v)});
     ++r.cells;
     ss += v * v;
     s1 += v;

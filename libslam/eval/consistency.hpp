@@ -11,6 +11,7 @@
 // holds no plane of the other submap (fewer than 3 non-collinear points) are not scored;
 // cells left without a scored point do not count.
 #include <Eigen/Core>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -24,9 +25,17 @@ struct ConsistencyConfig {
 /// Throws ConfigError (key prefix `prefix`, e.g. "evaluation.") on a bad value.
 void validate(const ConsistencyConfig& config, const char* prefix);
 
+/// One scored cell: its grid index (x in [ix, ix+1) * cell_size, same for y) and error.
+struct ConsistencyCell {
+  std::int32_t ix = 0, iy = 0;
+  float error = 0;  ///< [m]
+};
+
 struct ConsistencyResult {
   double rms = 0, mean = 0, max = 0;  ///< [m]
   int cells = 0;                      ///< cells covered by >= 2 submaps
+  double cell_size = 0;               ///< [m] of the grid below
+  std::vector<ConsistencyCell> per_cell;  ///< every scored cell (the consistency map)
 };
 
 /// `maps[s]` holds the world points of submap s. Deterministic; parallel inside.

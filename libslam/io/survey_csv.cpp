@@ -7,6 +7,7 @@
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/georef.hpp"
+#include "core/progress.hpp"
 #include "io/csv_reader.hpp"
 
 namespace slam {
@@ -101,7 +102,9 @@ std::vector<Ping> read_pings_csv(const fs::path& file) {
   const int c_across = csv.require("across"), c_depth = csv.require("depth");
   const int c_flag = csv.column("flag");
   std::vector<Ping> pings;
+  Progress progress("reading " + file.filename().string(), csv.bytes_total(), "bytes");
   while (csv.next()) {
+    if ((csv.line() & 0xffff) == 0) progress.set_done(csv.bytes_read());
     const long id = csv.integer(c_ping);
     const double t = csv.number(c_time);
     if (pings.empty() || id != pings.back().id) {
@@ -124,6 +127,7 @@ std::vector<Ping> read_pings_csv(const fs::path& file) {
     pings.back().beams.push_back(b);
   }
   if (pings.empty()) throw InputError::in_file(csv.file(), "no pings");
+  progress.set_done(csv.bytes_total());
   return pings;
 }
 

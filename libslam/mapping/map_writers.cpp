@@ -7,10 +7,10 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
-#include <mutex>
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "mapping/raster_geotiff.hpp"
 
 namespace slam {
 
@@ -39,15 +39,8 @@ void write_map_ply(const std::filesystem::path& file,
   out.commit();
 }
 
-namespace {
-void register_gdal() {
-  static std::once_flag once;
-  std::call_once(once, [] { GDALAllRegister(); });
-}
-}  // namespace
-
 DemHeader read_dem_header(const std::filesystem::path& file) {
-  register_gdal();
+  register_gdal_drivers();
   GDALDataset* ds = static_cast<GDALDataset*>(GDALOpen(file.c_str(), GA_ReadOnly));
   if (!ds) throw InputError::in_file(file.string(), "not a raster GDAL can read");
   DemHeader h;
@@ -91,41 +84,14 @@ DemInfo write_dem_geotiff(const std::filesystem::path& file,
       sum[k] += -p.z();
       ++cnt[k];
     }
-  std::vector<float> depth(N, -9999.0f);
+  GridRaster grid;
+  grid.width = info.width, grid.height = info.height, grid.cell_size = cell;
+  grid.x_min = info.x_min, grid.y_max = info.y_max;
+  grid.values.assign(N, grid.nodata);
   for (std::size_t k = 0; k < N; ++k)
-    if (cnt[k] > 0) depth[k] = static_cast<float>(sum[k] / cnt[k]), ++info.filled_cells;
+    if (cnt[k] > 0) grid.values[k] = static_cast<float>(sum[k] / cnt[k]), ++info.filled_cells;
 
-  register_gdal();
-  GDALDriver* drv = GetGDALDriverManager()->GetDriverByName("GTiff");
-  if (!drv) throw InputError("GDAL has no GTiff driver");
-  const std::filesystem::path tmp = temp_sibling(file);
-  char** opts = nullptr;
-  opts = CSLSetNameValue(opts, "COMPRESS", "DEFLATE");
-  GDALDataset* ds = drv->Create(tmp.c_str(), info.width, info.height, 1, GDT_Float32, opts);
-  CSLDestroy(opts);
-  if (!ds) throw InputError::in_file(file.string(), "cannot create GeoTIFF");
-  // Geotransform in projected coordinates when georeferenced, else local metres.
-  const double ox = info.x_min + (geo.valid ? geo.origin_easting : 0.0);
-  const double oy = info.y_max + (geo.valid ? geo.origin_northing : 0.0);
-  double gt[6] = {ox, cell, 0, oy, 0, -cell};
-  ds->SetGeoTransform(gt);
-  if (geo.valid) {
-    OGRSpatialReference srs;
-    srs.importFromEPSG(geo.epsg());
-    ds->SetSpatialRef(&srs);
-  }
-  GDALRasterBand* band = ds->GetRasterBand(1);
-  band->SetNoDataValue(-9999.0);
-  band->SetDescription("depth [m, positive down]");
-  const CPLErr err = band->RasterIO(GF_Write, 0, 0, info.width, info.height, depth.data(),
-                                    info.width, info.height, GDT_Float32, 0, 0);
-  GDALClose(ds);
-  if (err != CE_None) {
-    std::error_code ec;
-    std::filesystem::remove(tmp, ec);
-    throw InputError::in_file(file.string(), "GeoTIFF write failed");
-  }
-  commit_rename(tmp, file);
+  write_raster_geotiff(file, grid, geo, "depth [m, positive down]");
   return info;
 }
 

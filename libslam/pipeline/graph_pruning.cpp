@@ -2,12 +2,14 @@
 
 #include <sstream>
 
+#include "core/progress.hpp"
+
 namespace slam {
 
 double loop_chi2_bound(PoseGraphOptions::Dof dof) { return chi2_bound_999(dof); }
 
 PrunedSolve solve_and_prune(PoseGraph& graph, const PoseGraphOptions& options,
-                            const LoopConsistencyOptions& consistency) {
+                            const LoopConsistencyOptions& consistency, Progress* progress) {
   PrunedSolve out;
   if (consistency.enabled) {
     LoopConsistencyOptions c = consistency;
@@ -23,6 +25,7 @@ PrunedSolve solve_and_prune(PoseGraph& graph, const PoseGraphOptions& options,
   for (;;) {
     PoseGraph trial = graph;
     out.summary = optimize_pose_graph(trial, options);
+    if (progress) progress->advance();
     out.chi2.assign(graph.edges.size(), 0.0);
     int worst = -1;
     double worst_chi2 = bound;

@@ -10,6 +10,8 @@
 
 namespace slam {
 
+class Progress;
+
 struct PrunedEdge {
   int edge = -1;     ///< index into PoseGraph::edges
   double chi2 = 0;   ///< its chi2 after the solve that condemned it (or worst cycle chi2)
@@ -30,7 +32,8 @@ double loop_chi2_bound(PoseGraphOptions::Dof dof);
 /// pairwise consistent loops (compared in options.dof). Then solves `graph`; while some
 /// enabled loop edge has chi2 above loop_chi2_bound, the worst is switched off and the graph
 /// solved again from the same start. The node poses of the final solve are written back.
+/// `progress` (optional) counts the solves.
 PrunedSolve solve_and_prune(PoseGraph& graph, const PoseGraphOptions& options,
-                            const LoopConsistencyOptions& consistency);
+                            const LoopConsistencyOptions& consistency, Progress* progress = nullptr);
 
 }  // namespace slam

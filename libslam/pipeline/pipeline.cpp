@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/progress.hpp"
 #include "mapping/nav_correction.hpp"
 #include "overlap/uncertain_pairs.hpp"
 #include "pipeline/factor_builder.hpp"
@@ -108,11 +109,11 @@ PipelineResult run_pipeline(const Survey& survey, const PipelineConfig& cfg, con
   //    their DOF) are switched off one at a time.
   std::vector<int> edge_of_pair(pairs.size(), -1);
   out.pairs.resize(pairs.size());
-  auto prune = [&]() {
+  auto prune = [&](Progress* progress = nullptr) {
     LoopConsistencyOptions consistency;
     consistency.enabled = cfg.validation.loop_consistency;
     consistency.max_cycle_chi2 = cfg.validation.loop_consistency_chi2;
-    const PrunedSolve r = solve_and_prune(graph, cfg.graph, consistency);
+    const PrunedSolve r = solve_and_prune(graph, cfg.graph, consistency, progress);
     out.graph = r.summary;
     for (std::size_t k = 0; k < pairs.size(); ++k)
       if (edge_of_pair[k] >= 0 && graph.edges[edge_of_pair[k]].enabled)
@@ -194,8 +195,11 @@ PipelineResult run_pipeline(const Survey& survey, const PipelineConfig& cfg, con
           ": a candidate at the poses solved so far (not at dead reckoning)");
     }
   };
+  Progress registering("pair registration", pairs.size(), "pairs");
   for (int j = 1; j < n; ++j) {
     if (cfg.overlap.predicted_poses) add_predicted_pairs(j);
+    registering.set_total(pairs.size());
+    registering.advance(pairs_of_source[j].size());
     if (pairs_of_source[j].empty()) continue;
     for (std::size_t k : pairs_of_source[j]) out.pairs[k] = register_from_graph(k);
     if (cfg.validation.pose_vote) vote(j);
@@ -226,6 +230,7 @@ PipelineResult run_pipeline(const Survey& survey, const PipelineConfig& cfg, con
     }
     if (added) prune();
   }
+  registering.finish();
   // 3b. Refinement passes: every pair registered again from the poses of the solved graph
   //     (with large drift the first predictions were metres off; now they are decimetres
   //     off, inside the fine registration's basin), its loop factors rebuilt and the graph
@@ -234,7 +239,9 @@ PipelineResult run_pipeline(const Survey& survey, const PipelineConfig& cfg, con
     graph.edges.resize(static_cast<std::size_t>(std::max(0, n - 1)));  // the odometry factors
     std::fill(edge_of_pair.begin(), edge_of_pair.end(), -1);
     int accepted = 0;
+    Progress refining("refinement pass " + std::to_string(pass), pairs.size(), "pairs");
     for (std::size_t k = 0; k < pairs.size(); ++k) {
+      refining.advance();
       out.pairs[k] = register_from_graph(k);
       if (!out.pairs[k].accepted) continue;
       edge_of_pair[k] = static_cast<int>(graph.edges.size());
@@ -243,6 +250,7 @@ PipelineResult run_pipeline(const Survey& survey, const PipelineConfig& cfg, con
       ++accepted;
     }
     prune();
+    refining.finish();
     int kept = 0;
     for (const PairReport& r : out.pairs) kept += r.accepted;
     say("refinement pass " + std::to_string(pass) + ": " + std::to_string(accepted) + " of " +
@@ -261,7 +269,10 @@ PipelineResult run_pipeline(const Survey& survey, const PipelineConfig& cfg, con
 
   // 4. Final solve of the whole graph (and pruning) from the incremental estimate.
   t0 = Clock::now();
-  prune();
+  {
+    Progress solving("optimisation", 0, "solves");
+    prune(&solving);
+  }
   // 4b. Truth-free check that the solution beats dead reckoning (loop cross-validation);
   //     if it does not, the result is dead reckoning, loudly.
   out.solution_check = check_solution(graph, T_dr, set.submaps, cfg);
@@ -286,20 +297,25 @@ PipelineResult run_pipeline(const Survey& survey, const PipelineConfig& cfg, con
 
   // 5. Evaluate DR, optimised and (simulated) ground-truth maps side by side.
   t0 = Clock::now();
+  Progress evaluating("evaluation", truth_submaps.empty() ? 2 : 3, "maps");
   std::vector<Eigen::Vector3d> truth_anchors;
   for (const Submap& t : truth_submaps) truth_anchors.push_back(t.T_world_submap.translation());
   const std::vector<NavSample>* nav_truth = survey.nav_truth ? &*survey.nav_truth : nullptr;
   out.metrics_dr = evaluate_map(place(set.submaps, T_dr), cfg.evaluation, positions(T_dr),
                                 truth_anchors, survey.nav, nav_truth, seabed);
+  evaluating.advance();
   out.metrics_optimized =
       evaluate_map(place(set.submaps, out.T_world_submap_opt), cfg.evaluation,
                    positions(out.T_world_submap_opt), truth_anchors, out.nav_corrected, nav_truth, seabed);
+  evaluating.advance();
   if (!truth_submaps.empty()) {
     std::vector<std::vector<Eigen::Vector3d>> maps;
     for (const Submap& t : truth_submaps) maps.push_back(world_points(t, t.T_world_submap));
     out.metrics_truth = evaluate_map(maps, cfg.evaluation, truth_anchors, truth_anchors,
                                      *survey.nav_truth, nav_truth, seabed);
+    evaluating.advance();
   }
+  evaluating.finish();
   out.times.evaluation = since(t0);
   out.submaps = std::move(set.submaps);
   out.times.total = since(t_start);

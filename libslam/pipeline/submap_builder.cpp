@@ -3,6 +3,7 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "core/progress.hpp"
 
 namespace slam {
 
@@ -16,7 +17,9 @@ SubmapSet build_submaps(const Survey& survey, const PipelineConfig& cfg) {
   const std::vector<SubmapSpan> spans = split_into_submaps(survey, survey.nav, cfg.submaps);
   const auto use_beam = beam_selector(cfg.filters);  // the gates, per ping stream
   const bool covariances = wants_point_covariances(cfg);
+  Progress progress("submaps and filters", spans.size(), "submaps");
   for (const SubmapSpan& span : spans) {
+    progress.advance();
     Submap m = make_submap(survey, span, survey.nav, use_beam);
     if (static_cast<int>(m.cloud.size()) < cfg.submaps.min_points) continue;
     std::size_t beams = 0;
