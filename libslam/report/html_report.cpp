@@ -222,23 +222,11 @@ void Page::maps() {
      << "Holes up to " << fmt(kFillPixels, 0) << " pixels wide are filled in the pictures (not in the GeoTIFFs). "
      << "Map extent " << fmt(v.width * v.pixel, 0) << " x " << fmt(v.height * v.pixel, 0) << " m, "
      << fmt(v.pixel, 2) << " m per pixel.</p>\n";
-  o_ << "<h2 id=\"consistency\">Consistency error</h2>\n";
-  if (!fs::exists(c_dr) || !fs::exists(c_opt)) {
-    o_ << "<p>No cell is covered by two submaps: no consistency map.</p>\n";
-    return;
-  }
-  const std::vector<double> qc = raster_quantiles(c_dr, {0.98});
+  // The consistency maps' one colour scale: 0 to the dead-reckoning map's 98th percentile.
+  const bool consistency = fs::exists(c_dr) && fs::exists(c_opt);
+  const std::vector<double> qc = consistency ? raster_quantiles(c_dr, {0.98}) : std::vector<double>{};
   const double top = qc.empty() || !(qc[0] > 0) ? 1.0 : qc[0];
-  o_ << "<div class=\"row\">\n";
-  const std::pair<const char*, fs::path> errs[] = {{"dead reckoning", c_dr}, {"optimised", c_opt}};
-  for (const auto& [name, file] : errs)
-    o_ << "<div class=\"fig\"><div class=\"map\">"
-       << img(colour_relief_png(file, v, 0, top, error_ramp(), kFillPixels), std::string("consistency error, ") + name)
-       << "</div><div class=\"cap\"><b>" << name << "</b> (" << file.filename().string() << ")</div></div>\n";
-  o_ << "</div>\n" << ramp_legend(error_ramp(), 0, top, "consistency error per cell [m] (both maps)", "g-err")
-     << "\n<p class=\"cap\">Only cells covered by two or more submaps have a value. The optimised map's "
-        "errors are also in <code>consistency.tif</code> (GeoTIFF).</p>\n";
-  {
+  if (consistency) {
     // Zoom on the square where the optimisation undid most inconsistency (doubled
     // features there before, single after): most cells better by half the scale's top.
     const double side = std::min(kDetailSide, 0.5 * std::min(v.width, v.height) * v.pixel);
@@ -261,7 +249,20 @@ void Page::maps() {
     o_ << "</div>\n"
        << ramp_legend(depth_ramp(), dlo, dhi, "depth [m] (both details), hillshade x3 vertical", "g-detail") << "\n";
   }
-
+  o_ << "<h2 id=\"consistency\">Consistency error</h2>\n";
+  if (!consistency) {
+    o_ << "<p>No cell is covered by two submaps: no consistency map.</p>\n";
+    return;
+  }
+  o_ << "<div class=\"row\">\n";
+  const std::pair<const char*, fs::path> errs[] = {{"dead reckoning", c_dr}, {"optimised", c_opt}};
+  for (const auto& [name, file] : errs)
+    o_ << "<div class=\"fig\"><div class=\"map\">"
+       << img(colour_relief_png(file, v, 0, top, error_ramp(), kFillPixels), std::string("consistency error, ") + name)
+       << "</div><div class=\"cap\"><b>" << name << "</b> (" << file.filename().string() << ")</div></div>\n";
+  o_ << "</div>\n" << ramp_legend(error_ramp(), 0, top, "consistency error per cell [m] (both maps)", "g-err")
+     << "\n<p class=\"cap\">Only cells covered by two or more submaps have a value. The optimised map's "
+        "errors are also in <code>consistency.tif</code> (GeoTIFF).</p>\n";
 }
 
 void Page::trajectories() {

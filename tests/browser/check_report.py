@@ -218,6 +218,15 @@ def main():
                     session=session)
                 with open(os.path.join(shots, "section_%s.png" % name), "wb") as f:
                     f.write(base64.b64decode(shot["data"]))
+            # The depth maps and their detail, half size: the README's picture (docs/report.png).
+            if "depth" in state["tops"] and "consistency" in state["tops"]:
+                top = state["tops"]["depth"] - 10
+                shot = browser.call("Page.captureScreenshot", {
+                    "format": "png", "captureBeyondViewport": True,
+                    "clip": {"x": 0, "y": top, "width": 1480, "height": state["tops"]["consistency"] - top - 10,
+                             "scale": 0.5}}, session=session)
+                with open(os.path.join(shots, "readme.png"), "wb") as f:
+                    f.write(base64.b64decode(shot["data"]))
             print("screenshots: %s/report_full.png and section_*.png" % shots)
     finally:
         browser.close()

@@ -59,8 +59,10 @@ TEST(Cli, SimulateThenRunProducesEveryOutput) {
                     "/configs/pipeline.yaml --out " + (d / "o").string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("| optimized |"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("QC report: "), std::string::npos) << r.output;
   for (const char* f : {"nav_corrected.csv", "submaps.csv", "pairs.csv", "map.ply", "dem.tif",
-                        "metrics.json", "config.yaml"})
+                        "metrics.json", "config.yaml", "report.html", "dem_dr.tif", "consistency.tif",
+                        "consistency_dr.tif", "tracks.csv", "run.json"})
     EXPECT_TRUE(std::filesystem::exists(d / "o" / f)) << f;
   for (const auto& e : std::filesystem::directory_iterator(d / "o"))
     EXPECT_EQ(e.path().string().find(".tmp-"), std::string::npos) << e.path();
@@ -68,6 +70,19 @@ TEST(Cli, SimulateThenRunProducesEveryOutput) {
   const auto lines = [](const std::string& s) { return std::count(s.begin(), s.end(), '\n'); };
   EXPECT_EQ(lines(slam_test::read_file(d / "o" / "nav_corrected.csv")),
             lines(slam_test::read_file(d / "s" / "nav.csv")));
+}
+
+TEST(Cli, ReportOnADirectoryThatIsNoRunIsNamedAndWritesNothing) {
+  TempDir d;
+  write_file(d / "config.yaml", "num_threads: 1\n");
+  const auto r = run_bathyslam("report --run " + d.path().string());
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("run.json: missing: not the output directory of a complete `bathyslam run`"),
+            std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(d / "report.html"));
+  const auto none = run_bathyslam("report --run " + (d / "nope").string());
+  EXPECT_NE(none.exit_code, 0);
+  EXPECT_NE(none.output.find("nope: no such run directory"), std::string::npos) << none.output;
 }
 
 }  // namespace
