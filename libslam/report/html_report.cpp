@@ -49,7 +49,7 @@ std::string map_label(const std::string& name) {
 std::string verdict_kind(const PairRow& p) {
   if (p.accepted) return "accepted";
   std::string v = p.verdict;
-  const std::size_t cut = v.find_first_of(":(");
+  const std::size_t cut = v.find_first_of(":(0123456789<>=");
   if (cut != std::string::npos) v = v.substr(0, cut);
   while (!v.empty() && (v.back() == ' ' || v.back() == ';')) v.pop_back();
   if (v.size() > 48) v = v.substr(0, 48) + "...";
@@ -140,7 +140,9 @@ void Page::summary() {
     o_ << "<tr><th class=\"l\">" << k << "</th><td class=\"l\">" << v << "</td></tr>\n";
   };
   row("survey", escape_xml(i.survey_path.empty() ? i.survey_name : i.survey_path));
-  row("source", escape_xml(i.source_format) + " (sonar model: not recorded by this reader)");
+  row("source", escape_xml(i.source_format) + (i.source_format == "interchange directory"
+                                                   ? " (the interchange format does not name the sonar)"
+                                                   : " (sonar model: <code>bathyslam info FILE</code>)"));
   row("pings", std::to_string(i.pings));
   row("valid soundings", std::to_string(i.soundings));
   row("navigation samples", std::to_string(i.nav_samples) + (i.has_truth ? " (with ground truth: simulated survey)" : ""));
@@ -171,7 +173,7 @@ void Page::metrics() {
     if (height) o_ << "<td>" << fmt(m.height_rms, 4) << "</td><td>" << fmt(m.height_mean, 4) << "</td>";
     o_ << "</tr>\n";
   }
-  o_ << "</table>\n<p class=\"cap\">Consistency: per 1-cell grid, the largest mean distance between "
+  o_ << "</table>\n<p class=\"cap\">Consistency: per grid cell (evaluation.cell_size), the largest mean distance between "
         "overlapping submaps (lower is better; the ground-truth map's value is the floor set by sonar "
         "noise and sounding spacing). Pipeline time " << fmt(r_.time_total, 1) << " s (";
   for (std::size_t k = 0; k < r_.stage_times.size(); ++k)
@@ -353,8 +355,9 @@ void Page::pose_graph() {
   for (const PairRow& q : r_.pairs) {
     const auto a = by_id.find(q.target), b = by_id.find(q.source);
     if (a == by_id.end() || b == by_id.end()) continue;
-    p.line({a->second->x_opt, a->second->y_opt}, {b->second->x_opt, b->second->y_opt}, colour[verdict_kind(q)],
-           q.accepted ? 2.0 : 1.6, q.accepted ? "" : "5 3",
+    // Bowed, so pairs along one line of submaps stay apart (longer pairs bow out further).
+    p.arc({a->second->x_opt, a->second->y_opt}, {b->second->x_opt, b->second->y_opt}, 0.15, colour[verdict_kind(q)],
+          q.accepted ? 2.0 : 1.6, q.accepted ? "" : "5 3",
            "pair " + std::to_string(q.target) + "-" + std::to_string(q.source) + ": " + q.verdict);
   }
   for (const SubmapRow& s : r_.submaps) {
@@ -368,25 +371,28 @@ void Page::pose_graph() {
   p.legend(leg);
   o_ << "<div class=\"row\"><div class=\"fig\" style=\"max-width:920px\">" << p.str()
      << "<div class=\"cap\">Submaps at their optimised anchor poses, odometry between consecutive "
-        "submaps, overlapping pairs coloured by verdict (rejected: dashed; hover a line for its "
-        "verdict)</div></div></div>\n";
+        "submaps (straight, grey), overlapping pairs as arcs coloured by verdict (rejected: dashed; "
+        "hover an arc for its verdict)</div></div></div>\n";
 }
 
 void Page::pairs() {
   o_ << "<h2 id=\"pairs\">Pairs</h2>\n";
   std::vector<double> rms_acc, rms_rej, chi2_acc, truth_acc;
-  double rms_top = 0, chi2_top = 0, truth_top = 0;
+  double rms_lo = 1e300, rms_top = 0, chi2_top = 0, truth_top = 0;
   for (const PairRow& q : r_.pairs) {
     if (!std::isfinite(q.rms_distance) || q.iterations == 0) continue;
     (q.accepted ? rms_acc : rms_rej).push_back(q.rms_distance);
     rms_top = std::max(rms_top, q.rms_distance);
+    rms_lo = std::min(rms_lo, q.rms_distance);
     if (q.accepted && std::isfinite(q.chi2_after)) chi2_acc.push_back(q.chi2_after), chi2_top = std::max(chi2_top, q.chi2_after);
     if (q.accepted && q.truth_translation_error >= 0)
       truth_acc.push_back(q.truth_translation_error), truth_top = std::max(truth_top, q.truth_translation_error);
   }
   o_ << "<div class=\"row\"><div class=\"fig\">"
-     << svg_histogram({rms_acc, rms_rej}, {{"#2ca02c", "accepted"}, {"#d62728", "rejected"}}, 0,
-                      std::max(0.01, rms_top * 1.05), 20, "registration RMS distance [m]", 560, 260)
+     << svg_histogram({rms_acc, rms_rej}, {{"#2ca02c", "accepted"}, {"#d62728", "rejected"}},
+                      rms_lo < rms_top ? rms_lo - 0.05 * (rms_top - rms_lo) : 0,
+                      rms_lo < rms_top ? rms_top + 0.05 * (rms_top - rms_lo) : std::max(0.01, rms_top * 1.05), 20,
+                      "registration RMS distance [m]", 560, 260)
      << "<div class=\"cap\">Residual of each registration (RMS point distance over inliers)</div></div>"
      << "<div class=\"fig\">"
      << svg_histogram({chi2_acc}, {{"#1f77b4", "accepted"}}, 0, std::max(1.0, chi2_top * 1.05), 20,

@@ -108,6 +108,16 @@ void SvgPlot::line(XY a, XY b, const std::string& colour, double width, const st
            (dash.empty() ? "" : " stroke-dasharray=\"" + dash + "\"") + ">" + title_tag(title) + "</line>";
 }
 
+void SvgPlot::arc(XY a, XY b, double bow, const std::string& colour, double width,
+                  const std::string& dash, const std::string& title) {
+  const double x0 = px(a.first), y0 = py(a.second), x1 = px(b.first), y1 = py(b.second);
+  // Control point: the midpoint moved along the normal (in pixels, so the bow looks alike).
+  const double cx = 0.5 * (x0 + x1) - bow * (y1 - y0), cy = 0.5 * (y0 + y1) + bow * (x1 - x0);
+  body_ += "<path fill=\"none\" d=\"M" + n1(x0) + "," + n1(y0) + " Q" + n1(cx) + "," + n1(cy) + " " + n1(x1) +
+           "," + n1(y1) + "\" stroke=\"" + colour + "\" stroke-width=\"" + n1(width) + "\"" +
+           (dash.empty() ? "" : " stroke-dasharray=\"" + dash + "\"") + ">" + title_tag(title) + "</path>";
+}
+
 void SvgPlot::circle(XY c, double r, const std::string& fill, const std::string& title) {
   body_ += "<circle cx=\"" + n1(px(c.first)) + "\" cy=\"" + n1(py(c.second)) + "\" r=\"" + n1(r) +
            "\" fill=\"" + fill + "\" stroke=\"#333\">" + title_tag(title) + "</circle>";
@@ -159,7 +169,7 @@ std::string svg_histogram(const std::vector<std::vector<double>>& series,
     for (const auto& c : count) sum += c[b];
     top = std::max(top, sum);
   }
-  SvgPlot p(width, height, lo, hi, 0, top * 1.1, false);
+  SvgPlot p(width, height, lo, hi, 0, top * 1.35, false);  // head room for the legend
   const double bw = (hi - lo) / bins;
   for (int b = 0; b < bins; ++b) {
     double base = 0;

@@ -21,6 +21,9 @@ class SvgPlot {
                 const std::string& dash = "", const std::string& title = "");
   void line(XY a, XY b, const std::string& colour, double width, const std::string& dash = "",
             const std::string& title = "");
+  /// A quadratic curve from a to b bowed sideways by `bow` x its length (left of a->b).
+  void arc(XY a, XY b, double bow, const std::string& colour, double width,
+           const std::string& dash = "", const std::string& title = "");
   void circle(XY c, double radius_px, const std::string& fill, const std::string& title = "");
   void rect(XY lower_left, XY upper_right, const std::string& fill, const std::string& title = "");
   void text(XY at, const std::string& s, const std::string& anchor = "middle", int dy_px = 0);

@@ -127,8 +127,7 @@ PAGE_CHECK = r"""(() => {
     t.tHead.rows[0].cells[col].click();
     const v = Array.from(t.tBodies[0].rows).map(r => parseFloat(r.cells[col].textContent));
     sorted = v.every((x, k) => k === 0 || v[k - 1] <= x);
-    t.tHead.rows[0].cells[0].click();
-    t.tHead.rows[0].cells[0].click();
+    t.tHead.rows[0].cells[0].click();  // back to ascending by target for the screenshot
   }
   const tops = {};
   for (const h of document.querySelectorAll('h2[id], h3[id]'))
