@@ -10,24 +10,29 @@ namespace slam {
 namespace {
 
 std::atomic<ProgressStyle> g_style{ProgressStyle::none};
-std::mutex g_out;            // stderr: progress lines and messages
-std::string g_shown;         // the progress line on the terminal now ("" if none)
+std::mutex g_out;     // stderr: progress lines and messages
+std::string g_shown;  // the progress line on the terminal now ("" if none)
 
 using Clock = std::chrono::steady_clock;
 
 std::string clock_time(double s) {
   const long t = std::lround(std::max(0.0, s));
   char b[32];
-  if (t >= 3600) std::snprintf(b, sizeof b, "%ld:%02ld:%02ld", t / 3600, t / 60 % 60, t % 60);
-  else std::snprintf(b, sizeof b, "%ld:%02ld", t / 60, t % 60);
+  if (t >= 3600)
+    std::snprintf(b, sizeof b, "%ld:%02ld:%02ld", t / 3600, t / 60 % 60, t % 60);
+  else
+    std::snprintf(b, sizeof b, "%ld:%02ld", t / 60, t % 60);
   return b;
 }
 
 std::string count(double v) {
   char b[32];
-  if (v >= 1e6) std::snprintf(b, sizeof b, "%.1fM", v / 1e6);
-  else if (v >= 1e4) std::snprintf(b, sizeof b, "%.0fk", v / 1e3);
-  else std::snprintf(b, sizeof b, "%.0f", v);
+  if (v >= 1e6)
+    std::snprintf(b, sizeof b, "%.1fM", v / 1e6);
+  else if (v >= 1e4)
+    std::snprintf(b, sizeof b, "%.0fk", v / 1e3);
+  else
+    std::snprintf(b, sizeof b, "%.0f", v);
   return b;
 }
 
@@ -50,7 +55,10 @@ void progress_message(const std::string& line) {
 }
 
 Progress::Progress(std::string stage, std::size_t total, std::string unit)
-    : stage_(std::move(stage)), unit_(std::move(unit)), total_(total), start_(Clock::now()),
+    : stage_(std::move(stage)),
+      unit_(std::move(unit)),
+      total_(total),
+      start_(Clock::now()),
       last_print_(start_) {}
 
 Progress::~Progress() { finish(); }
@@ -79,8 +87,10 @@ std::string Progress::line(double elapsed) const {
   if (elapsed > 0.05 && done > 0) {
     const double rate = done / elapsed;
     char b[48];
-    if (rate >= 10) std::snprintf(b, sizeof b, ", %s/s", count(rate).c_str());
-    else std::snprintf(b, sizeof b, ", %.1f/s", rate);
+    if (rate >= 10)
+      std::snprintf(b, sizeof b, ", %s/s", count(rate).c_str());
+    else
+      std::snprintf(b, sizeof b, ", %.1f/s", rate);
     s += b;
     if (total > 0 && done < total) s += ", " + clock_time((total - done) / rate) + " left";
   }

@@ -11,6 +11,7 @@
 
 #include "core/error.hpp"
 #include "core/georef.hpp"
+#include "core/progress.hpp"
 #include "io/gsf.hpp"
 #include "io/kmall.hpp"
 #include "io/kongsberg_all.hpp"
@@ -235,8 +236,16 @@ Survey read_vendor_files(const std::vector<std::filesystem::path>& paths,
                          const VendorReadOptions& options, VendorReadReport* report) {
   if (paths.empty()) throw InputError("no vendor files given");
   std::vector<VendorFile> files;
+  std::size_t total = 0, done = 0;
+  std::error_code ec;
+  for (const auto& p : paths) {
+    const auto size = std::filesystem::file_size(p, ec);
+    if (!ec) total += static_cast<std::size_t>(size);
+  }
+  Progress progress("reading " + std::to_string(paths.size()) + " vendor file(s)", total, "bytes");
   for (const auto& p : paths) {
     files.push_back(read_vendor_file(p));
+    progress.set_done(done += static_cast<std::size_t>(files.back().bytes));
     const VendorFile& f = files.back();
     if (report) {
       VendorFileReport r;

@@ -41,8 +41,8 @@ void write_raster_geotiff(const std::filesystem::path& file, const GridRaster& g
   band->SetNoDataValue(grid.nodata);
   band->SetDescription(description.c_str());
   const CPLErr err = band->RasterIO(GF_Write, 0, 0, grid.width, grid.height,
-                                    const_cast<float*>(grid.values.data()), grid.width,
-                                    grid.height, GDT_Float32, 0, 0);
+                                    const_cast<float*>(grid.values.data()), grid.width, grid.height,
+                                    GDT_Float32, 0, 0);
   CPLErrorReset();
   GDALClose(ds);  // writes the rest (GDAL 3.6 reports a failure only through CPLGetLastErrorType)
   if (err != CE_None || CPLGetLastErrorType() == CE_Failure) {

@@ -17,10 +17,10 @@ namespace slam {
 namespace fs = std::filesystem;
 namespace {
 
-constexpr int kMapPixels = 1000;  // longer side of the map images [px]
-constexpr double kFillPixels = 3;  // holes between pings filled in the pictures [px]
+constexpr int kMapPixels = 1000;    // longer side of the map images [px]
+constexpr double kFillPixels = 3;   // holes between pings filled in the pictures [px]
 constexpr double kDetailSide = 80;  // [m] side of the zoomed detail
-constexpr const char* kDrColour = "#d62728", *kOptColour = "#1f77b4", *kTruthColour = "#222222";
+constexpr const char *kDrColour = "#d62728", *kOptColour = "#1f77b4", *kTruthColour = "#222222";
 
 std::string fmt(double v, int prec = 3) {
   if (!std::isfinite(v)) return std::isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf");
@@ -67,19 +67,26 @@ std::string ramp_legend(const std::vector<ColourStop>& ramp, double lo, double h
                         const std::string& label, const std::string& id) {
   std::ostringstream o;
   const int w = 460, h = 46, m = 30;  // [px] size, side margin
-  o << "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"legend\" width=\"" << w << "\" height=\"" << h
-    << "\"><defs><linearGradient id=\"" << id << "\">";
+  o << "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"legend\" width=\"" << w << "\" height=\""
+    << h << "\"><defs><linearGradient id=\"" << id << "\">";
   for (const ColourStop& s : ramp)
     o << "<stop offset=\"" << fmt(s.t * 100, 1) << "%\" stop-color=\"" << hex_colour(s) << "\"/>";
   o << "</linearGradient></defs><rect x=\"" << m << "\" y=\"4\" width=\"" << w - 2 * m
     << "\" height=\"14\" fill=\"url(#" << id << ")\" stroke=\"#888\"/>";
   for (int k = 0; k <= 4; ++k) {
     const double x = m + k * (w - 2 * m) / 4.0;
-    o << "<text x=\"" << fmt(x, 1) << "\" y=\"32\" text-anchor=\"middle\">" << fmt(lo + k * (hi - lo) / 4, 2)
-      << "</text>";
+    o << "<text x=\"" << fmt(x, 1) << "\" y=\"32\" text-anchor=\"middle\">"
+      << fmt(lo + k * (hi - lo) / 4, 2) << "</text>";
   }
-  o << "<text x=\"" << w / 2 << "\" y=\"44\" text-anchor=\"middle\">" << escape_xml(label) << "</text></svg>";
+  o << "<text x=\"" << w / 2 << "\" y=\"44\" text-anchor=\"middle\">" << escape_xml(label)
+    << "</text></svg>";
   return o.str();
+}
+
+// The box of a map picture, at most 720 px tall (a narrow survey stays on the screen).
+std::string map_div(const MapView& v) {
+  const double max_width = 720.0 * v.width / std::max(1, v.height);
+  return "<div class=\"map\" style=\"max-width:" + fmt(max_width, 0) + "px\">";
 }
 
 // Every k-th track sample, at most `max_points` of them.
@@ -118,17 +125,20 @@ std::string Page::img(const std::string& png, const std::string& alt) {
 }
 
 void Page::head() {
-  o_ << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>bathyslam report: "
+  o_ << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>bathyslam "
+        "report: "
      << escape_xml(r_.info.survey_name) << "</title>\n<style>\n"
      << "body{font-family:sans-serif;margin:18px;color:#222;max-width:1500px}\n"
      << "h1{font-size:22px}h2{font-size:18px;margin-top:28px;border-bottom:1px solid #ccc}\n"
-     << "table{border-collapse:collapse;font-size:13px}td,th{border:1px solid #ccc;padding:3px 7px;text-align:right}\n"
+     << "table{border-collapse:collapse;font-size:13px}td,th{border:1px solid #ccc;padding:3px "
+        "7px;text-align:right}\n"
      << "th{background:#eee}td.l,th.l{text-align:left}table.sortable th{cursor:pointer}\n"
      << ".row{display:flex;flex-wrap:wrap;gap:18px}.fig{flex:1 1 560px;max-width:720px}\n"
      << ".map{position:relative;background:#d0d0d0}.map img{display:block;width:100%;height:auto}\n"
      << ".map svg{position:absolute;left:0;top:0;width:100%;height:100%}\n"
      << "svg text{font-size:11px;fill:#222}.cap{font-size:13px;color:#444;margin:4px 0 10px}\n"
-     << "code,pre{background:#f6f6f6;font-size:12px}pre{padding:8px;overflow:auto;max-height:420px}\n"
+     << "code,pre{background:#f6f6f6;font-size:12px}pre{padding:8px;overflow:auto;max-height:420px}"
+        "\n"
      << "tr.rej td{color:#a00}\n</style>\n</head><body>\n";
   o_ << "<h1>bathyslam QC report &mdash; " << escape_xml(r_.info.survey_name) << "</h1>\n";
 }
@@ -140,17 +150,21 @@ void Page::summary() {
     o_ << "<tr><th class=\"l\">" << k << "</th><td class=\"l\">" << v << "</td></tr>\n";
   };
   row("survey", escape_xml(i.survey_path.empty() ? i.survey_name : i.survey_path));
-  row("source", escape_xml(i.source_format) + (i.source_format == "interchange directory"
-                                                   ? " (the interchange format does not name the sonar)"
-                                                   : " (sonar model: <code>bathyslam info FILE</code>)"));
+  row("source",
+      escape_xml(i.source_format) + (i.source_format == "interchange directory"
+                                         ? " (the interchange format does not name the sonar)"
+                                         : " (sonar model: <code>bathyslam info FILE</code>)"));
   row("pings", std::to_string(i.pings));
   row("valid soundings", std::to_string(i.soundings));
-  row("navigation samples", std::to_string(i.nav_samples) + (i.has_truth ? " (with ground truth: simulated survey)" : ""));
-  row("span", utc(i.first_time) + " &ndash; " + utc(i.last_time) + " (" + fmt((i.last_time - i.first_time) / 60, 1) + " min)");
+  row("navigation samples", std::to_string(i.nav_samples) +
+                                (i.has_truth ? " (with ground truth: simulated survey)" : ""));
+  row("span", utc(i.first_time) + " &ndash; " + utc(i.last_time) + " (" +
+                  fmt((i.last_time - i.first_time) / 60, 1) + " min)");
   row("CRS", i.epsg ? "EPSG:" + std::to_string(i.epsg) + " (UTM; local frame = UTM &minus; (" +
                           fmt(i.origin_easting, 1) + ", " + fmt(i.origin_northing, 1) + "))"
                     : "local frame only (no georeference)");
-  row("submaps / pairs", std::to_string(r_.submaps.size()) + " / " + std::to_string(r_.pairs.size()));
+  row("submaps / pairs",
+      std::to_string(r_.submaps.size()) + " / " + std::to_string(r_.pairs.size()));
   row("command", "<code>" + escape_xml(i.command_line) + "</code>");
   o_ << "</table>\n";
 }
@@ -160,31 +174,39 @@ void Page::metrics() {
   for (const MapRow& m : r_.maps) truth |= m.has_truth, height |= m.has_height;
   o_ << "<h2 id=\"metrics\">Metrics</h2>\n<table id=\"metrics-table\"><tr><th class=\"l\">map</th>"
      << "<th>consistency RMS [m]</th><th>mean [m]</th><th>max [m]</th><th>cells</th>";
-  if (truth) o_ << "<th>submap ATE RMS [m]</th><th>max [m]</th><th>nav ATE RMS [m]</th><th>max [m]</th>";
+  if (truth)
+    o_ << "<th>submap ATE RMS [m]</th><th>max [m]</th><th>nav ATE RMS [m]</th><th>max [m]</th>";
   if (height) o_ << "<th>height RMS [m]</th><th>mean [m]</th>";
   o_ << "</tr>\n";
   for (const MapRow& m : r_.maps) {
-    o_ << "<tr><td class=\"l\">" << map_label(m.name) << "</td><td>" << fmt(m.consistency_rms, 4) << "</td><td>"
-       << fmt(m.consistency_mean, 4) << "</td><td>" << fmt(m.consistency_max, 3) << "</td><td>"
-       << m.consistency_cells << "</td>";
+    o_ << "<tr><td class=\"l\">" << map_label(m.name) << "</td><td>" << fmt(m.consistency_rms, 4)
+       << "</td><td>" << fmt(m.consistency_mean, 4) << "</td><td>" << fmt(m.consistency_max, 3)
+       << "</td><td>" << m.consistency_cells << "</td>";
     if (truth)
-      o_ << "<td>" << fmt(m.submap_ate_rms, 4) << "</td><td>" << fmt(m.submap_ate_max, 4) << "</td><td>"
-         << fmt(m.nav_ate_rms, 4) << "</td><td>" << fmt(m.nav_ate_max, 4) << "</td>";
-    if (height) o_ << "<td>" << fmt(m.height_rms, 4) << "</td><td>" << fmt(m.height_mean, 4) << "</td>";
+      o_ << "<td>" << fmt(m.submap_ate_rms, 4) << "</td><td>" << fmt(m.submap_ate_max, 4)
+         << "</td><td>" << fmt(m.nav_ate_rms, 4) << "</td><td>" << fmt(m.nav_ate_max, 4) << "</td>";
+    if (height)
+      o_ << "<td>" << fmt(m.height_rms, 4) << "</td><td>" << fmt(m.height_mean, 4) << "</td>";
     o_ << "</tr>\n";
   }
-  o_ << "</table>\n<p class=\"cap\">Consistency: per grid cell (evaluation.cell_size), the largest mean distance between "
-        "overlapping submaps (lower is better; the ground-truth map's value is the floor set by sonar "
-        "noise and sounding spacing). Pipeline time " << fmt(r_.time_total, 1) << " s (";
+  o_ << "</table>\n<p class=\"cap\">Consistency: per grid cell (evaluation.cell_size), the largest "
+        "mean distance between "
+        "overlapping submaps (lower is better; the ground-truth map's value is the floor set by "
+        "sonar "
+        "noise and sounding spacing). Pipeline time "
+     << fmt(r_.time_total, 1) << " s (";
   for (std::size_t k = 0; k < r_.stage_times.size(); ++k)
-    o_ << (k ? ", " : "") << r_.stage_times[k].first << " " << fmt(r_.stage_times[k].second, 1) << " s";
+    o_ << (k ? ", " : "") << r_.stage_times[k].first << " " << fmt(r_.stage_times[k].second, 1)
+       << " s";
   o_ << ").</p>\n";
 }
 
 std::string Page::track_overlay(const MapView& v, bool opt) const {
   std::ostringstream o;
   o << "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 " << v.width << " " << v.height
-    << "\" preserveAspectRatio=\"none\"><polyline fill=\"none\" stroke=\"#ffffff\" stroke-opacity=\"0.6\" stroke-width=\"" << fmt(std::max(0.6, v.width / 1200.0), 2) << "\" points=\"";
+    << "\" preserveAspectRatio=\"none\"><polyline fill=\"none\" stroke=\"#ffffff\" "
+       "stroke-opacity=\"0.6\" stroke-width=\""
+    << fmt(std::max(0.6, v.width / 1200.0), 2) << "\" points=\"";
   for (std::size_t k : thin(r_.track.size(), 3000)) {
     const TrackSample& s = r_.track[k];
     const double x = (opt ? s.x_opt : s.x_dr) + r_.info.origin_easting;
@@ -205,7 +227,8 @@ void Page::maps() {
   }
   const MapView v = union_view({dem_dr, dem}, kMapPixels);
   // One colour scale for both: the 1st..99th percentile of both maps' depths.
-  const std::vector<double> qa = raster_quantiles(dem_dr, {0.01, 0.99}), qb = raster_quantiles(dem, {0.01, 0.99});
+  const std::vector<double> qa = raster_quantiles(dem_dr, {0.01, 0.99}),
+                            qb = raster_quantiles(dem, {0.01, 0.99});
   double lo = std::min(qa.empty() ? 1e300 : qa[0], qb.empty() ? 1e300 : qb[0]);
   double hi = std::max(qa.empty() ? -1e300 : qa[1], qb.empty() ? -1e300 : qb[1]);
   if (!(hi > lo)) lo = 0, hi = 1;
@@ -213,43 +236,53 @@ void Page::maps() {
   o_ << "<div class=\"row\">\n";
   const std::pair<const char*, fs::path> figs[] = {{"dead reckoning", dem_dr}, {"optimised", dem}};
   for (int k = 0; k < 2; ++k) {
-    o_ << "<div class=\"fig\"><div class=\"map\">"
-       << img(hillshaded_depth_png(figs[k].second, v, lo, hi, z, kFillPixels), std::string("depth, ") + figs[k].first)
+    o_ << "<div class=\"fig\">" << map_div(v)
+       << img(hillshaded_depth_png(figs[k].second, v, lo, hi, z, kFillPixels),
+              std::string("depth, ") + figs[k].first)
        << track_overlay(v, k == 1) << "</div><div class=\"cap\"><b>" << figs[k].first << "</b> ("
        << figs[k].second.filename().string() << "), vehicle track in white</div></div>\n";
   }
-  o_ << "</div>\n" << ramp_legend(depth_ramp(), lo, hi, "depth [m] (both maps), hillshade x3 vertical", "g-depth")
+  o_ << "</div>\n"
+     << ramp_legend(depth_ramp(), lo, hi, "depth [m] (both maps), hillshade x3 vertical", "g-depth")
      << "\n<p class=\"cap\">Smeared navigation shows as doubled features where swaths overlap "
         "(pockmarks, pipelines, ridges drawn twice, offset); after optimisation they coincide. "
-     << "Holes up to " << fmt(kFillPixels, 0) << " pixels wide are filled in the pictures (not in the GeoTIFFs). "
+     << "Holes up to " << fmt(kFillPixels, 0)
+     << " pixels wide are filled in the pictures (not in the GeoTIFFs). "
      << "Map extent " << fmt(v.width * v.pixel, 0) << " x " << fmt(v.height * v.pixel, 0) << " m, "
      << fmt(v.pixel, 2) << " m per pixel.</p>\n";
   // The consistency maps' one colour scale: 0 to the dead-reckoning map's 98th percentile.
   const bool consistency = fs::exists(c_dr) && fs::exists(c_opt);
-  const std::vector<double> qc = consistency ? raster_quantiles(c_dr, {0.98}) : std::vector<double>{};
+  const std::vector<double> qc =
+      consistency ? raster_quantiles(c_dr, {0.98}) : std::vector<double>{};
   const double top = qc.empty() || !(qc[0] > 0) ? 1.0 : qc[0];
   if (consistency) {
     // Zoom on the square where the optimisation undid most inconsistency (doubled
     // features there before, single after): most cells better by half the scale's top.
     const double side = std::min(kDetailSide, 0.5 * std::min(v.width, v.height) * v.pixel);
     const MapView w = most_improved_window(c_dr, c_opt, v, side, 480, 0.5 * top);
-    // Its own colour scale (both maps alike): the window's depth range, for contrast.
-    const std::vector<double> wa = raster_quantiles(dem_dr, {0.01, 0.99}, &w), wb = raster_quantiles(dem, {0.01, 0.99}, &w);
-    double dlo = lo, dhi = hi;
-    if (!wa.empty() && !wb.empty() && std::max(wa[1], wb[1]) > std::min(wa[0], wb[0]))
-      dlo = std::min(wa[0], wb[0]), dhi = std::max(wa[1], wb[1]);
-    o_ << "<h3 id=\"detail\">Detail: the " << fmt(side, 0) << " m square where the optimisation "
-       << "resolved the most inconsistent cells</h3>\n"
-       << "<div class=\"row\">\n";
-    for (int k = 0; k < 2; ++k)
-      o_ << "<div class=\"fig\" style=\"max-width:500px\"><div class=\"map\">"
-         << img(hillshaded_depth_png(figs[k].second, w, dlo, dhi, z, kFillPixels),
-                std::string("detail, ") + figs[k].first)
-         << track_overlay(w, k == 1) << "</div><div class=\"cap\"><b>" << figs[k].first << "</b>, corner "
-         << fmt(w.x_min - r_.info.origin_easting, 0) << ", " << fmt(w.y_max - r_.info.origin_northing, 0)
-         << " m (local), " << fmt(w.pixel, 2) << " m per pixel</div></div>\n";
-    o_ << "</div>\n"
-       << ramp_legend(depth_ramp(), dlo, dhi, "depth [m] (both details), hillshade x3 vertical", "g-detail") << "\n";
+    if (w.width > 0) {
+      // Its own colour scale (both maps alike): the window's depth range, for contrast.
+      const std::vector<double> wa = raster_quantiles(dem_dr, {0.01, 0.99}, &w),
+                                wb = raster_quantiles(dem, {0.01, 0.99}, &w);
+      double dlo = lo, dhi = hi;
+      if (!wa.empty() && !wb.empty() && std::max(wa[1], wb[1]) > std::min(wa[0], wb[0]))
+        dlo = std::min(wa[0], wb[0]), dhi = std::max(wa[1], wb[1]);
+      o_ << "<h3 id=\"detail\">Detail: the " << fmt(side, 0) << " m square where the optimisation "
+         << "resolved the most inconsistent cells</h3>\n"
+         << "<div class=\"row\">\n";
+      for (int k = 0; k < 2; ++k)
+        o_ << "<div class=\"fig\" style=\"max-width:500px\">" << map_div(w)
+           << img(hillshaded_depth_png(figs[k].second, w, dlo, dhi, z, kFillPixels),
+                  std::string("detail, ") + figs[k].first)
+           << track_overlay(w, k == 1) << "</div><div class=\"cap\"><b>" << figs[k].first
+           << "</b>, corner " << fmt(w.x_min - r_.info.origin_easting, 0) << ", "
+           << fmt(w.y_max - r_.info.origin_northing, 0) << " m (local), " << fmt(w.pixel, 2)
+           << " m per pixel</div></div>\n";
+      o_ << "</div>\n"
+         << ramp_legend(depth_ramp(), dlo, dhi, "depth [m] (both details), hillshade x3 vertical",
+                        "g-detail")
+         << "\n";
+    }
   }
   o_ << "<h2 id=\"consistency\">Consistency error</h2>\n";
   if (!consistency) {
@@ -259,11 +292,15 @@ void Page::maps() {
   o_ << "<div class=\"row\">\n";
   const std::pair<const char*, fs::path> errs[] = {{"dead reckoning", c_dr}, {"optimised", c_opt}};
   for (const auto& [name, file] : errs)
-    o_ << "<div class=\"fig\"><div class=\"map\">"
-       << img(colour_relief_png(file, v, 0, top, error_ramp(), kFillPixels), std::string("consistency error, ") + name)
-       << "</div><div class=\"cap\"><b>" << name << "</b> (" << file.filename().string() << ")</div></div>\n";
-  o_ << "</div>\n" << ramp_legend(error_ramp(), 0, top, "consistency error per cell [m] (both maps)", "g-err")
-     << "\n<p class=\"cap\">Only cells covered by two or more submaps have a value. The optimised map's "
+    o_ << "<div class=\"fig\">" << map_div(v)
+       << img(colour_relief_png(file, v, 0, top, error_ramp(), kFillPixels),
+              std::string("consistency error, ") + name)
+       << "</div><div class=\"cap\"><b>" << name << "</b> (" << file.filename().string()
+       << ")</div></div>\n";
+  o_ << "</div>\n"
+     << ramp_legend(error_ramp(), 0, top, "consistency error per cell [m] (both maps)", "g-err")
+     << "\n<p class=\"cap\">Only cells covered by two or more submaps have a value. The optimised "
+        "map's "
         "errors are also in <code>consistency.tif</code> (GeoTIFF).</p>\n";
 }
 
@@ -306,7 +343,8 @@ void Page::trajectories() {
   if (truth) p.polyline(tr, kTruthColour, 1.0, "4 3", "ground truth");
   p.polyline(opt, kOptColour, 1.2, "", "optimised");
   p.axes("east [m]", "north [m]");
-  std::vector<std::pair<std::string, std::string>> leg = {{kDrColour, "dead reckoning"}, {kOptColour, "optimised"}};
+  std::vector<std::pair<std::string, std::string>> leg = {{kDrColour, "dead reckoning"},
+                                                          {kOptColour, "optimised"}};
   if (truth) leg.push_back({kTruthColour, "ground truth (dashed)"});
   p.legend(leg);
   SvgPlot c(700, 300, 0, std::max(1.0, along), 0, std::max(0.1, top * 1.08), false);
@@ -316,15 +354,22 @@ void Page::trajectories() {
     c.polyline(err_opt, kOptColour, 1.0, "", "optimised error vs truth");
   }
   c.axes("distance along the optimised track [m]", "horizontal [m]");
-  std::vector<std::pair<std::string, std::string>> leg2 = {{"#2ca02c", "correction (optimised - DR)"}};
-  if (truth) leg2.push_back({kDrColour, "DR error vs truth"}), leg2.push_back({kOptColour, "optimised error vs truth"});
+  std::vector<std::pair<std::string, std::string>> leg2 = {
+      {"#2ca02c", "correction (optimised - DR)"}};
+  if (truth)
+    leg2.push_back({kDrColour, "DR error vs truth"}),
+        leg2.push_back({kOptColour, "optimised error vs truth"});
   c.legend(leg2);
   o_ << "<div class=\"row\"><div class=\"fig\">" << p.str()
      << "<div class=\"cap\">Vehicle track (local frame)</div></div><div class=\"fig\">" << c.str()
      << "<div class=\"cap\">Size of the navigation correction along track"
-     << (truth ? ", and the horizontal error of both tracks against the truth (not aligned: the first "
-                 "submap keeps its dead-reckoning pose, so a constant offset remains; the ATE in the "
-                 "metrics table is after alignment)" : "") << "</div></div></div>\n";
+     << (truth
+             ? ", and the horizontal error of both tracks against the truth (not aligned: the "
+               "first "
+               "submap keeps its dead-reckoning pose, so a constant offset remains; the ATE in the "
+               "metrics table is after alignment)"
+             : "")
+     << "</div></div></div>\n";
 }
 
 void Page::pose_graph() {
@@ -337,31 +382,36 @@ void Page::pose_graph() {
   double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
   for (const SubmapRow& s : r_.submaps) {
     by_id[s.id] = &s;
-    x0 = std::min(x0, s.x_opt), x1 = std::max(x1, s.x_opt), y0 = std::min(y0, s.y_opt), y1 = std::max(y1, s.y_opt);
+    x0 = std::min(x0, s.x_opt), x1 = std::max(x1, s.x_opt), y0 = std::min(y0, s.y_opt),
+    y1 = std::max(y1, s.y_opt);
   }
   const double pad = 0.05 * std::max(x1 - x0, y1 - y0) + 1;
   SvgPlot p(900, 620, x0 - pad, x1 + pad, y0 - pad, y1 + pad, true);
   for (std::size_t i = 0; i + 1 < r_.submaps.size(); ++i)
-    p.line({r_.submaps[i].x_opt, r_.submaps[i].y_opt}, {r_.submaps[i + 1].x_opt, r_.submaps[i + 1].y_opt},
-           "#aaaaaa", 3, "", "odometry " + std::to_string(r_.submaps[i].id) + "-" + std::to_string(r_.submaps[i + 1].id));
+    p.line({r_.submaps[i].x_opt, r_.submaps[i].y_opt},
+           {r_.submaps[i + 1].x_opt, r_.submaps[i + 1].y_opt}, "#aaaaaa", 3, "",
+           "odometry " + std::to_string(r_.submaps[i].id) + "-" +
+               std::to_string(r_.submaps[i + 1].id));
   std::map<std::string, std::string> colour;  // verdict kind -> colour
   std::map<std::string, int> count;
   colour["accepted"] = "#2ca02c";
   for (const PairRow& q : r_.pairs) {
     const std::string k = verdict_kind(q);
-    if (!colour.count(k)) colour[k] = rejection_colours()[(colour.size() - 1) % rejection_colours().size()];
+    if (!colour.count(k))
+      colour[k] = rejection_colours()[(colour.size() - 1) % rejection_colours().size()];
     ++count[k];
   }
   for (const PairRow& q : r_.pairs) {
     const auto a = by_id.find(q.target), b = by_id.find(q.source);
     if (a == by_id.end() || b == by_id.end()) continue;
     // Bowed, so pairs along one line of submaps stay apart (longer pairs bow out further).
-    p.arc({a->second->x_opt, a->second->y_opt}, {b->second->x_opt, b->second->y_opt}, 0.15, colour[verdict_kind(q)],
-          q.accepted ? 2.0 : 1.6, q.accepted ? "" : "5 3",
-           "pair " + std::to_string(q.target) + "-" + std::to_string(q.source) + ": " + q.verdict);
+    p.arc({a->second->x_opt, a->second->y_opt}, {b->second->x_opt, b->second->y_opt}, 0.15,
+          colour[verdict_kind(q)], q.accepted ? 2.0 : 1.6, q.accepted ? "" : "5 3",
+          "pair " + std::to_string(q.target) + "-" + std::to_string(q.source) + ": " + q.verdict);
   }
   for (const SubmapRow& s : r_.submaps) {
-    p.circle({s.x_opt, s.y_opt}, 7, "#ffffff", "submap " + std::to_string(s.id) + ", " + std::to_string(s.points) + " points");
+    p.circle({s.x_opt, s.y_opt}, 7, "#ffffff",
+             "submap " + std::to_string(s.id) + ", " + std::to_string(s.points) + " points");
     p.text({s.x_opt, s.y_opt}, std::to_string(s.id), "middle", 4);
   }
   p.axes("east [m]", "north [m]");
@@ -371,7 +421,8 @@ void Page::pose_graph() {
   p.legend(leg);
   o_ << "<div class=\"row\"><div class=\"fig\" style=\"max-width:920px\">" << p.str()
      << "<div class=\"cap\">Submaps at their optimised anchor poses, odometry between consecutive "
-        "submaps (straight, grey), overlapping pairs as arcs coloured by verdict (rejected: dashed; "
+        "submaps (straight, grey), overlapping pairs as arcs coloured by verdict (rejected: "
+        "dashed; "
         "hover an arc for its verdict)</div></div></div>\n";
 }
 
@@ -384,35 +435,45 @@ void Page::pairs() {
     (q.accepted ? rms_acc : rms_rej).push_back(q.rms_distance);
     rms_top = std::max(rms_top, q.rms_distance);
     rms_lo = std::min(rms_lo, q.rms_distance);
-    if (q.accepted && std::isfinite(q.chi2_after)) chi2_acc.push_back(q.chi2_after), chi2_top = std::max(chi2_top, q.chi2_after);
+    if (q.accepted && std::isfinite(q.chi2_after))
+      chi2_acc.push_back(q.chi2_after), chi2_top = std::max(chi2_top, q.chi2_after);
     if (q.accepted && q.truth_translation_error >= 0)
-      truth_acc.push_back(q.truth_translation_error), truth_top = std::max(truth_top, q.truth_translation_error);
+      truth_acc.push_back(q.truth_translation_error),
+          truth_top = std::max(truth_top, q.truth_translation_error);
   }
   o_ << "<div class=\"row\"><div class=\"fig\">"
-     << svg_histogram({rms_acc, rms_rej}, {{"#2ca02c", "accepted"}, {"#d62728", "rejected"}},
-                      rms_lo < rms_top ? rms_lo - 0.05 * (rms_top - rms_lo) : 0,
-                      rms_lo < rms_top ? rms_top + 0.05 * (rms_top - rms_lo) : std::max(0.01, rms_top * 1.05), 20,
-                      "registration RMS distance [m]", 560, 260)
-     << "<div class=\"cap\">Residual of each registration (RMS point distance over inliers)</div></div>"
+     << svg_histogram(
+            {rms_acc, rms_rej}, {{"#2ca02c", "accepted"}, {"#d62728", "rejected"}},
+            rms_lo < rms_top ? rms_lo - 0.05 * (rms_top - rms_lo) : 0,
+            rms_lo < rms_top ? rms_top + 0.05 * (rms_top - rms_lo) : std::max(0.01, rms_top * 1.05),
+            20, "registration RMS distance [m]", 560, 260)
+     << "<div class=\"cap\">Residual of each registration (RMS point distance over "
+        "inliers)</div></div>"
      << "<div class=\"fig\">"
      << svg_histogram({chi2_acc}, {{"#1f77b4", "accepted"}}, 0, std::max(1.0, chi2_top * 1.05), 20,
                       "factor chi2 after optimisation", 560, 260)
-     << "<div class=\"cap\">Mahalanobis residual of each accepted loop factor in the solved graph</div></div>";
+     << "<div class=\"cap\">Mahalanobis residual of each accepted loop factor in the solved "
+        "graph</div></div>";
   if (!truth_acc.empty())
     o_ << "<div class=\"fig\">"
-       << svg_histogram({truth_acc}, {{"#1f77b4", "accepted"}}, 0, std::max(0.01, truth_top * 1.05), 20,
-                        "relative pose error vs truth [m]", 560, 260)
-       << "<div class=\"cap\">Translation error of each accepted registration against the true relative pose</div></div>";
+       << svg_histogram({truth_acc}, {{"#1f77b4", "accepted"}}, 0, std::max(0.01, truth_top * 1.05),
+                        20, "relative pose error vs truth [m]", 560, 260)
+       << "<div class=\"cap\">Translation error of each accepted registration against the true "
+          "relative pose</div></div>";
   o_ << "</div>\n<p class=\"cap\">Click a column header to sort.</p>\n"
-     << "<table id=\"pairs-table\" class=\"sortable\"><thead><tr><th>target</th><th>source</th><th>overlap [%]</th>"
-        "<th class=\"l\">verdict</th><th>iterations</th><th>inliers [%]</th><th>RMS [m]</th><th>dx [m]</th>"
-        "<th>dy [m]</th><th>dz [m]</th><th>dyaw [deg]</th><th>chi2 after</th><th>truth error [m]</th>"
+     << "<table id=\"pairs-table\" "
+        "class=\"sortable\"><thead><tr><th>target</th><th>source</th><th>overlap [%]</th>"
+        "<th class=\"l\">verdict</th><th>iterations</th><th>inliers [%]</th><th>RMS [m]</th><th>dx "
+        "[m]</th>"
+        "<th>dy [m]</th><th>dz [m]</th><th>dyaw [deg]</th><th>chi2 after</th><th>truth error "
+        "[m]</th>"
         "<th>truth error [deg]</th><th>time [s]</th></tr></thead><tbody>\n";
   for (const PairRow& q : r_.pairs) {
-    o_ << "<tr" << (q.accepted ? "" : " class=\"rej\"") << "><td>" << q.target << "</td><td>" << q.source
-       << "</td><td>" << fmt(q.overlap * 100, 1) << "</td><td class=\"l\">" << escape_xml(q.verdict) << "</td><td>"
-       << q.iterations << "</td><td>" << fmt(q.inlier_ratio * 100, 1) << "</td><td>" << fmt(q.rms_distance, 4)
-       << "</td><td>" << fmt(q.dx) << "</td><td>" << fmt(q.dy) << "</td><td>" << fmt(q.dz) << "</td><td>"
+    o_ << "<tr" << (q.accepted ? "" : " class=\"rej\"") << "><td>" << q.target << "</td><td>"
+       << q.source << "</td><td>" << fmt(q.overlap * 100, 1) << "</td><td class=\"l\">"
+       << escape_xml(q.verdict) << "</td><td>" << q.iterations << "</td><td>"
+       << fmt(q.inlier_ratio * 100, 1) << "</td><td>" << fmt(q.rms_distance, 4) << "</td><td>"
+       << fmt(q.dx) << "</td><td>" << fmt(q.dy) << "</td><td>" << fmt(q.dz) << "</td><td>"
        << fmt(q.dyaw_deg) << "</td><td>" << fmt(q.chi2_after, 2) << "</td><td>"
        << (q.truth_translation_error >= 0 ? fmt(q.truth_translation_error) : "") << "</td><td>"
        << (q.truth_rotation_error_deg >= 0 ? fmt(q.truth_rotation_error_deg) : "") << "</td><td>"

@@ -8,10 +8,10 @@
 namespace slam {
 
 struct ReportSummary {
-  std::filesystem::path file;   ///< the report written
+  std::filesystem::path file;  ///< the report written
   std::size_t bytes = 0;
-  int images = 0;               ///< embedded map images
-  double seconds = 0;           ///< [s] to read the run and draw the report
+  int images = 0;      ///< embedded map images
+  double seconds = 0;  ///< [s] to read the run and draw the report
 };
 
 /// Reads the run in `run_dir` and writes `run_dir`/report.html (temporary name, renamed).

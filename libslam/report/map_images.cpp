@@ -1,8 +1,8 @@
 #include "report/map_images.hpp"
 
 #include <cpl_string.h>
-#include <gdal_alg.h>
 #include <cpl_vsi.h>
+#include <gdal_alg.h>
 #include <gdal_priv.h>
 #include <gdal_utils.h>
 
@@ -22,13 +22,18 @@ namespace {
 constexpr float kNoData = -9999.0f;
 
 struct DatasetCloser {
-  void operator()(GDALDataset* d) const { if (d) GDALClose(d); }
+  void operator()(GDALDataset* d) const {
+    if (d) GDALClose(d);
+  }
 };
 using Dataset = std::unique_ptr<GDALDataset, DatasetCloser>;
 
 // GDAL's messages are collected, not printed; the last one explains a failure.
 struct QuietGdal {
-  QuietGdal() { CPLPushErrorHandler(CPLQuietErrorHandler); CPLErrorReset(); }
+  QuietGdal() {
+    CPLPushErrorHandler(CPLQuietErrorHandler);
+    CPLErrorReset();
+  }
   ~QuietGdal() { CPLPopErrorHandler(); }
 };
 
@@ -47,7 +52,9 @@ Dataset open(const fs::path& file) {
 // argv-style option list for the GDAL utilities.
 struct Args {
   CPLStringList list;
-  Args(std::initializer_list<std::string> a) { for (const auto& s : a) list.AddString(s.c_str()); }
+  Args(std::initializer_list<std::string> a) {
+    for (const auto& s : a) list.AddString(s.c_str());
+  }
   void add(const std::string& s) { list.AddString(s.c_str()); }
   char** get() { return list.List(); }
 };
@@ -66,9 +73,22 @@ Dataset warp(const fs::path& file, const MapView& v) {
   double gt[6] = {0, 1, 0, 0, 0, -1};
   src->GetGeoTransform(gt);
   const char* resampling = v.pixel < 0.99 * std::abs(gt[1]) ? "bilinear" : "average";
-  Args a{"-of", "MEM", "-ot", "Float32", "-r", resampling, "-dstnodata", str(kNoData),
-         "-te", str(v.x_min), str(v.y_max - v.height * v.pixel), str(v.x_min + v.width * v.pixel),
-         str(v.y_max), "-ts", std::to_string(v.width), std::to_string(v.height)};
+  Args a{"-of",
+         "MEM",
+         "-ot",
+         "Float32",
+         "-r",
+         resampling,
+         "-dstnodata",
+         str(kNoData),
+         "-te",
+         str(v.x_min),
+         str(v.y_max - v.height * v.pixel),
+         str(v.x_min + v.width * v.pixel),
+         str(v.y_max),
+         "-ts",
+         std::to_string(v.width),
+         std::to_string(v.height)};
   GDALWarpAppOptions* o = GDALWarpAppOptionsNew(a.get(), nullptr);
   GDALDatasetH h = src.get();
   int usage = 0;
@@ -123,7 +143,8 @@ std::string mem_name(const char* stem) {
 }
 
 // The colour file of gdaldem color-relief: `ramp` over [lo, hi] (values mapped by `sign`).
-std::string write_colour_file(const std::vector<ColourStop>& ramp, double lo, double hi, double sign) {
+std::string write_colour_file(const std::vector<ColourStop>& ramp, double lo, double hi,
+                              double sign) {
   std::ostringstream o;
   for (const ColourStop& s : ramp)
     o << str(sign * (lo + s.t * (hi - lo))) << " " << s.r << " " << s.g << " " << s.b << " 255\n";
@@ -140,8 +161,8 @@ Dataset dem_processing(GDALDataset* src, const fs::path& file, const char* what,
                        const std::string& colours = "") {
   GDALDEMProcessingOptions* o = GDALDEMProcessingOptionsNew(a.get(), nullptr);
   int usage = 0;
-  Dataset out(GDALDataset::FromHandle(GDALDEMProcessing(
-      "", src, what, colours.empty() ? nullptr : colours.c_str(), o, &usage)));
+  Dataset out(GDALDataset::FromHandle(
+      GDALDEMProcessing("", src, what, colours.empty() ? nullptr : colours.c_str(), o, &usage)));
   GDALDEMProcessingOptionsFree(o);
   if (!colours.empty()) VSIUnlink(colours.c_str());
   if (!out) gdal_fail(file, std::string("gdaldem ") + what + " failed");
@@ -156,7 +177,8 @@ Dataset colour_relief(GDALDataset* src, const fs::path& file, const std::vector<
 
 std::vector<unsigned char> read_bytes(GDALDataset* ds, int band, int w, int h) {
   std::vector<unsigned char> b(static_cast<std::size_t>(w) * h);
-  if (ds->GetRasterBand(band)->RasterIO(GF_Read, 0, 0, w, h, b.data(), w, h, GDT_Byte, 0, 0) != CE_None)
+  if (ds->GetRasterBand(band)->RasterIO(GF_Read, 0, 0, w, h, b.data(), w, h, GDT_Byte, 0, 0) !=
+      CE_None)
     throw InputError("GDAL: cannot read a rendered band");
   return b;
 }
@@ -216,22 +238,25 @@ std::vector<double> raster_quantiles(const fs::path& file, const std::vector<dou
   std::vector<double> out;
   if (v.empty()) return out;
   for (double p : q) {
-    const std::size_t k = std::min(v.size() - 1, static_cast<std::size_t>(std::clamp(p, 0.0, 1.0) * (v.size() - 1)));
+    const std::size_t k =
+        std::min(v.size() - 1, static_cast<std::size_t>(std::clamp(p, 0.0, 1.0) * (v.size() - 1)));
     std::nth_element(v.begin(), v.begin() + static_cast<long>(k), v.end());
     out.push_back(v[k]);
   }
   return out;
 }
 
-MapView most_improved_window(const fs::path& a, const fs::path& b, const MapView& view,
-                             double side, int pixels, double threshold) {
+MapView most_improved_window(const fs::path& a, const fs::path& b, const MapView& view, double side,
+                             int pixels, double threshold) {
   QuietGdal quiet;
   const int w = view.width, h = view.height;
   std::vector<float> za(static_cast<std::size_t>(w) * h), zb(za.size());
   const Dataset da = warp(a, view), db = warp(b, view);
-  if (da->GetRasterBand(1)->RasterIO(GF_Read, 0, 0, w, h, za.data(), w, h, GDT_Float32, 0, 0) != CE_None)
+  if (da->GetRasterBand(1)->RasterIO(GF_Read, 0, 0, w, h, za.data(), w, h, GDT_Float32, 0, 0) !=
+      CE_None)
     gdal_fail(a, "cannot read");
-  if (db->GetRasterBand(1)->RasterIO(GF_Read, 0, 0, w, h, zb.data(), w, h, GDT_Float32, 0, 0) != CE_None)
+  if (db->GetRasterBand(1)->RasterIO(GF_Read, 0, 0, w, h, zb.data(), w, h, GDT_Float32, 0, 0) !=
+      CE_None)
     gdal_fail(b, "cannot read");
   // Summed-area tables of the pixels where a - b > threshold and of those where both have data.
   std::vector<double> sum(static_cast<std::size_t>(w + 1) * (h + 1), 0.0), cnt(sum.size(), 0.0);
@@ -242,7 +267,8 @@ MapView most_improved_window(const fs::path& a, const fs::path& b, const MapView
       const bool both = za[k] != kNoData && zb[k] != kNoData;
       sum[at(r + 1, c + 1)] = (both && za[k] - zb[k] > threshold ? 1.0 : 0.0) + sum[at(r, c + 1)] +
                               sum[at(r + 1, c)] - sum[at(r, c)];
-      cnt[at(r + 1, c + 1)] = (both ? 1.0 : 0.0) + cnt[at(r, c + 1)] + cnt[at(r + 1, c)] - cnt[at(r, c)];
+      cnt[at(r + 1, c + 1)] =
+          (both ? 1.0 : 0.0) + cnt[at(r, c + 1)] + cnt[at(r + 1, c)] - cnt[at(r, c)];
     }
   const int n = std::max(1, std::min({w, h, static_cast<int>(std::lround(side / view.pixel))}));
   const int step = std::max(1, n / 8);
@@ -250,12 +276,15 @@ MapView most_improved_window(const fs::path& a, const fs::path& b, const MapView
   int br = 0, bc = 0;
   for (int r = 0; r + n <= h; r += step)
     for (int c = 0; c + n <= w; c += step) {
-      const double area = cnt[at(r + n, c + n)] - cnt[at(r, c + n)] - cnt[at(r + n, c)] + cnt[at(r, c)];
+      const double area =
+          cnt[at(r + n, c + n)] - cnt[at(r, c + n)] - cnt[at(r + n, c)] + cnt[at(r, c)];
       if (area < 0.5 * n * n) continue;  // at least half covered by both maps
-      const double above = sum[at(r + n, c + n)] - sum[at(r, c + n)] - sum[at(r + n, c)] + sum[at(r, c)];
+      const double above =
+          sum[at(r + n, c + n)] - sum[at(r, c + n)] - sum[at(r + n, c)] + sum[at(r, c)];
       if (above > best) best = above, br = r, bc = c;
     }
   MapView out;
+  if (best <= 0) return out;  // no square qualifies: width 0
   out.width = out.height = pixels;
   out.pixel = n * view.pixel / pixels;
   out.x_min = view.x_min + bc * view.pixel;
@@ -288,7 +317,8 @@ std::string hillshaded_depth_png(const fs::path& dem, const MapView& view, doubl
     std::vector<unsigned char> c = read_bytes(colour.get(), b, w, h);
     for (std::size_t i = 0; i < c.size(); ++i)
       c[i] = static_cast<unsigned char>(std::lround(c[i] * (0.35 + 0.65 * s[i] / 255.0)));
-    if (colour->GetRasterBand(b)->RasterIO(GF_Write, 0, 0, w, h, c.data(), w, h, GDT_Byte, 0, 0) != CE_None)
+    if (colour->GetRasterBand(b)->RasterIO(GF_Write, 0, 0, w, h, c.data(), w, h, GDT_Byte, 0, 0) !=
+        CE_None)
       gdal_fail(dem, "cannot write");
   }
   return to_png(colour.get(), dem);
@@ -304,7 +334,8 @@ std::string colour_relief_png(const fs::path& raster, const MapView& view, doubl
 }
 
 std::string png_data_uri(const std::string& png) {
-  char* b64 = CPLBase64Encode(static_cast<int>(png.size()), reinterpret_cast<const GByte*>(png.data()));
+  char* b64 =
+      CPLBase64Encode(static_cast<int>(png.size()), reinterpret_cast<const GByte*>(png.data()));
   std::string uri = std::string("data:image/png;base64,") + b64;
   CPLFree(b64);
   return uri;

@@ -23,13 +23,13 @@ MapView union_view(const std::vector<std::filesystem::path>& rasters, int max_pi
 
 /// Valid (non-nodata) values of `raster` at quantiles `q` (each 0..1); empty if none.
 /// With `view`, of the raster resampled onto that view only.
-std::vector<double> raster_quantiles(const std::filesystem::path& raster, const std::vector<double>& q,
-                                     const MapView* view = nullptr);
+std::vector<double> raster_quantiles(const std::filesystem::path& raster,
+                                     const std::vector<double>& q, const MapView* view = nullptr);
 
 /// The square of side `side` (CRS units) inside `view`, at least half covered by both
 /// rasters, with the most pixels where a - b > threshold: for the consistency errors of the
 /// dead-reckoning (a) and optimised (b) maps, where the optimisation undid most doubling.
-/// As a view of `pixels` x `pixels` (view's upper-left square if no square qualifies).
+/// As a view of `pixels` x `pixels`; width 0 if no square has such a pixel.
 MapView most_improved_window(const std::filesystem::path& a, const std::filesystem::path& b,
                              const MapView& view, double side, int pixels, double threshold);
 

@@ -17,13 +17,16 @@ namespace {
 std::string json_string(const std::string& s) {
   std::string o = "\"";
   for (const char c : s) {
-    if (c == '"' || c == '\\') o += '\\', o += c;
-    else if (c == '\n') o += "\\n";
+    if (c == '"' || c == '\\')
+      o += '\\', o += c;
+    else if (c == '\n')
+      o += "\\n";
     else if (static_cast<unsigned char>(c) < 0x20) {
       char b[8];
       std::snprintf(b, sizeof b, "\\u%04x", c);
       o += b;
-    } else o += c;
+    } else
+      o += c;
   }
   return o + "\"";
 }
@@ -37,7 +40,8 @@ std::string num(double v) {
 fs::path need(const fs::path& dir, const char* name) {
   const fs::path p = dir / name;
   if (!fs::is_regular_file(p))
-    throw InputError::in_file(p.string(), "missing: not the output directory of a complete `bathyslam run`");
+    throw InputError::in_file(p.string(),
+                              "missing: not the output directory of a complete `bathyslam run`");
   return p;
 }
 
@@ -56,7 +60,8 @@ T get(const YAML::Node& n, const char* key, const fs::path& file, T fallback) {
   try {
     return v.as<T>();
   } catch (const YAML::Exception&) {
-    throw InputError::at_line(file.string(), v.Mark().line + 1, std::string("'") + key + "': wrong type");
+    throw InputError::at_line(file.string(), v.Mark().line + 1,
+                              std::string("'") + key + "': wrong type");
   }
 }
 
@@ -65,7 +70,8 @@ double lenient(const CsvReader& r, int col) {
   const std::string s(r.text(col));
   char* end = nullptr;
   const double v = std::strtod(s.c_str(), &end);
-  if (s.empty() || *end != '\0') r.fail("column '" + r.header()[col] + "': not a number: '" + s + "'");
+  if (s.empty() || *end != '\0')
+    r.fail("column '" + r.header()[col] + "': not a number: '" + s + "'");
   return v;
 }
 
@@ -119,10 +125,13 @@ RunRecord read_run_record(const fs::path& dir) {
     const YAML::Node t = n["time_s"];
     if (t && t.IsMap())
       for (const auto& kv : t) {
+        if (!kv.second.IsScalar()) continue;
         const std::string k = kv.first.as<std::string>();
-        const double v = kv.second.as<double>();
-        if (k == "total") rec.time_total = v;
-        else rec.stage_times.emplace_back(k, v);
+        const double v = get<double>(t, k.c_str(), p, 0);
+        if (k == "total")
+          rec.time_total = v;
+        else
+          rec.stage_times.emplace_back(k, v);
       }
     const YAML::Node maps = n["maps"];
     if (!maps || !maps.IsMap()) throw InputError::in_file(p.string(), "no 'maps' object");
@@ -159,9 +168,9 @@ RunRecord read_run_record(const fs::path& dir) {
     CsvReader r(need(dir, "pairs.csv"));
     const int tg = r.require("target"), sc = r.require("source"), ov = r.require("overlap"),
               ac = r.require("accepted"), vd = r.require("verdict"), it = r.require("iterations"),
-              ir = r.require("inlier_ratio"), rms = r.require("rms_distance"), ts = r.require("time_s"),
-              dx = r.require("dx"), dy = r.require("dy"), dz = r.require("dz"),
-              dw = r.require("dyaw_deg"), chi = r.require("chi2_after"),
+              ir = r.require("inlier_ratio"), rms = r.require("rms_distance"),
+              ts = r.require("time_s"), dx = r.require("dx"), dy = r.require("dy"),
+              dz = r.require("dz"), dw = r.require("dyaw_deg"), chi = r.require("chi2_after"),
               te = r.require("truth_translation_error"), re = r.require("truth_rotation_error_deg");
     while (r.next()) {
       PairRow p;

@@ -10,18 +10,18 @@ namespace slam {
 
 /// run.json: the survey summary and how the run was started.
 struct RunInfo {
-  std::string command_line;    ///< as typed (re-quoted)
+  std::string command_line;  ///< as typed (re-quoted)
   std::string survey_path;
   std::string survey_name;
-  std::string source_format;   ///< interchange directory, Kongsberg .all, ...
+  std::string source_format;  ///< interchange directory, Kongsberg .all, ...
   long pings = 0, soundings = 0, nav_samples = 0;
-  double first_time = 0, last_time = 0;  ///< [s] POSIX UTC of the first / last ping
-  int epsg = 0;                          ///< 0: local frame only
+  double first_time = 0, last_time = 0;            ///< [s] POSIX UTC of the first / last ping
+  int epsg = 0;                                    ///< 0: local frame only
   double origin_easting = 0, origin_northing = 0;  ///< [m] local frame origin in the CRS
-  bool has_truth = false;                ///< simulated survey (nav_truth.csv)
+  bool has_truth = false;                          ///< simulated survey (nav_truth.csv)
 };
 
-struct MapRow {  ///< one map of metrics.json
+struct MapRow {      ///< one map of metrics.json
   std::string name;  ///< dead_reckoning | optimized | ground_truth
   double consistency_rms = 0, consistency_mean = 0, consistency_max = 0;
   long consistency_cells = 0;
@@ -57,7 +57,7 @@ struct RunRecord {
   RunInfo info;
   std::string config_yaml;
   std::vector<MapRow> maps;
-  double time_total = 0;  ///< [s] of the pipeline (metrics.json)
+  double time_total = 0;                                    ///< [s] of the pipeline (metrics.json)
   std::vector<std::pair<std::string, double>> stage_times;  ///< [s]
   std::vector<SubmapRow> submaps;
   std::vector<PairRow> pairs;

@@ -43,11 +43,20 @@ std::string escape_xml(const std::string& s) {
   o.reserve(s.size());
   for (const char c : s) {
     switch (c) {
-      case '&': o += "&amp;"; break;
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '"': o += "&quot;"; break;
-      default: o += c;
+      case '&':
+        o += "&amp;";
+        break;
+      case '<':
+        o += "&lt;";
+        break;
+      case '>':
+        o += "&gt;";
+        break;
+      case '"':
+        o += "&quot;";
+        break;
+      default:
+        o += c;
     }
   }
   return o;
@@ -66,8 +75,12 @@ SvgPlot::SvgPlot(int width, int height, double x0, double x1, double y0, double 
   }
 }
 
-double SvgPlot::px(double x) const { return kLeft + (x - x0_) / (x1_ - x0_) * (w_ - kLeft - kRight); }
-double SvgPlot::py(double y) const { return h_ - kBottom - (y - y0_) / (y1_ - y0_) * (h_ - kTop - kBottom); }
+double SvgPlot::px(double x) const {
+  return kLeft + (x - x0_) / (x1_ - x0_) * (w_ - kLeft - kRight);
+}
+double SvgPlot::py(double y) const {
+  return h_ - kBottom - (y - y0_) / (y1_ - y0_) * (h_ - kTop - kBottom);
+}
 
 void SvgPlot::axes(const std::string& xl, const std::string& yl) {
   std::string a;
@@ -75,13 +88,14 @@ void SvgPlot::axes(const std::string& xl, const std::string& yl) {
        "\" height=\"" + n1(h_ - kTop - kBottom) + "\" fill=\"none\" stroke=\"#888\"/>";
   const double sx = tick_step(x1_ - x0_), sy = tick_step(y1_ - y0_);
   for (double v = std::ceil(x0_ / sx) * sx; v <= x1_ + 1e-9 * sx; v += sx)
-    a += "<line x1=\"" + n1(px(v)) + "\" y1=\"" + n1(h_ - kBottom) + "\" x2=\"" + n1(px(v)) + "\" y2=\"" +
-         n1(h_ - kBottom + 4) + "\" stroke=\"#888\"/><text x=\"" + n1(px(v)) + "\" y=\"" +
-         n1(h_ - kBottom + 16) + "\" text-anchor=\"middle\">" + tick_label(v, sx) + "</text>";
+    a += "<line x1=\"" + n1(px(v)) + "\" y1=\"" + n1(h_ - kBottom) + "\" x2=\"" + n1(px(v)) +
+         "\" y2=\"" + n1(h_ - kBottom + 4) + "\" stroke=\"#888\"/><text x=\"" + n1(px(v)) +
+         "\" y=\"" + n1(h_ - kBottom + 16) + "\" text-anchor=\"middle\">" + tick_label(v, sx) +
+         "</text>";
   for (double v = std::ceil(y0_ / sy) * sy; v <= y1_ + 1e-9 * sy; v += sy)
-    a += "<line x1=\"" + n1(kLeft - 4) + "\" y1=\"" + n1(py(v)) + "\" x2=\"" + n1(kLeft) + "\" y2=\"" +
-         n1(py(v)) + "\" stroke=\"#888\"/><text x=\"" + n1(kLeft - 6) + "\" y=\"" + n1(py(v) + 4) +
-         "\" text-anchor=\"end\">" + tick_label(v, sy) + "</text>";
+    a += "<line x1=\"" + n1(kLeft - 4) + "\" y1=\"" + n1(py(v)) + "\" x2=\"" + n1(kLeft) +
+         "\" y2=\"" + n1(py(v)) + "\" stroke=\"#888\"/><text x=\"" + n1(kLeft - 6) + "\" y=\"" +
+         n1(py(v) + 4) + "\" text-anchor=\"end\">" + tick_label(v, sy) + "</text>";
   a += "<text x=\"" + n1(kLeft + 0.5 * (w_ - kLeft - kRight)) + "\" y=\"" + n1(h_ - 8) +
        "\" text-anchor=\"middle\">" + escape_xml(xl) + "</text>";
   a += "<text transform=\"translate(14," + n1(kTop + 0.5 * (h_ - kTop - kBottom)) +
@@ -105,7 +119,8 @@ void SvgPlot::line(XY a, XY b, const std::string& colour, double width, const st
   body_ += "<line x1=\"" + n1(px(a.first)) + "\" y1=\"" + n1(py(a.second)) + "\" x2=\"" +
            n1(px(b.first)) + "\" y2=\"" + n1(py(b.second)) + "\" stroke=\"" + colour +
            "\" stroke-width=\"" + n1(width) + "\"" +
-           (dash.empty() ? "" : " stroke-dasharray=\"" + dash + "\"") + ">" + title_tag(title) + "</line>";
+           (dash.empty() ? "" : " stroke-dasharray=\"" + dash + "\"") + ">" + title_tag(title) +
+           "</line>";
 }
 
 void SvgPlot::arc(XY a, XY b, double bow, const std::string& colour, double width,
@@ -113,9 +128,10 @@ void SvgPlot::arc(XY a, XY b, double bow, const std::string& colour, double widt
   const double x0 = px(a.first), y0 = py(a.second), x1 = px(b.first), y1 = py(b.second);
   // Control point: the midpoint moved along the normal (in pixels, so the bow looks alike).
   const double cx = 0.5 * (x0 + x1) - bow * (y1 - y0), cy = 0.5 * (y0 + y1) + bow * (x1 - x0);
-  body_ += "<path fill=\"none\" d=\"M" + n1(x0) + "," + n1(y0) + " Q" + n1(cx) + "," + n1(cy) + " " + n1(x1) +
-           "," + n1(y1) + "\" stroke=\"" + colour + "\" stroke-width=\"" + n1(width) + "\"" +
-           (dash.empty() ? "" : " stroke-dasharray=\"" + dash + "\"") + ">" + title_tag(title) + "</path>";
+  body_ += "<path fill=\"none\" d=\"M" + n1(x0) + "," + n1(y0) + " Q" + n1(cx) + "," + n1(cy) +
+           " " + n1(x1) + "," + n1(y1) + "\" stroke=\"" + colour + "\" stroke-width=\"" +
+           n1(width) + "\"" + (dash.empty() ? "" : " stroke-dasharray=\"" + dash + "\"") + ">" +
+           title_tag(title) + "</path>";
 }
 
 void SvgPlot::circle(XY c, double r, const std::string& fill, const std::string& title) {
@@ -125,9 +141,10 @@ void SvgPlot::circle(XY c, double r, const std::string& fill, const std::string&
 
 void SvgPlot::rect(XY ll, XY ur, const std::string& fill, const std::string& title) {
   const double x = px(ll.first), y = py(ur.second);
-  body_ += "<rect x=\"" + n1(x) + "\" y=\"" + n1(y) + "\" width=\"" + n1(std::max(0.0, px(ur.first) - x)) +
-           "\" height=\"" + n1(std::max(0.0, py(ll.second) - y)) + "\" fill=\"" + fill + "\">" +
-           title_tag(title) + "</rect>";
+  body_ += "<rect x=\"" + n1(x) + "\" y=\"" + n1(y) + "\" width=\"" +
+           n1(std::max(0.0, px(ur.first) - x)) + "\" height=\"" +
+           n1(std::max(0.0, py(ll.second) - y)) + "\" fill=\"" + fill + "\">" + title_tag(title) +
+           "</rect>";
 }
 
 void SvgPlot::text(XY at, const std::string& s, const std::string& anchor, int dy) {
@@ -139,9 +156,9 @@ void SvgPlot::legend(const std::vector<std::pair<std::string, std::string>>& ent
   double y = kTop + 14;
   const double x = w_ - kRight - 8;
   for (const auto& [colour, label] : entries) {
-    body_ += "<rect x=\"" + n1(x - 12) + "\" y=\"" + n1(y - 9) + "\" width=\"12\" height=\"10\" fill=\"" +
-             colour + "\"/><text x=\"" + n1(x - 16) + "\" y=\"" + n1(y) + "\" text-anchor=\"end\">" +
-             escape_xml(label) + "</text>";
+    body_ += "<rect x=\"" + n1(x - 12) + "\" y=\"" + n1(y - 9) +
+             "\" width=\"12\" height=\"10\" fill=\"" + colour + "\"/><text x=\"" + n1(x - 16) +
+             "\" y=\"" + n1(y) + "\" text-anchor=\"end\">" + escape_xml(label) + "</text>";
     y += 15;
   }
 }
@@ -178,8 +195,9 @@ std::string svg_histogram(const std::vector<std::vector<double>>& series,
       const std::string label = s < legend.size() ? legend[s].second : "";
       p.rect({lo + b * bw, base}, {lo + (b + 1) * bw, base + count[s][b]},
              s < legend.size() ? legend[s].first : "#888",
-             label + ": " + std::to_string(count[s][b]) + " in [" + tick_label(lo + b * bw, bw / 10) +
-                 ", " + tick_label(lo + (b + 1) * bw, bw / 10) + ")");
+             label + ": " + std::to_string(count[s][b]) + " in [" +
+                 tick_label(lo + b * bw, bw / 10) + ", " + tick_label(lo + (b + 1) * bw, bw / 10) +
+                 ")");
       base += count[s][b];
     }
   }

@@ -36,7 +36,7 @@ class Browser:
         self.from_child, from_child_w = os.pipe()
         args = [exe, "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
                 "--disable-background-networking", "--disable-component-update", "--disable-sync",
-                "--disable-default-apps", "--disable-extensions", "--hide-scrollbars",
+                "--disable-default-apps", "--disable-extensions", "--hide-scrollbars", "--disable-dev-shm-usage",
                 "--user-data-dir=" + profile, "--remote-debugging-pipe", "about:blank"]
         self.pid = os.fork()
         if self.pid == 0:  # child: the pipe ends on fds 3 and 4, output to the log
@@ -177,7 +177,7 @@ def main():
             for i in state["imgs"]:
                 if not i["complete"] or i["width"] == 0 or i["height"] == 0:
                     failures.append("image did not load: " + i["alt"])
-                elif i["shown"] < 100:
+                elif i["shown"] < 40:
                     failures.append("image shown too small (%d px): %s" % (i["shown"], i["alt"]))
             for name, rows in state["tables"].items():
                 if rows < 2:

@@ -1,9 +1,8 @@
 // The QC report's parts: the consistency map, the map images (decoded again with GDAL),
 // reading a run back (errors name the file and line, nothing written), progress lines.
-#include <gtest/gtest.h>
-
 #include <cpl_vsi.h>
 #include <gdal_priv.h>
+#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -70,8 +69,8 @@ class Png {
  public:
   explicit Png(const std::string& bytes) {
     register_gdal_drivers();
-    VSIFCloseL(VSIFileFromMemBuffer(name_, reinterpret_cast<GByte*>(const_cast<char*>(bytes.data())),
-                                    bytes.size(), FALSE));
+    VSIFCloseL(VSIFileFromMemBuffer(
+        name_, reinterpret_cast<GByte*>(const_cast<char*>(bytes.data())), bytes.size(), FALSE));
     ds_ = static_cast<GDALDataset*>(GDALOpen(name_, GA_ReadOnly));
   }
   ~Png() {
@@ -86,7 +85,9 @@ class Png {
     int v[4] = {0, 0, 0, 0};
     for (int b = 0; b < 4; ++b) {
       unsigned char x = 0;
-      EXPECT_EQ(ds_->GetRasterBand(b + 1)->RasterIO(GF_Read, col, row, 1, 1, &x, 1, 1, GDT_Byte, 0, 0), CE_None);
+      EXPECT_EQ(
+          ds_->GetRasterBand(b + 1)->RasterIO(GF_Read, col, row, 1, 1, &x, 1, 1, GDT_Byte, 0, 0),
+          CE_None);
       v[b] = x;
     }
     return {v[0], v[1], v[2], v[3]};
@@ -143,7 +144,8 @@ TEST(MapImages, DepthMapIsColouredByDepthAndTransparentWithoutData) {
   GridRaster g;
   g.width = 2, g.height = 1, g.cell_size = 1, g.x_min = 0, g.y_max = 1, g.values = {0.0f, 1.0f};
   write_raster_geotiff(d / "e.tif", g, GeoReference{}, "error");
-  const Png err(colour_relief_png(d / "e.tif", union_view({d / "e.tif"}, 100), 0, 1, error_ramp(), 0));
+  const Png err(
+      colour_relief_png(d / "e.tif", union_view({d / "e.tif"}, 100), 0, 1, error_ramp(), 0));
   ASSERT_TRUE(err.ok());
   const Rgba lo = err.at(0, 0), hi = err.at(1, 0);
   EXPECT_EQ(lo.r, 255);
@@ -169,7 +171,8 @@ void partial_run(const TempDir& d) {
   write_file(d / "run.json", "{\"survey_name\": \"s\", \"pings\": 3}\n");
   write_file(d / "config.yaml", "num_threads: 1\n");
   write_file(d / "metrics.json",
-             "{\"time_s\": {\"total\": 1.0}, \"maps\": {\"dead_reckoning\": {\"consistency_rms\": 0.3}}}\n");
+             "{\"time_s\": {\"total\": 1.0}, \"maps\": {\"dead_reckoning\": {\"consistency_rms\": "
+             "0.3}}}\n");
   write_file(d / "submaps.csv",
              "id,first_ping,last_ping,anchor_time,points,x_dr,y_dr,z_dr,roll_dr_deg,pitch_dr_deg,"
              "yaw_dr_deg,x_opt,y_opt,z_opt,roll_opt_deg,pitch_opt_deg,yaw_opt_deg\n"
@@ -200,7 +203,8 @@ TEST(Report, MalformedRunFileIsNamedWithItsLine) {
     FAIL() << "no error";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("pairs.csv:3: column 'rms_distance': not a number"),
-              std::string::npos) << e.what();
+              std::string::npos)
+        << e.what();
   }
   EXPECT_FALSE(std::filesystem::exists(d / "report.html"));
   for (const auto& f : std::filesystem::directory_iterator(d.path()))
