@@ -54,6 +54,7 @@ RegisterCommand reg("run", "Run the whole pipeline on a survey and export the co
     slam::PipelineConfig cfg;
     if (!a->config.empty()) cfg = slam::load_pipeline_config(a->config, a->set);
     else slam::load_pipeline_config("", a->set);  // --set errors before the (slow) read
+    slam::prepare_output_dir(a->out);  // before any work (docs/formats.md)
     slam::set_progress_style(slam::progress_style_for_stderr(a->quiet));
     const slam::Survey survey = slam::load_survey(a->survey);
     std::cerr << "survey " << survey.name << ": " << survey.pings.size() << " pings, "
@@ -69,7 +70,6 @@ RegisterCommand reg("run", "Run the whole pipeline on a survey and export the co
       config_comment = slam::as_comment(g, derived);
       if (!a->quiet) std::cerr << config_comment;
     }
-    slam::prepare_output_dir(a->out);
     const std::function<double(double, double)> seabed = slam::simulated_seabed(a->survey);
     const bool quiet = a->quiet;
     const slam::PipelineResult r = slam::run_pipeline(
