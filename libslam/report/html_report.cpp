@@ -10,6 +10,7 @@
 
 #include "core/atomic_file.hpp"
 #include "report/map_images.hpp"
+#include "report/run_plots.hpp"
 #include "report/run_record.hpp"
 #include "report/svg_plot.hpp"
 
@@ -20,7 +21,6 @@ namespace {
 constexpr int kMapPixels = 1000;    // longer side of the map images [px]
 constexpr double kFillPixels = 3;   // holes between pings filled in the pictures [px]
 constexpr double kDetailSide = 80;  // [m] side of the zoomed detail
-constexpr const char *kDrColour = "#d62728", *kOptColour = "#1f77b4", *kTruthColour = "#222222";
 
 std::string fmt(double v, int prec = 3) {
   if (!std::isfinite(v)) return std::isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf");
@@ -43,23 +43,6 @@ std::string map_label(const std::string& name) {
   if (name == "optimized") return "optimised";
   if (name == "ground_truth") return "ground truth";
   return name;
-}
-
-// What kind of verdict: "accepted", or the reason's head ("basin test", "residual", ...).
-std::string verdict_kind(const PairRow& p) {
-  if (p.accepted) return "accepted";
-  std::string v = p.verdict;
-  const std::size_t cut = v.find_first_of(":(0123456789<>=");
-  if (cut != std::string::npos) v = v.substr(0, cut);
-  while (!v.empty() && (v.back() == ' ' || v.back() == ';')) v.pop_back();
-  if (v.size() > 48) v = v.substr(0, 48) + "...";
-  return v.empty() ? "rejected" : v;
-}
-
-const std::vector<std::string>& rejection_colours() {
-  static const std::vector<std::string> c = {"#d62728", "#ff7f0e", "#9467bd", "#8c564b",
-                                             "#e377c2", "#bcbd22", "#17becf", "#7f7f7f"};
-  return c;
 }
 
 // Legend bar for a colour ramp over [lo, hi] with its unit.
@@ -87,15 +70,6 @@ std::string ramp_legend(const std::vector<ColourStop>& ramp, double lo, double h
 std::string map_div(const MapView& v) {
   const double max_width = 720.0 * v.width / std::max(1, v.height);
   return "<div class=\"map\" style=\"max-width:" + fmt(max_width, 0) + "px\">";
-}
-
-// Every k-th track sample, at most `max_points` of them.
-std::vector<std::size_t> thin(std::size_t n, std::size_t max_points) {
-  std::vector<std::size_t> idx;
-  const std::size_t step = std::max<std::size_t>(1, n / std::max<std::size_t>(1, max_points));
-  for (std::size_t i = 0; i < n; i += step) idx.push_back(i);
-  if (n > 0 && idx.back() != n - 1) idx.push_back(n - 1);
-  return idx;
 }
 
 class Page {
@@ -299,131 +273,39 @@ void Page::maps() {
        << ")</div></div>\n";
   o_ << "</div>\n"
      << ramp_legend(error_ramp(), 0, top, "consistency error per cell [m] (both maps)", "g-err")
-     << "\n<p class=\"cap\">Only cells covered by two or more submaps have a value. The optimised "
-        "map's "
-        "errors are also in <code>consistency.tif</code> (GeoTIFF).</p>\n";
+     << "\n<p class=\"cap\">Only cells covered by two or more submaps have a value. "
+        "The optimised map's errors are also in <code>consistency.tif</code> (GeoTIFF).</p>\n";
 }
 
 void Page::trajectories() {
   o_ << "<h2 id=\"trajectories\">Trajectories</h2>\n";
-  if (r_.track.empty()) {
+  const TrackPlots t = trajectory_plots(r_);
+  if (t.track.empty()) {
     o_ << "<p>No navigation.</p>\n";
     return;
   }
   const bool truth = r_.info.has_truth;
-  double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
-  for (const TrackSample& s : r_.track)
-    for (const XY& q : {XY{s.x_dr, s.y_dr}, XY{s.x_opt, s.y_opt}}) {
-      x0 = std::min(x0, q.first), x1 = std::max(x1, q.first);
-      y0 = std::min(y0, q.second), y1 = std::max(y1, q.second);
-    }
-  const std::vector<std::size_t> idx = thin(r_.track.size(), 4000);
-  std::vector<XY> dr, opt, tr, corr, err_dr, err_opt;
-  double along = 0, top = 0;
-  for (std::size_t n = 0; n < idx.size(); ++n) {
-    const TrackSample& s = r_.track[idx[n]];
-    if (n > 0) {
-      const TrackSample& p = r_.track[idx[n - 1]];
-      along += std::hypot(s.x_opt - p.x_opt, s.y_opt - p.y_opt);
-    }
-    dr.push_back({s.x_dr, s.y_dr});
-    opt.push_back({s.x_opt, s.y_opt});
-    const double c = std::hypot(s.x_opt - s.x_dr, s.y_opt - s.y_dr);
-    corr.push_back({along, c});
-    top = std::max(top, c);
-    if (truth) {
-      tr.push_back({s.x_truth, s.y_truth});
-      err_dr.push_back({along, std::hypot(s.x_dr - s.x_truth, s.y_dr - s.y_truth)});
-      err_opt.push_back({along, std::hypot(s.x_opt - s.x_truth, s.y_opt - s.y_truth)});
-      top = std::max({top, err_dr.back().second, err_opt.back().second});
-    }
-  }
-  SvgPlot p(700, 560, x0, x1, y0, y1, true);
-  p.polyline(dr, kDrColour, 1.2, "", "dead reckoning");
-  if (truth) p.polyline(tr, kTruthColour, 1.0, "4 3", "ground truth");
-  p.polyline(opt, kOptColour, 1.2, "", "optimised");
-  p.axes("east [m]", "north [m]");
-  std::vector<std::pair<std::string, std::string>> leg = {{kDrColour, "dead reckoning"},
-                                                          {kOptColour, "optimised"}};
-  if (truth) leg.push_back({kTruthColour, "ground truth (dashed)"});
-  p.legend(leg);
-  SvgPlot c(700, 300, 0, std::max(1.0, along), 0, std::max(0.1, top * 1.08), false);
-  c.polyline(corr, "#2ca02c", 1.5, "", "correction |optimised - dead reckoning|");
-  if (truth) {
-    c.polyline(err_dr, kDrColour, 1.0, "", "dead-reckoning error vs truth");
-    c.polyline(err_opt, kOptColour, 1.0, "", "optimised error vs truth");
-  }
-  c.axes("distance along the optimised track [m]", "horizontal [m]");
-  std::vector<std::pair<std::string, std::string>> leg2 = {
-      {"#2ca02c", "correction (optimised - DR)"}};
-  if (truth)
-    leg2.push_back({kDrColour, "DR error vs truth"}),
-        leg2.push_back({kOptColour, "optimised error vs truth"});
-  c.legend(leg2);
-  o_ << "<div class=\"row\"><div class=\"fig\">" << p.str()
-     << "<div class=\"cap\">Vehicle track (local frame)</div></div><div class=\"fig\">" << c.str()
-     << "<div class=\"cap\">Size of the navigation correction along track"
-     << (truth
-             ? ", and the horizontal error of both tracks against the truth (not aligned: the "
-               "first "
-               "submap keeps its dead-reckoning pose, so a constant offset remains; the ATE in the "
-               "metrics table is after alignment)"
-             : "")
+  o_ << "<div class=\"row\"><div class=\"fig\">" << t.track
+     << "<div class=\"cap\">Vehicle track (local frame)</div></div><div class=\"fig\">"
+     << t.correction << "<div class=\"cap\">Size of the navigation correction along track"
+     << (truth ? ", and the horizontal error of both tracks against the truth (not aligned: "
+                 "the first submap keeps its dead-reckoning pose, so a constant offset remains; "
+                 "the ATE in the metrics table is after alignment)"
+               : "")
      << "</div></div></div>\n";
 }
 
 void Page::pose_graph() {
   o_ << "<h2 id=\"posegraph\">Pose graph</h2>\n";
-  if (r_.submaps.empty()) {
+  const std::string svg = pose_graph_plot(r_);
+  if (svg.empty()) {
     o_ << "<p>No submaps.</p>\n";
     return;
   }
-  std::map<int, const SubmapRow*> by_id;
-  double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
-  for (const SubmapRow& s : r_.submaps) {
-    by_id[s.id] = &s;
-    x0 = std::min(x0, s.x_opt), x1 = std::max(x1, s.x_opt), y0 = std::min(y0, s.y_opt),
-    y1 = std::max(y1, s.y_opt);
-  }
-  const double pad = 0.05 * std::max(x1 - x0, y1 - y0) + 1;
-  SvgPlot p(900, 620, x0 - pad, x1 + pad, y0 - pad, y1 + pad, true);
-  for (std::size_t i = 0; i + 1 < r_.submaps.size(); ++i)
-    p.line({r_.submaps[i].x_opt, r_.submaps[i].y_opt},
-           {r_.submaps[i + 1].x_opt, r_.submaps[i + 1].y_opt}, "#aaaaaa", 3, "",
-           "odometry " + std::to_string(r_.submaps[i].id) + "-" +
-               std::to_string(r_.submaps[i + 1].id));
-  std::map<std::string, std::string> colour;  // verdict kind -> colour
-  std::map<std::string, int> count;
-  colour["accepted"] = "#2ca02c";
-  for (const PairRow& q : r_.pairs) {
-    const std::string k = verdict_kind(q);
-    if (!colour.count(k))
-      colour[k] = rejection_colours()[(colour.size() - 1) % rejection_colours().size()];
-    ++count[k];
-  }
-  for (const PairRow& q : r_.pairs) {
-    const auto a = by_id.find(q.target), b = by_id.find(q.source);
-    if (a == by_id.end() || b == by_id.end()) continue;
-    // Bowed, so pairs along one line of submaps stay apart (longer pairs bow out further).
-    p.arc({a->second->x_opt, a->second->y_opt}, {b->second->x_opt, b->second->y_opt}, 0.15,
-          colour[verdict_kind(q)], q.accepted ? 2.0 : 1.6, q.accepted ? "" : "5 3",
-          "pair " + std::to_string(q.target) + "-" + std::to_string(q.source) + ": " + q.verdict);
-  }
-  for (const SubmapRow& s : r_.submaps) {
-    p.circle({s.x_opt, s.y_opt}, 7, "#ffffff",
-             "submap " + std::to_string(s.id) + ", " + std::to_string(s.points) + " points");
-    p.text({s.x_opt, s.y_opt}, std::to_string(s.id), "middle", 4);
-  }
-  p.axes("east [m]", "north [m]");
-  std::vector<std::pair<std::string, std::string>> leg = {{"#aaaaaa", "odometry"}};
-  for (const auto& [k, c] : colour)
-    if (count[k] > 0) leg.push_back({c, k + " (" + std::to_string(count[k]) + ")"});
-  p.legend(leg);
-  o_ << "<div class=\"row\"><div class=\"fig\" style=\"max-width:920px\">" << p.str()
+  o_ << "<div class=\"row\"><div class=\"fig\" style=\"max-width:920px\">" << svg
      << "<div class=\"cap\">Submaps at their optimised anchor poses, odometry between consecutive "
-        "submaps (straight, grey), overlapping pairs as arcs coloured by verdict (rejected: "
-        "dashed; "
-        "hover an arc for its verdict)</div></div></div>\n";
+        "submaps (straight, grey), overlapping pairs as arcs coloured by verdict "
+        "(rejected: dashed; hover an arc for its verdict)</div></div></div>\n";
 }
 
 void Page::pairs() {
