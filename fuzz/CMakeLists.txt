@@ -9,7 +9,8 @@ set(FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefin
                -fno-omit-frame-pointer -g)
 set(FUZZ_SOURCES
     ${PROJECT_SOURCE_DIR}/libslam/io/kongsberg_all.cpp ${PROJECT_SOURCE_DIR}/libslam/io/kmall.cpp
-    ${PROJECT_SOURCE_DIR}/libslam/io/gsf.cpp ${PROJECT_SOURCE_DIR}/libslam/io/vendor.cpp
+    ${PROJECT_SOURCE_DIR}/libslam/io/gsf.cpp ${PROJECT_SOURCE_DIR}/libslam/io/xtf.cpp
+    ${PROJECT_SOURCE_DIR}/libslam/io/vendor.cpp
     ${PROJECT_SOURCE_DIR}/libslam/io/vendor_summary.cpp ${PROJECT_SOURCE_DIR}/libslam/core/georef.cpp
     ${PROJECT_SOURCE_DIR}/libslam/core/survey.cpp ${PROJECT_SOURCE_DIR}/libslam/io/vendor_gates.cpp
     ${PROJECT_SOURCE_DIR}/libslam/io/plausibility.cpp)
@@ -19,7 +20,7 @@ target_include_directories(fuzz_readers PRIVATE ${PROJECT_SOURCE_DIR}/libslam
 target_link_libraries(fuzz_readers PRIVATE Eigen3::Eigen bathyslam_warnings)
 target_compile_options(fuzz_readers PRIVATE -fsanitize=fuzzer-no-link,address,undefined
                                             -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
-foreach(reader kongsberg_all kmall gsf)
+foreach(reader kongsberg_all kmall gsf xtf)
   add_executable(fuzz_${reader} fuzz_reader.cpp $<TARGET_OBJECTS:fuzz_readers>)
   target_compile_definitions(fuzz_${reader} PRIVATE FUZZ_PARSE=parse_${reader})
   target_include_directories(fuzz_${reader} PRIVATE ${PROJECT_SOURCE_DIR}/libslam

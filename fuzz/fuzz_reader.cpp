@@ -1,7 +1,7 @@
-// libFuzzer entry for one vendor reader (FUZZ_PARSE = parse_kongsberg_all, parse_kmall or
-// parse_gsf): parse, gate, summarise and georeference arbitrary bytes. An InputError (not the
-// format, nothing to georeference) is a valid outcome; anything else, a sanitizer report
-// or a broken invariant is a bug.
+// libFuzzer entry for one vendor reader (FUZZ_PARSE = parse_kongsberg_all, parse_kmall,
+// parse_gsf or parse_xtf): parse, gate, summarise and georeference arbitrary bytes. An
+// InputError (not the format, nothing to georeference) is a valid outcome; anything else, a
+// sanitizer report or a broken invariant is a bug.
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -13,6 +13,7 @@
 #include "io/vendor.hpp"
 #include "io/vendor_gates.hpp"
 #include "io/vendor_summary.hpp"
+#include "io/xtf.hpp"
 
 namespace {
 void check(bool ok) {

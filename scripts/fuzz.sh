@@ -12,7 +12,7 @@ RUNS=${1:-200000}
 shift || true
 BUILD_DIR=${BUILD_DIR:-build-fuzz}
 DATA=${BATHYSLAM_DATA:-../shared/data}
-ALL=(kongsberg_all kmall gsf survey_csv config_yaml g2o)
+ALL=(kongsberg_all kmall gsf xtf survey_csv config_yaml g2o)
 if [ $# -gt 0 ]; then TARGETS=("$@"); else TARGETS=("${ALL[@]}"); fi
 # clang's libFuzzer runtime (Debian 12): clang-14 and libclang-rt-14-dev.
 if ! command -v clang++ >/dev/null || ! dpkg-query -W -f='${Status}' libclang-rt-14-dev 2>/dev/null |
@@ -49,6 +49,7 @@ seeds_of() {
     kongsberg_all) echo "$DATA/mbes/kongsberg-all" ;;
     kmall) echo "$DATA/mbes/kongsberg-kmall" ;;
     gsf) echo "$DATA/mbes/gsf" ;;
+    xtf) echo "$DATA/mbes/xtf" ;;
     survey_csv) echo "$SEEDS/survey_csv" ;;
     config_yaml) echo "$SEEDS/config_yaml configs" ;;
     g2o) echo "$SEEDS/g2o" ;;

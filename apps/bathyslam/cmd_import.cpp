@@ -1,4 +1,4 @@
-// bathyslam import FILE... --out DIR: Kongsberg .all/.kmall or GSF files -> one interchange
+// bathyslam import FILE... --out DIR: Kongsberg .all/.kmall, GSF or XTF files -> one interchange
 // survey directory (nav.csv, pings.csv, survey.yaml), georeferenced in one UTM zone.
 #include <filesystem>
 #include <iostream>
@@ -23,7 +23,7 @@ std::vector<fs::path> expand(const std::vector<std::string>& args) {
     }
     const std::vector<fs::path> in_dir = slam::vendor_files_in(a);
     if (in_dir.empty())
-      throw slam::InputError::in_file(a, "directory holds no .all/.kmall/.gsf file");
+      throw slam::InputError::in_file(a, "directory holds no .all/.kmall/.gsf/.xtf file");
     out.insert(out.end(), in_dir.begin(), in_dir.end());
   }
   return out;
@@ -44,7 +44,7 @@ void refuse_non_empty(const fs::path& out, bool force) {
 }
 
 RegisterCommand reg_import(
-    "import", "Convert Kongsberg .all/.kmall or GSF files to an interchange survey directory",
+    "import", "Convert Kongsberg .all/.kmall, GSF or XTF files to an interchange survey directory",
     [](CLI::App& sub) {
       auto files = std::make_shared<std::vector<std::string>>();
       auto out = std::make_shared<std::string>();

@@ -16,6 +16,7 @@
 #include "io/kmall.hpp"
 #include "io/kongsberg_all.hpp"
 #include "io/vendor_gates.hpp"
+#include "io/xtf.hpp"
 
 namespace slam {
 namespace {
@@ -32,6 +33,8 @@ VendorFormat format_by_magic(const std::uint8_t* d, std::size_t n) {
   if (n >= 8 && d[4] == '#' && std::isupper(d[5]) && std::isupper(d[6]) && std::isupper(d[7]))
     return VendorFormat::kKmall;
   if (n >= 6 && d[4] == 0x02 && std::isalnum(d[5])) return VendorFormat::kKongsbergAll;
+  // XTF: format byte 123, then the recording program's name (e.g. "QINSy", "HYPACK").
+  if (n >= 3 && d[0] == 123 && std::isalpha(d[2])) return VendorFormat::kXtf;
   return VendorFormat::kUnknown;
 }
 
@@ -40,6 +43,7 @@ VendorFormat format_by_extension(const std::filesystem::path& p) {
   if (e == ".all") return VendorFormat::kKongsbergAll;
   if (e == ".kmall") return VendorFormat::kKmall;
   if (e == ".gsf") return VendorFormat::kGsf;
+  if (e == ".xtf") return VendorFormat::kXtf;
   return VendorFormat::kUnknown;
 }
 
@@ -181,12 +185,14 @@ VendorFile read_vendor_file(const std::filesystem::path& file) {
       return gated(parse_kmall(data.data(), data.size(), name));
     case VendorFormat::kGsf:
       return gated(parse_gsf(data.data(), data.size(), name));
+    case VendorFormat::kXtf:
+      return gated(parse_xtf(data.data(), data.size(), name));
     default:
       break;
   }
   throw InputError::in_file(name,
-                            "not a Kongsberg .all/.kmall or GSF file (unrecognised magic "
-                            "bytes and extension)");
+                            "not a Kongsberg .all/.kmall, GSF or XTF file (unrecognised "
+                            "magic bytes and extension)");
 }
 
 Survey georeference_vendor_files(std::vector<VendorFile> files, const VendorReadOptions& options) {
@@ -287,8 +293,8 @@ Survey load_vendor_survey(const std::filesystem::path& path, const VendorReadOpt
     files = {path};
   if (files.empty())
     throw InputError::in_file(path.string(),
-                              "neither a Kongsberg .all/.kmall or GSF file nor a "
-                              "directory holding such files");
+                              "neither a Kongsberg .all/.kmall, GSF or XTF file nor "
+                              "a directory holding such files");
   VendorReadReport report;
   Survey s = read_vendor_files(files, options, &report);
   if (log) {

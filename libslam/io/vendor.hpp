@@ -1,5 +1,5 @@
 #pragma once
-// Entry point for the echosounders' own files: Kongsberg .all / .kmall and GSF.
+// Entry point for the echosounders' own files: Kongsberg .all / .kmall, GSF and XTF.
 // Files are recognised by magic (and by extension), read with the per-format readers,
 // georeferenced in one UTM zone and merged in time order into one Survey.
 // What each reader applies and assumes: docs/formats_vendor.md.
@@ -15,11 +15,11 @@
 
 namespace slam {
 
-enum class VendorFormat { kUnknown, kKongsbergAll, kKmall, kGsf };
+enum class VendorFormat { kUnknown, kKongsbergAll, kKmall, kGsf, kXtf };
 
-/// Format by magic bytes, else by extension (.all, .kmall, .gsf; any case).
+/// Format by magic bytes, else by extension (.all, .kmall, .gsf, .xtf; any case).
 VendorFormat vendor_format(const std::filesystem::path& file);
-/// True if the file is a Kongsberg .all/.kmall or GSF file (by extension or magic).
+/// True if the file is a Kongsberg .all/.kmall, GSF or XTF file (by extension or magic).
 bool is_vendor_file(const std::filesystem::path& file);
 
 /// Per-file tally of one read.

@@ -1,7 +1,7 @@
 #pragma once
 // What one vendor file holds before georeferencing: navigation in WGS84, pings with
 // beams already in the level, heading-aligned vehicle frame, and a per-record tally.
-// The three readers (kongsberg_all, kmall, gsf) fill this; vendor.cpp projects and merges.
+// The readers (kongsberg_all, kmall, gsf, xtf) fill this; vendor.cpp projects and merges.
 #include <cstdint>
 #include <map>
 #include <string>
@@ -53,7 +53,7 @@ struct VendorPing {
 
 struct VendorFile {
   std::string path;
-  std::string format;         ///< "kongsberg-all", "kmall" or "gsf"
+  std::string format;         ///< "kongsberg-all", "kmall", "gsf" or "xtf"
   std::string sonar;          ///< e.g. "EM710"; empty if unknown
   std::string version;        ///< format version text (GSF "GSF-v03.07"), if any
   std::uint64_t bytes = 0;    ///< file size

@@ -2,8 +2,10 @@
 // Where the real multibeam sample files are: $BATHYSLAM_DATA/mbes, else the compile-time
 // BATHYSLAM_DATA_DIR/mbes. Tests skip loudly (GTEST_SKIP with the path) when it is missing.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -56,5 +58,22 @@ struct TempDir {
     std::filesystem::remove_all(path, ec);
   }
 };
+
+/// `bathyslam ARGS` with stderr merged into the output, and its exit status.
+struct CliResult {
+  int status;
+  std::string out;
+};
+inline CliResult run_cli(const std::string& args) {
+  const std::string cmd = std::string(BATHYSLAM_BIN) + " " + args + " 2>&1";
+  CliResult r{-1, ""};
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  char buf[4096];
+  while (std::size_t n = fread(buf, 1, sizeof buf, p)) r.out.append(buf, n);
+  const int st = pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
 
 }  // namespace io_vendor_test

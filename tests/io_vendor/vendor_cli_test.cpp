@@ -10,22 +10,9 @@
 
 namespace {
 using io_vendor_test::TempDir;
+using io_vendor_test::CliResult;
+using io_vendor_test::run_cli;
 
-struct CliResult {
-  int status;
-  std::string out;
-};
-CliResult run_cli(const std::string& args) {
-  const std::string cmd = std::string(BATHYSLAM_BIN) + " " + args + " 2>&1";
-  CliResult r{-1, ""};
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  while (std::size_t n = fread(buf, 1, sizeof buf, p)) r.out.append(buf, n);
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
 
 TEST(Cli, InfoPrintsTheSummary) {
   REQUIRE_SAMPLE(path, "kongsberg-all/investigator_em710_fremantle.all");
