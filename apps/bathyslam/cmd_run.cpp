@@ -86,7 +86,8 @@ RegisterCommand reg("run", "Run the whole pipeline on a survey and export the co
     for (const auto& p : r.pairs) accepted += p.accepted;
     std::cout << r.submaps.size() << " submaps, " << r.pairs.size() << " overlapping pairs, "
               << accepted << " registrations accepted, " << r.times.total << " s\n\n"
-              << slam::summary_table(r) << "\noutputs in " << a->out
+              << slam::summary_table(r) << "\n"
+              << slam::vertical_offsets_text(r) << "\noutputs in " << a->out
               << ": nav_corrected.csv submaps.csv pairs.csv"
               << (cfg.output.write_map ? " map.ply" : "") << " dem.tif metrics.json config.yaml\n"
               << "QC report: " << (std::filesystem::path(a->out) / report.file.filename()).string() << " (open it in a web browser; drawn in "

@@ -46,6 +46,47 @@ void prepare_output_dir(const fs::path& dir) {
   fs::remove(probe, ec);
 }
 
+
+std::vector<SubmapShift> submap_shifts(const PipelineResult& r) {
+  std::vector<SubmapShift> out;
+  for (std::size_t i = 0; i < r.submaps.size() && i < r.T_world_submap_opt.size(); ++i) {
+    const Eigen::Isometry3d& A = r.submaps[i].T_world_submap;
+    const Eigen::Isometry3d& B = r.T_world_submap_opt[i];
+    const Eigen::Vector3d d = B.translation() - A.translation();
+    const Eigen::Matrix3d R = A.linear().transpose() * B.linear();
+    SubmapShift s;
+    s.id = r.submaps[i].span.id;
+    s.dx = d.x(), s.dy = d.y(), s.dz = d.z();
+    s.dyaw_deg = rad2deg(std::atan2(R(1, 0), R(0, 0)));
+    out.push_back(s);
+  }
+  return out;
+}
+
+std::string vertical_offsets_text(const PipelineResult& r) {
+  const std::vector<SubmapShift> v = submap_shifts(r);
+  if (v.empty()) return "";
+  std::ostringstream o;
+  o << "vertical offset per submap (z correction, m; positive: its soundings were too deep):";
+  auto item = [&](const SubmapShift& s) {
+    o << " " << s.id << ": " << (s.dz >= 0 ? "+" : "") << fmt(s.dz, 3);
+  };
+  if (v.size() <= 12) {
+    for (const SubmapShift& s : v) item(s);
+  } else {
+    std::vector<SubmapShift> by = v;
+    std::sort(by.begin(), by.end(),
+              [](const SubmapShift& a, const SubmapShift& b) { return std::abs(a.dz) > std::abs(b.dz); });
+    o << " range " << fmt(std::min_element(v.begin(), v.end(), [](auto& a, auto& b) { return a.dz < b.dz; })->dz, 3)
+      << " .. " << fmt(std::max_element(v.begin(), v.end(), [](auto& a, auto& b) { return a.dz < b.dz; })->dz, 3)
+      << "; largest:";
+    for (std::size_t k = 0; k < 5; ++k) item(by[k]);
+    o << " (all in metrics.json)";
+  }
+  o << "\n";
+  return o.str();
+}
+
 MetricsJson metrics_json_document(const PipelineResult& r) {
   int accepted = 0;
   for (const auto& p : r.pairs) accepted += p.accepted;
@@ -84,6 +125,12 @@ MetricsJson metrics_json_document(const PipelineResult& r) {
   j.begin_object("time_s").value("submaps", r.times.submaps, 3).value("pairs", r.times.pairs, 3);
   j.value("registration", r.times.registration, 3).value("graph", r.times.graph, 3);
   j.value("evaluation", r.times.evaluation, 3).value("total", r.times.total, 3).end_object();
+  j.begin_array("submap_corrections");  // optimised minus dead reckoning, world frame, z up
+  for (const SubmapShift& v : submap_shifts(r)) {
+    j.begin_object().value("id", static_cast<long long>(v.id)).value("dz", v.dz, 6);
+    j.value("dx", v.dx, 6).value("dy", v.dy, 6).value("dyaw_deg", v.dyaw_deg, 6).end_object();
+  }
+  j.end_array();
   j.begin_object("maps");
   json_metrics(j, "dead_reckoning", r.metrics_dr);
   json_metrics(j, "optimized", r.metrics_optimized);

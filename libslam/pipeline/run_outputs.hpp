@@ -24,6 +24,20 @@ std::vector<std::string> write_run_outputs(const std::filesystem::path& dir, con
 /// row of result.metrics_optimized.
 std::string summary_table(const PipelineResult& result, const std::string& label = "optimized");
 
+/// How the optimisation moved one submap from its dead-reckoning pose (world frame, z up).
+/// dz is the vertical offset the graph estimated for the submap: positive means its
+/// soundings were too deep by dz (tide, draft, heave bias, sound speed) and were raised.
+struct SubmapShift {
+  int id = 0;
+  double dx = 0, dy = 0, dz = 0;  ///< [m] T_opt translation - T_dr translation
+  double dyaw_deg = 0;            ///< [deg]
+};
+std::vector<SubmapShift> submap_shifts(const PipelineResult& result);
+
+/// The per-submap vertical offsets as printed after the summary table (all submaps up to
+/// 12, else their range and the largest ones; metrics.json has every one).
+std::string vertical_offsets_text(const PipelineResult& result);
+
 /// metrics.json: always valid JSON; a non-finite number is written as null and its key
 /// listed in null_keys ("maps.optimized.submap_ate_rms").
 struct MetricsJson {
