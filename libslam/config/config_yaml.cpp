@@ -75,7 +75,8 @@ template <class V> void fields(V& v, RegistrationSettings& c) {
   v("min_points", c.min_points), v("min_correspondences", c.min_correspondences);
   v("covariance_model", c.covariance_model), v("covariance_scale", c.covariance_scale);
   v("degeneracy_ratio", c.degeneracy_ratio), v("degeneracy_aware", c.degeneracy_aware);
-  v("degenerate_variance", c.degenerate_variance), v("ndt_resolution", c.ndt_resolution);
+  v("degenerate_variance", c.degenerate_variance), v("min_overlap_extent", c.min_overlap_extent);
+  v("ndt_resolution", c.ndt_resolution);
   v("chi2_gate", c.chi2_gate);
 }
 template <class V> void fields(V& v, PointNoiseConfig& c) {
@@ -100,7 +101,8 @@ template <class V> void fields(V& v, ValidationConfig& c) {
 }
 template <class V> void fields(V& v, OdometryConfig& c) {
   v("sigma_xy_per_m", c.sigma_xy_per_m), v("sigma_xy_min", c.sigma_xy_min);
-  v("sigma_z", c.sigma_z), v("sigma_yaw_per_sqrt_m", c.sigma_yaw_per_sqrt_m);
+  v("sigma_z", c.sigma_z), v("sigma_z_per_hour", c.sigma_z_per_hour);
+  v("sigma_yaw_per_sqrt_m", c.sigma_yaw_per_sqrt_m);
   v("sigma_roll_pitch", c.sigma_roll_pitch);
 }
 template <class V> void fields(V& v, PoseGraphOptions& c) {

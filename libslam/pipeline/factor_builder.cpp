@@ -23,7 +23,7 @@ Matrix6d adjoint_inverse(const Eigen::Isometry3d& T) {
 
 PoseGraphEdge odometry_edge(int i, int j, const Eigen::Isometry3d& T_world_i,
                             const Eigen::Isometry3d& T_world_j, double distance,
-                            const OdometryConfig& c) {
+                            const OdometryConfig& c, double time_gap) {
   PoseGraphEdge e;
   e.from = i;
   e.to = j;
@@ -32,7 +32,10 @@ PoseGraphEdge odometry_edge(int i, int j, const Eigen::Isometry3d& T_world_i,
   const double syaw = deg2rad(std::max(0.01, c.sigma_yaw_per_sqrt_m * std::sqrt(distance)));
   const double srp = deg2rad(c.sigma_roll_pitch);
   Vector6d sigma;
-  sigma << sxy, sxy, c.sigma_z, srp, srp, syaw;
+  // The vertical reference of a surface vessel is the water surface, which moves with the tide
+  // between two submaps logged far apart in time.
+  const double sz = std::hypot(c.sigma_z, c.sigma_z_per_hour * time_gap / 3600.0);
+  sigma << sxy, sxy, sz, srp, srp, syaw;
   e.information = sigma.cwiseInverse().cwiseAbs2().asDiagonal();
   e.is_loop = false;
   e.label = "odom " + std::to_string(i) + "-" + std::to_string(j);

@@ -7,10 +7,11 @@
 
 namespace slam {
 
-/// Odometry factor i -> j from the DR anchor poses; sigmas grow with `distance` [m].
+/// Odometry factor i -> j from the DR anchor poses; sigmas grow with `distance` [m], the
+/// vertical one also with `time_gap` [s] between the submaps (OdometryConfig::sigma_z_per_hour).
 PoseGraphEdge odometry_edge(int i, int j, const Eigen::Isometry3d& T_world_i,
                             const Eigen::Isometry3d& T_world_j, double distance,
-                            const OdometryConfig& config);
+                            const OdometryConfig& config, double time_gap = 0);
 
 /// Why a registration should not enter the graph ("" if it may).
 /// `source_overlap` is the fraction of the source footprint shared with the target.

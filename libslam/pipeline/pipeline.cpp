@@ -96,7 +96,10 @@ PipelineResult run_pipeline(const Survey& survey, const PipelineConfig& cfg, con
   PoseGraph graph;
   for (int i = 0; i < n; ++i) graph.nodes.push_back({i, T_dr[i], i == 0});
   for (int i = 0; i + 1 < n; ++i) {
-    graph.edges.push_back(odometry_edge(i, i + 1, T_dr[i], T_dr[i + 1], track[i], cfg.odometry));
+    const double gap = survey.pings[set.submaps[i + 1].span.first_ping].time -
+                       survey.pings[set.submaps[i].span.last_ping].time;
+    graph.edges.push_back(
+        odometry_edge(i, i + 1, T_dr[i], T_dr[i + 1], track[i], cfg.odometry, gap));
   }
   // 3. Register pairs in time order. Each submap's pose is predicted from the graph
   //    solved so far (its predecessor's optimised pose plus odometry), so late
@@ -226,6 +229,12 @@ PipelineResult run_pipeline(const Survey& survey, const PipelineConfig& cfg, con
       if (rep.truth_translation_error >= 0)
         msg << ", error vs truth " << rep.truth_translation_error << " m";
       msg << ")";
+      if (rep.registration.strip_degenerate)
+        msg << "; overlap " << std::round(rep.registration.overlap_length * 100) / 100 << " m x "
+            << std::round(rep.registration.overlap_width * 100) / 100
+            << " m, narrower than registration.min_overlap_extent: translation along its short "
+               "axis and yaw are not observable and were held at the prediction (vertical "
+               "offset and cross-strip position estimated)";
       say(msg.str());
     }
     if (added) prune();

@@ -20,6 +20,11 @@ struct OdometryConfig {
   double sigma_xy_per_m = 0.01;        ///< [m/m] horizontal sigma per metre travelled
   double sigma_xy_min = 0.05;          ///< [m]
   double sigma_z = 0.1;                ///< [m] pressure depth is absolute and good
+  /// [m/h] water-level change between submaps (surface vessels: tide), times the time from
+  /// the last ping of one submap to the first of the next, added in quadrature to sigma_z.
+  /// 0 for an AUV (pressure depth); a surface survey with passes hours apart needs the
+  /// tide's rate (0.3-1 m/h), or the passes' vertical offset fights the odometry.
+  double sigma_z_per_hour = 0.0;
   double sigma_yaw_per_sqrt_m = 0.01;  ///< [deg/sqrt(m)]
   double sigma_roll_pitch = 0.05;      ///< [deg] (6-DOF graphs only)
 };

@@ -315,6 +315,26 @@ class Loop {
         .value;
   }
 
+  /// Median over the kept pairs of the vertical distance of T * source point above the plane
+  /// of its target patch, the plane taken level along `short_axis` (a strip's patches are
+  /// tilted along it by the pings' disagreement, which would turn an along-strip offset into
+  /// a height error); patches steeper than 60 degrees are skipped. NaN if none.
+  double median_height_above_patches(const Eigen::Isometry3d& T,
+                                     const Eigen::Vector2d& short_axis) {
+    scratch_.clear();
+    const Eigen::Vector3d a(short_axis.x(), short_axis.y(), 0.0);
+    for (int i : pairs_.kept_list) {
+      const LocalSurface& st = p_.target_surfaces->at(pairs_.target[i]);
+      if (!st.valid) continue;
+      const Eigen::Vector3d n = (st.normal - st.normal.dot(a) * a).normalized();
+      if (!(n.z() > 0.5)) continue;
+      scratch_.push_back(n.dot(T * (*p_.source)[i] - st.mean) / n.z());
+    }
+    if (scratch_.empty()) return std::numeric_limits<double>::quiet_NaN();
+    std::nth_element(scratch_.begin(), scratch_.begin() + scratch_.size() / 2, scratch_.end());
+    return scratch_[scratch_.size() / 2];
+  }
+
   const Pairs& pairs() const { return pairs_; }
   std::size_t size() const { return n_; }
 
@@ -338,8 +358,9 @@ class Loop {
 // the subspace the point-to-plane information constrains (rotations scaled by the lever arm,
 // eigenvalues above ratio x largest): along degenerate directions the pose keeps its initial
 // guess instead of drifting with sampling noise. False if the solution is not finite.
-bool solve_step(const LinearSystem& sys, double lambda, const RegistrationSettings& s,
-                double lever, Vector6d* delta) {
+// `held`: directions (about the pivot, unit) the step must not move along.
+bool solve_step(const LinearSystem& sys, double lambda, const RegistrationSettings& s, double lever,
+                const std::vector<Vector6d>& held, Vector6d* delta) {
   static const int kAll[6] = {0, 1, 2, 3, 4, 5};
   static const int kFour[4] = {0, 1, 2, 5};
   const int* idx = s.four_dof ? kFour : kAll;
@@ -358,17 +379,25 @@ bool solve_step(const LinearSystem& sys, double lambda, const RegistrationSettin
     }
   }
   for (int i = 0; i < n; ++i) A(i, i) += lambda * A(i, i) + 1e-12 * max_diag;
+  // The step lives in the span B of the directions not held; with degeneracy_aware, only in
+  // the part of B that the point-to-plane information constrains.
+  std::vector<double> scales(n);
+  for (int i = 0; i < n; ++i) scales[i] = scale(i);
+  const Eigen::MatrixXd B =
+      complement_basis(held_basis(held, std::vector<int>(idx, idx + n), scales), n);
   Eigen::VectorXd x;
   if (s.degeneracy_aware && P.trace() > 0) {
-    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(P);
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(B.transpose() * P * B);
     const double lmax = es.eigenvalues().maxCoeff();
     std::vector<int> keep;
-    for (int k = 0; k < n; ++k)
+    for (int k = 0; k < static_cast<int>(B.cols()); ++k)
       if (es.eigenvalues()(k) > s.degeneracy_ratio * lmax) keep.push_back(k);
     Eigen::MatrixXd V(n, keep.size());
-    for (std::size_t k = 0; k < keep.size(); ++k) V.col(k) = es.eigenvectors().col(keep[k]);
+    for (std::size_t k = 0; k < keep.size(); ++k) V.col(k) = B * es.eigenvectors().col(keep[k]);
     const Eigen::MatrixXd Ar = V.transpose() * A * V;
     x = V * Ar.ldlt().solve(V.transpose() * g);
+  } else if (B.cols() < n) {
+    x = B * (B.transpose() * A * B).ldlt().solve(B.transpose() * g);
   } else {
     x = A.ldlt().solve(g);
   }
@@ -382,6 +411,46 @@ std::string fmt(double v) {
   std::ostringstream o;
   o << v;
   return o.str();
+}
+
+/// Horizontal spread of the kept pairs at T: extents (sqrt(12) sigma) along the principal
+/// axes, and the directions a strip narrower than min_overlap_extent cannot observe.
+struct StripShape {
+  double length = 0, width = 0;
+  Eigen::Vector2d short_axis = Eigen::Vector2d::UnitX();
+  std::vector<Vector6d> held;
+};
+StripShape strip_shape(const Loop& loop, const IcpProblem& problem, const Eigen::Isometry3d& T,
+                       const RegistrationSettings& s) {
+  StripShape out;
+  const Pairs& pr = loop.pairs();
+  Eigen::Vector2d c = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d C = Eigen::Matrix2d::Zero();
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < loop.size(); ++i)
+    if (pr.kept[i]) c += (T * (*problem.source)[i]).head<2>(), ++n;
+  if (n < 2) return out;
+  c /= static_cast<double>(n);
+  for (std::size_t i = 0; i < loop.size(); ++i)
+    if (pr.kept[i]) {
+      const Eigen::Vector2d d = (T * (*problem.source)[i]).head<2>() - c;
+      C += d * d.transpose();
+    }
+  C /= static_cast<double>(n);
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(C);  // ascending
+  out.width = std::sqrt(12.0 * std::max(0.0, es.eigenvalues()(0)));
+  out.length = std::sqrt(12.0 * std::max(0.0, es.eigenvalues()(1)));
+  out.short_axis = es.eigenvectors().col(0);
+  if (s.min_overlap_extent > 0 && out.width < s.min_overlap_extent) {
+    const Eigen::Vector2d a = out.short_axis, l = es.eigenvectors().col(1);
+    Vector6d along, yaw, tilt;
+    along << a.x(), a.y(), 0, 0, 0, 0;
+    yaw << 0, 0, 0, 0, 0, 1;
+    tilt << 0, 0, 0, l.x(), l.y(), 0;  // rotation about the long axis tilts the short one
+    out.held = {along, yaw};
+    if (!s.four_dof) out.held.push_back(tilt);
+  }
+  return out;
 }
 
 }  // namespace
@@ -458,6 +527,7 @@ RegistrationResult align_icp_family(IcpFactorType type, const IcpProblem& proble
     }
     double lever = 1;
     const Eigen::Vector3d pivot = pivot_of(T, &lever);
+    const StripShape strip = strip_shape(loop, problem, T, s);
     // A few Gauss-Newton/LM steps on these correspondences before searching again: the
     // nearest-neighbour search is the expensive part, the normal equations are cheap.
     if (type == IcpFactorType::kSemiPicp) {
@@ -487,7 +557,7 @@ RegistrationResult align_icp_family(IcpFactorType type, const IcpProblem& proble
       bool accepted = false;
       Vector6d delta = Vector6d::Zero();
       for (int attempt = 0; attempt < 10 && !accepted; ++attempt) {
-        if (!solve_step(sys, lambda, s, lever, &delta)) {
+        if (!solve_step(sys, lambda, s, lever, strip.held, &delta)) {
           lambda *= 10;
           continue;
         }
@@ -527,6 +597,19 @@ RegistrationResult align_icp_family(IcpFactorType type, const IcpProblem& proble
     history.push_back(T);
   }
   result.iterations = it;
+
+  // Strip overlaps: the patches of a strip about a metre wide are tilted along it by the
+  // pings' small disagreements, so the plane-based optimum under-reads the vertical offset
+  // (docs/registration.md). The observable vertical offset is then taken as the median height
+  // of the matched source points above their target patches (a 2.5-D height difference).
+  if (s.min_overlap_extent > 0) {
+    loop.match(T);
+    const StripShape strip = strip_shape(loop, problem, T, s);
+    if (!strip.held.empty()) {
+      const double dz = loop.median_height_above_patches(T, strip.short_axis);
+      if (std::isfinite(dz)) T.pretranslate(Eigen::Vector3d(0, 0, -dz));
+    }
+  }
 
   // Statistics, Hessian and covariance at the solution.
   loop.match(T);
@@ -568,6 +651,12 @@ RegistrationResult align_icp_family(IcpFactorType type, const IcpProblem& proble
   co.degeneracy_ratio = s.degeneracy_ratio;
   co.degenerate_variance = s.degenerate_variance;
   co.scale = s.covariance_scale;
+  const StripShape strip = strip_shape(loop, problem, T, s);
+  co.held = strip.held;
+  result.overlap_length = strip.length;
+  result.overlap_width = strip.width;
+  result.overlap_short_axis = strip.short_axis;
+  result.strip_degenerate = !strip.held.empty();
   RegistrationCovariance cov;
   if (s.covariance_model == "hessian") {
     // The method's own Hessian about the pairs' centroid, scaled by its residual variance.

@@ -49,8 +49,9 @@ PointCloud voxel_downsample(const PointCloud& cloud, double voxel_size) {
 namespace {
 
 // Surface from the count, mean and (population) covariance of a neighbourhood.
+// `support_floor` [m]: least in-plane standard deviation the support gate assumes.
 LocalSurface surface_from_moments(int count, const Eigen::Vector3d& mean, const Eigen::Matrix3d& C,
-                                  double plane_epsilon) {
+                                  double plane_epsilon, double support_floor = 0) {
   LocalSurface s;
   if (count < 5) return s;
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
@@ -61,7 +62,8 @@ LocalSurface surface_from_moments(int count, const Eigen::Vector3d& mean, const 
   s.mean = mean;
   s.normal_variance = std::max(0.0, es.eigenvalues()(0));
   s.covariance = V * Eigen::Vector3d(plane_epsilon, 1.0, 1.0).asDiagonal() * V.transpose();
-  const double l1 = std::max(es.eigenvalues()(1), 1e-12), l2 = std::max(es.eigenvalues()(2), 1e-12);
+  const double f2 = std::max(support_floor * support_floor, 1e-12);
+  const double l1 = std::max(es.eigenvalues()(1), f2), l2 = std::max(es.eigenvalues()(2), f2);
   s.support.row(0) = V.col(1).transpose() / std::sqrt(l1);
   s.support.row(1) = V.col(2).transpose() / std::sqrt(l2);
   s.valid = es.eigenvalues()(1) > 0 && std::isfinite(s.normal_variance);
@@ -170,7 +172,12 @@ LocalSurface SurfaceModel::compute(int slot) const {
   C << m[4] / n, m[5] / n, m[6] / n, m[5] / n, m[7] / n, m[8] / n, m[6] / n, m[8] / n, m[9] / n;
   C -= mean * mean.transpose();
   C *= n / (n - 1);
-  return surface_from_moments(static_cast<int>(n), mean + origin_, C, eps_);
+  // A block whose points lie on one line (pings stacked over a short strip: soundings
+  // centimetres apart across, a few centimetres of spread along) has almost no in-plane
+  // spread along the track, and the support gate would reject a point a decimetre beside
+  // it. The floor, half a voxel, binds only for such thin patches (a filled block has
+  // 3 v / sqrt(12) = 0.87 v).
+  return surface_from_moments(static_cast<int>(n), mean + origin_, C, eps_, 0.5 * voxel_);
 }
 
 int SurfaceModel::point_in_voxel_of(const Eigen::Vector3d& q) const {

@@ -45,6 +45,12 @@ struct RegistrationSettings {
   bool degeneracy_aware = true;      ///< never move along degenerate directions (keep the guess)
   double degenerate_variance = 100;  ///< [m^2] given to degenerate and unestimated directions
                                      ///< (rotations: divided by the squared cloud radius)
+  /// Strip overlaps: when the matched pairs span less than this horizontally in one direction
+  /// (sqrt(12) x their standard deviation along it: two short passes over one strip), the
+  /// translation along that direction, yaw (and, 6-DOF, the tilt about the long axis) are not
+  /// observable. They are held at the guess and given degenerate_variance; the vertical offset
+  /// and the position across the strip are still estimated. 0 = off.
+  double min_overlap_extent = 5.0;   ///< [m]
   double ndt_resolution = 2.0;       ///< [m] NDT voxel edge
   double chi2_gate = 11.34;          ///< PICP Mahalanobis gate (chi^2, 3 dof, 99%)
 };
@@ -62,6 +68,13 @@ struct RegistrationResult {
   /// [m^2, rad^2]; directions not estimated (4-DOF) carry a large variance.
   Matrix6d covariance = Matrix6d::Identity();
   std::vector<Vector6d> degenerate_directions;  ///< unit eigenvectors of weakly constrained directions
+  /// Horizontal extents of the matched pairs at the solution (sqrt(12) sigma along their
+  /// principal axes, target frame) [m], and the short axis (unit, x-y).
+  double overlap_length = 0, overlap_width = 0;
+  Eigen::Vector2d overlap_short_axis = Eigen::Vector2d::UnitX();
+  /// overlap_width < min_overlap_extent: translation along the short axis and yaw were held
+  /// at the guess (they are among degenerate_directions).
+  bool strip_degenerate = false;
   std::string failure;           ///< empty on success, else why it failed
   double time_s = 0;             ///< wall time including preprocessing
   double residual_variance = 0;  ///< variance that scaled the covariance (model units^2)

@@ -19,6 +19,28 @@ Matrix6d pivot_adjoint(const Eigen::Vector3d& c) {
 
 }  // namespace
 
+Eigen::MatrixXd held_basis(const std::vector<Vector6d>& held, const std::vector<int>& active,
+                           const std::vector<double>& scale) {
+  const int n = static_cast<int>(active.size());
+  std::vector<Eigen::VectorXd> cols;
+  for (const Vector6d& h : held) {
+    Eigen::VectorXd v(n);
+    for (int i = 0; i < n; ++i) v(i) = h(active[i]) * scale[i];
+    for (const Eigen::VectorXd& c : cols) v -= c.dot(v) * c;  // Gram-Schmidt
+    if (v.norm() > 1e-9) cols.push_back(v.normalized());
+  }
+  Eigen::MatrixXd out(n, cols.size());
+  for (std::size_t k = 0; k < cols.size(); ++k) out.col(k) = cols[k];
+  return out;
+}
+
+Eigen::MatrixXd complement_basis(const Eigen::MatrixXd& held, int n) {
+  if (held.cols() == 0) return Eigen::MatrixXd::Identity(n, n);
+  const Eigen::MatrixXd P = Eigen::MatrixXd::Identity(n, n) - held * held.transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(P);  // eigenvalues 0 (held) and 1
+  return es.eigenvectors().rightCols(n - held.cols());
+}
+
 RegistrationCovariance sandwich_covariance(const Matrix6d& H, const Matrix6d& M,
                                            const Eigen::Vector3d& pivot, double lever,
                                            const CovarianceOptions& options) {
@@ -39,20 +61,31 @@ RegistrationCovariance sandwich_covariance(const Matrix6d& H, const Matrix6d& M,
       Ha(i, j) = Hs(active[i], active[j]);
       Ma(i, j) = Ms(active[i], active[j]);
     }
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Ha);
-  const Eigen::VectorXd lambda = es.eigenvalues();
-  const Eigen::MatrixXd V = es.eigenvectors();
-  const double lmax = std::max(lambda.maxCoeff(), 0.0);
+  // Held directions (scaled, active coordinates) and an orthonormal basis B of the rest:
+  // the eigen-directions are those of H restricted to B; the held ones are degenerate.
+  std::vector<double> scale_a(n);
+  for (int i = 0; i < n; ++i) scale_a[i] = dscale(active[i]);
+  const Eigen::MatrixXd Hr = held_basis(options.held, active, scale_a);
+  const Eigen::MatrixXd B = complement_basis(Hr, n);
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(B.transpose() * Ha * B);
+  const int nb = static_cast<int>(B.cols()), nh = static_cast<int>(Hr.cols());
+  Eigen::VectorXd lambda = Eigen::VectorXd::Zero(n);
+  Eigen::MatrixXd V(n, n);
+  lambda.head(nb) = es.eigenvalues();
+  V.leftCols(nb) = B * es.eigenvectors();
+  V.rightCols(nh) = Hr;
+  const double lmax = std::max(nb > 0 ? lambda.head(nb).maxCoeff() : 0.0, 0.0);
   Eigen::MatrixXd cov_a = Eigen::MatrixXd::Zero(n, n);
   std::vector<int> good;
   for (int k = 0; k < n; ++k) {
-    const bool degenerate = !(lambda(k) > options.degeneracy_ratio * lmax) || lmax <= 0;
+    const bool degenerate = k >= nb || !(lambda(k) > options.degeneracy_ratio * lmax) || lmax <= 0;
     if (!degenerate) {
       good.push_back(k);
       continue;
     }
-    const double var = lambda(k) > 0 ? std::max(options.degenerate_variance, 1.0 / lambda(k))
-                                      : options.degenerate_variance;
+    const double var = k < nb && lambda(k) > 0
+                           ? std::max(options.degenerate_variance, 1.0 / lambda(k))
+                           : options.degenerate_variance;
     cov_a += var * V.col(k) * V.col(k).transpose();
     Vector6d u = Vector6d::Zero();
     for (int i = 0; i < n; ++i) u(active[i]) = V(i, k);

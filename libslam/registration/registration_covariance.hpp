@@ -19,6 +19,9 @@ struct CovarianceOptions {
   double degeneracy_ratio = 1e-3;    ///< relative eigenvalue threshold (scaled H)
   double degenerate_variance = 100;  ///< [m^2] (rotations: / L^2 [rad^2])
   double scale = 1.0;                ///< multiplies the covariance
+  /// Directions held unobserved whatever the data say (perturbation about the pivot, order
+  /// x, y, z, rx, ry, rz; unit): they get degenerate_variance and are reported degenerate.
+  std::vector<Vector6d> held;
 };
 
 struct RegistrationCovariance {
@@ -35,6 +38,13 @@ struct PlaneObservation {
   double residual = 0;     ///< n . (q - p_t) [m]
   int target_index = -1;   ///< matched target point (for Censi's shared-noise term)
 };
+
+/// Orthonormal columns spanning `held` in the active coordinates `active` (indices into
+/// x, y, z, rx, ry, rz) scaled by `scale` (1 for translations, the lever arm for rotations).
+Eigen::MatrixXd held_basis(const std::vector<Vector6d>& held, const std::vector<int>& active,
+                           const std::vector<double>& scale);
+/// Orthonormal basis of the complement of the orthonormal columns `held` in R^n.
+Eigen::MatrixXd complement_basis(const Eigen::MatrixXd& held, int n);
 
 /// cov = H^-1 M H^-1 over d' about `pivot` with lever `lever` [m]; H, M given about the pivot.
 RegistrationCovariance sandwich_covariance(const Matrix6d& H, const Matrix6d& M,

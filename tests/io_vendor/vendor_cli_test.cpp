@@ -76,11 +76,12 @@ TEST_P(RunOnRealFile, ImportThenRunExportsADem) {
   EXPECT_TRUE(std::filesystem::exists(direct / "dem.tif"));
 }
 
-INSTANTIATE_TEST_SUITE_P(Mbes, RunOnRealFile,
-                         ::testing::Values("gsf/ex1811_em302_line.gsf",
-                                           "kongsberg-all/investigator_em710_fremantle.all"),
-                         [](const ::testing::TestParamInfo<const char*>& i) {
-                           return std::string(i.index ? "investigator" : "ex1811");
-                         });
+INSTANTIATE_TEST_SUITE_P(
+    Mbes, RunOnRealFile,
+    ::testing::Values("gsf/ex1811_em302_line.gsf", "kongsberg-all/investigator_em710_fremantle.all",
+                      "xtf/r2sonic2026_qinsy_line.xtf"),
+    [](const ::testing::TestParamInfo<const char*>& i) {
+      return std::string(i.index == 0 ? "ex1811" : i.index == 1 ? "investigator" : "r2sonic_xtf");
+    });
 
 }  // namespace
