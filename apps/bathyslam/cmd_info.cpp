@@ -9,7 +9,7 @@
 namespace bathyslam_app {
 namespace {
 
-RegisterCommand reg_info("info", "Summarise Kongsberg .all/.kmall, GSF or XTF files", [](CLI::App& sub) {
+RegisterCommand reg_info("info", "Summarise .all/.kmall, GSF or XTF files", [](CLI::App& sub) {
   auto files = std::make_shared<std::vector<std::string>>();
   sub.add_option("files", *files, "Vendor files (.all, .kmall, .gsf, .xtf)")->required();
   return std::function<int()>([files]() {

@@ -9,10 +9,9 @@
 #include "io_vendor/mbes_data.hpp"
 
 namespace {
-using io_vendor_test::TempDir;
 using io_vendor_test::CliResult;
 using io_vendor_test::run_cli;
-
+using io_vendor_test::TempDir;
 
 TEST(Cli, InfoPrintsTheSummary) {
   REQUIRE_SAMPLE(path, "kongsberg-all/investigator_em710_fremantle.all");

@@ -2,7 +2,6 @@
 // ../shared/data/README.md, an independent reading), damaged copies of it, and the CLI.
 #include "io/xtf.hpp"
 
-
 #include <GeographicLib/Geodesic.hpp>
 #include <algorithm>
 
@@ -15,10 +14,10 @@
 
 namespace {
 using namespace slam;
-using io_vendor_test::slurp;
-using io_vendor_test::TempDir;
 using io_vendor_test::CliResult;
 using io_vendor_test::run_cli;
+using io_vendor_test::slurp;
+using io_vendor_test::TempDir;
 
 const char* kLine = "xtf/r2sonic2026_qinsy_line.xtf";
 
@@ -177,7 +176,6 @@ TEST(Xtf, NotAnXtfFileIsAnInputErrorNamingTheFile) {
     EXPECT_NE(std::string(e.what()).find("not an XTF file"), std::string::npos) << e.what();
   }
 }
-
 
 TEST(XtfCli, InfoPrintsSonarPingsTimeSpanAndPacketCounts) {
   REQUIRE_SAMPLE(path, kLine);
