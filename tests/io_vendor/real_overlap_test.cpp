@@ -15,12 +15,13 @@ using io_vendor_test::CliResult;
 using io_vendor_test::run_cli;
 using io_vendor_test::TempDir;
 
-// The survey-dependent keys for this pair, until the survey-derived default configuration
-// produces them (docs/configuration.md, "Small and narrow overlaps").
+// The survey-dependent keys for this pair, over the configuration `run` derives from the
+// survey (docs/configuration.md, "Small and narrow overlaps"), until the derivation gives them.
 const char* kStripKeys =
     " --set overlap.cell_size=0.5 registration.four_dof=true registration.surface_voxel=1.0"
     " registration.degeneracy_ratio=1e-2 validation.basin_offset=0.25"
-    " odometry.sigma_z_per_hour=5 evaluation.cell_size=0.5";
+    " odometry.sigma_z_per_hour=5 evaluation.cell_size=0.5 registration.voxel_size=0"
+    " registration.max_correspondence_distance=2.0 validation.basin_covariance=false";
 
 std::string slurp_text(const std::filesystem::path& p) {
   std::ifstream in(p);
