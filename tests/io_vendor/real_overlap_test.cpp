@@ -18,9 +18,9 @@ using io_vendor_test::TempDir;
 // The survey-dependent keys for this pair, over the configuration `run` derives from the
 // survey (docs/configuration.md, "Small and narrow overlaps"), until the derivation gives them.
 const char* kStripKeys =
-    " --set overlap.cell_size=0.5 registration.four_dof=true registration.surface_voxel=1.0"
+    " --set registration.four_dof=true registration.surface_voxel=1.0"
     " registration.degeneracy_ratio=1e-2 validation.basin_offset=0.25"
-    " odometry.sigma_z_per_hour=5 evaluation.cell_size=0.5 registration.voxel_size=0"
+    " odometry.sigma_z_per_hour=5 registration.voxel_size=0"
     " registration.max_correspondence_distance=2.0 validation.basin_covariance=false";
 
 std::string slurp_text(const std::filesystem::path& p) {
@@ -72,7 +72,7 @@ TEST(RealOverlap, OstendPassesGetTheirTideOffsetAndNoHorizontalShift) {
   EXPECT_NEAR(dz0, 0.0, 1e-9);           // the gauge
   EXPECT_NEAR(dz1 - dz0, 0.337, 0.05);   // second pass deeper: raised by the tide step
   EXPECT_LT(std::hypot(dx1, dy1), 0.3);  // no horizontal shift
-  // Issue 19 asks <= 0.1 m; measured 0.122 (dead reckoning 0.328): the point metric's floor
+  // Issue 19 asks <= 0.1 m; measured 0.110 (dead reckoning 0.325): the point metric's floor
   // on this pair is set by the ping lines of the two passes lying up to ~0.15 m apart along
   // the strip (a pure 0.337 m shift leaves the same). Guarded at 0.13 until the metric or
   // the evaluation cell follows the sounding spacing.
