@@ -72,6 +72,7 @@ template <class V> void fields(V& v, RegistrationSettings& c) {
   v("kernel_scale", c.kernel_scale), v("trim_fraction", c.trim_fraction);
   v("surface_voxel", c.surface_voxel), v("inner_iterations", c.inner_iterations);
   v("plane_epsilon", c.plane_epsilon), v("surface_support_gate", c.surface_support_gate);
+  v("surface_support_floor", c.surface_support_floor);
   v("min_points", c.min_points), v("min_correspondences", c.min_correspondences);
   v("covariance_model", c.covariance_model), v("covariance_scale", c.covariance_scale);
   v("degeneracy_ratio", c.degeneracy_ratio), v("degeneracy_aware", c.degeneracy_aware);

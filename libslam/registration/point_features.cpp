@@ -92,8 +92,13 @@ LocalSurface fit_local_surface(const std::vector<Eigen::Vector3d>& points, const
 }
 
 SurfaceModel::SurfaceModel(const std::vector<Eigen::Vector3d>& points, const KdTree& tree,
-                           int num_neighbors, double plane_epsilon, double voxel)
-    : points_(points), tree_(tree), k_(std::max(5, num_neighbors)), eps_(plane_epsilon) {
+                           int num_neighbors, double plane_epsilon, double voxel,
+                           double support_floor)
+    : points_(points),
+      tree_(tree),
+      k_(std::max(5, num_neighbors)),
+      eps_(plane_epsilon),
+      support_floor_(support_floor) {
   if (voxel < 0 && !points.empty()) {
     // Edge such that a 3x3 block of a 2.5-D surface holds ~k points: 9 v^2 = pi r_k^2, with
     // r_k the median distance to the k-th neighbour over a deterministic sample.
@@ -175,9 +180,9 @@ LocalSurface SurfaceModel::compute(int slot) const {
   // A block whose points lie on one line (pings stacked over a short strip: soundings
   // centimetres apart across, a few centimetres of spread along) has almost no in-plane
   // spread along the track, and the support gate would reject a point a decimetre beside
-  // it. The floor, half a voxel, binds only for such thin patches (a filled block has
-  // 3 v / sqrt(12) = 0.87 v).
-  return surface_from_moments(static_cast<int>(n), mean + origin_, C, eps_, 0.5 * voxel_);
+  // it; support_floor_ (e.g. half a voxel; a filled block has 3 v / sqrt(12) = 0.87 v)
+  // binds only for such thin patches.
+  return surface_from_moments(static_cast<int>(n), mean + origin_, C, eps_, support_floor_);
 }
 
 int SurfaceModel::point_in_voxel_of(const Eigen::Vector3d& q) const {

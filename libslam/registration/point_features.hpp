@@ -35,8 +35,9 @@ class SurfaceModel {
   /// `points` and `tree` (built over the same points) must outlive the model.
   /// voxel > 0: block mode with that edge [m]; voxel == 0: kNN mode; voxel < 0: block mode
   /// with the edge chosen so that a block holds about num_neighbors points.
+  /// `support_floor` [m]: least in-plane standard deviation of a block patch's support.
   SurfaceModel(const std::vector<Eigen::Vector3d>& points, const KdTree& tree, int num_neighbors,
-               double plane_epsilon, double voxel = 0);
+               double plane_epsilon, double voxel = 0, double support_floor = 0);
 
   /// Computes the surfaces of the given point indices that are not done yet (in parallel).
   void ensure(const std::vector<int>& indices, int threads);
@@ -58,6 +59,7 @@ class SurfaceModel {
   int k_;
   double eps_;
   double voxel_ = 0;
+  double support_floor_ = 0;
   // Block mode: voxel of each point and the moments of each voxel (about origin_).
   Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();
   std::vector<int> slot_of_;

@@ -83,9 +83,10 @@ RegistrationResult run_method(const PointCloud& target, const PointCloud& source
   }
   const KdTree target_tree(target.points);
   // NDT: cells of ndt_resolution, each the 3x3x3 block of voxels a third of that size.
-  SurfaceModel target_surfaces(target.points, target_tree, s.num_neighbors, s.plane_epsilon,
-                               type == IcpFactorType::kNdt ? s.ndt_resolution / 3.0
-                                                           : s.surface_voxel);
+  SurfaceModel target_surfaces(
+      target.points, target_tree, s.num_neighbors, s.plane_epsilon,
+      type == IcpFactorType::kNdt ? s.ndt_resolution / 3.0 : s.surface_voxel,
+      s.surface_support_floor);
   std::unique_ptr<KdTree> source_tree;
   std::unique_ptr<SurfaceModel> source_surfaces;
   if (type == IcpFactorType::kGicp) {

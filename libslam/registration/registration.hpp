@@ -49,8 +49,12 @@ struct RegistrationSettings {
   /// (sqrt(12) x their standard deviation along it: two short passes over one strip), the
   /// translation along that direction, yaw (and, 6-DOF, the tilt about the long axis) are not
   /// observable. They are held at the guess and given degenerate_variance; the vertical offset
-  /// and the position across the strip are still estimated. 0 = off.
-  double min_overlap_extent = 5.0;   ///< [m]
+  /// and the position across the strip are still estimated. 0 = off (narrow strips: ~5 m).
+  double min_overlap_extent = 0.0;  ///< [m]
+  /// Least in-plane standard deviation of a block patch for surface_support_gate: patches of
+  /// stacked ping lines (centimetres of spread along track) otherwise reject points a
+  /// decimetre beside them. 0 = off (narrow strips: about half the surface_voxel).
+  double surface_support_floor = 0.0;  ///< [m]
   double ndt_resolution = 2.0;       ///< [m] NDT voxel edge
   double chi2_gate = 11.34;          ///< PICP Mahalanobis gate (chi^2, 3 dof, 99%)
 };

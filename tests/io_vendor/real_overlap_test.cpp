@@ -20,6 +20,7 @@ using io_vendor_test::TempDir;
 const char* kStripKeys =
     " --set registration.four_dof=true registration.surface_voxel=1.0"
     " registration.degeneracy_ratio=1e-2 validation.basin_offset=0.25"
+    " registration.min_overlap_extent=5 registration.surface_support_floor=0.5"
     " odometry.sigma_z_per_hour=5 registration.voxel_size=0"
     " registration.max_correspondence_distance=2.0 validation.basin_covariance=false";
 
