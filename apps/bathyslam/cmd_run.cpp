@@ -90,8 +90,8 @@ RegisterCommand reg("run", "Run the whole pipeline on a survey and export the co
               << slam::vertical_offsets_text(r) << "\noutputs in " << a->out
               << ": nav_corrected.csv submaps.csv pairs.csv"
               << (cfg.output.write_map ? " map.ply" : "") << " dem.tif metrics.json config.yaml\n"
-              << "QC report: " << (std::filesystem::path(a->out) / report.file.filename()).string() << " (open it in a web browser; drawn in "
-              << report.seconds << " s)\n";
+              << "QC report: " << (std::filesystem::path(a->out) / report.file.filename()).string()
+              << " (open it in a web browser; drawn in " << report.seconds << " s)\n";
     return 0;
   };
 });

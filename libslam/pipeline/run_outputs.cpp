@@ -46,7 +46,6 @@ void prepare_output_dir(const fs::path& dir) {
   fs::remove(probe, ec);
 }
 
-
 std::vector<SubmapShift> submap_shifts(const PipelineResult& r) {
   std::vector<SubmapShift> out;
   for (std::size_t i = 0; i < r.submaps.size() && i < r.T_world_submap_opt.size(); ++i) {
@@ -75,10 +74,15 @@ std::string vertical_offsets_text(const PipelineResult& r) {
     for (const SubmapShift& s : v) item(s);
   } else {
     std::vector<SubmapShift> by = v;
-    std::sort(by.begin(), by.end(),
-              [](const SubmapShift& a, const SubmapShift& b) { return std::abs(a.dz) > std::abs(b.dz); });
-    o << " range " << fmt(std::min_element(v.begin(), v.end(), [](auto& a, auto& b) { return a.dz < b.dz; })->dz, 3)
-      << " .. " << fmt(std::max_element(v.begin(), v.end(), [](auto& a, auto& b) { return a.dz < b.dz; })->dz, 3)
+    std::sort(by.begin(), by.end(), [](const SubmapShift& a, const SubmapShift& b) {
+      return std::abs(a.dz) > std::abs(b.dz);
+    });
+    o << " range "
+      << fmt(std::min_element(v.begin(), v.end(), [](auto& a, auto& b) { return a.dz < b.dz; })->dz,
+             3)
+      << " .. "
+      << fmt(std::max_element(v.begin(), v.end(), [](auto& a, auto& b) { return a.dz < b.dz; })->dz,
+             3)
       << "; largest:";
     for (std::size_t k = 0; k < 5; ++k) item(by[k]);
     o << " (all in metrics.json)";

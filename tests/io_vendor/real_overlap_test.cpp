@@ -33,7 +33,8 @@ std::string slurp_text(const std::filesystem::path& p) {
 
 /// Value of `"key": number` inside the object of submap `id` in metrics.json.
 double submap_value(const std::string& json, int id, const std::string& key) {
-  const std::regex re("\\{\"id\": " + std::to_string(id) + ",[^}]*\"" + key + "\": (-?[0-9.]+)");
+  const std::regex re("\\{\\s*\"id\": " + std::to_string(id) + ",[^}]*\"" + key +
+                      "\": (-?[0-9.eE+-]+)");
   std::smatch m;
   if (!std::regex_search(json, m, re)) return NAN;
   return std::stod(m[1]);
