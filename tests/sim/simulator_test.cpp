@@ -155,8 +155,11 @@ TEST(DemScene, RealGridIsReadAndSurveyedOver) {
   const NavSample n = interpolate_nav(*sim.survey.nav_truth, p.time);
   double nadir = 1e9;
   for (const Beam& b : p.beams) if (std::abs(b.across) < std::abs(nadir)) nadir = b.across;
-  for (const Beam& b : p.beams)
-    if (b.across == nadir) EXPECT_NEAR(-n.depth - b.depth, sim.terrain.height(n.x, n.y), 0.5);
+  for (const Beam& b : p.beams) {
+    if (b.across == nadir) {
+      EXPECT_NEAR(-n.depth - b.depth, sim.terrain.height(n.x, n.y), 0.5);
+    }
+  }
   EXPECT_THROW(DemGrid::read(slam_test::data_dir() / "seabed" / "no-such.tif"), std::exception);
 }
 
