@@ -47,9 +47,11 @@ RegisterCommand reg("evaluate", "Score a navigation solution by the consistency 
     // configured filters (filters.order), the same soundings removed from every map.
     const std::vector<SubmapSpan> spans = split_into_submaps(survey, survey.nav, cfg.submaps);
     const auto use_beam = beam_selector(cfg.filters);
-    struct Maps { std::vector<std::vector<Eigen::Vector3d>> points; std::vector<Eigen::Vector3d> anchors; };
-    Maps dr, est, truth;
-    auto add = [&](Maps& m, const Submap& sm) {
+    MapPlacement dr, est, truth;
+    dr.nav = &survey.nav;
+    est.nav = &nav;
+    if (survey.nav_truth) truth.nav = &*survey.nav_truth;
+    auto add = [&](MapPlacement& m, const Submap& sm) {
       m.points.push_back(world_points(sm, sm.T_world_submap));
       m.anchors.push_back(sm.T_world_submap.translation());
     };
@@ -68,11 +70,13 @@ RegisterCommand reg("evaluate", "Score a navigation solution by the consistency 
       add(est, evaluated);
       add(dr, base);
     }
-    const std::vector<NavSample>* nt = survey.nav_truth ? &*survey.nav_truth : nullptr;
+    const bool nt = survey.nav_truth.has_value();
+    const SurveyMapMetrics m =
+        evaluate_survey_maps(dr, est, nt ? &truth : nullptr, cfg.evaluation, seabed);
     PipelineResult r;  // only the metrics are filled: summary_table prints them
-    r.metrics_dr = evaluate_map(dr.points, cfg.evaluation, dr.anchors, truth.anchors, survey.nav, nt, seabed);
-    r.metrics_optimized = evaluate_map(est.points, cfg.evaluation, est.anchors, truth.anchors, nav, nt, seabed);
-    if (nt) r.metrics_truth = evaluate_map(truth.points, cfg.evaluation, truth.anchors, truth.anchors, *nt, nt, seabed);
+    r.metrics_dr = m.dr;
+    r.metrics_optimized = m.evaluated;
+    r.metrics_truth = m.truth;
     std::cout << spans.size() << " submaps; rows: the survey's nav.csv, the navigation evaluated"
               << (a->nav.empty() ? " (the same)" : " (" + a->nav + ")")
               << (nt ? ", the true navigation" : "") << "\n\n"

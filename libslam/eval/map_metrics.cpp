@@ -1,5 +1,7 @@
 #include "eval/map_metrics.hpp"
 
+#include "core/progress.hpp"
+
 namespace slam {
 
 MapMetrics evaluate_map(const std::vector<std::vector<Eigen::Vector3d>>& maps,
@@ -26,6 +28,28 @@ MapMetrics evaluate_map(const std::vector<std::vector<Eigen::Vector3d>>& maps,
     m.height = height_error(maps, seabed);
   }
   return m;
+}
+
+SurveyMapMetrics evaluate_survey_maps(const MapPlacement& dr, const MapPlacement& evaluated,
+                                      const MapPlacement* truth, const ConsistencyConfig& config,
+                                      const std::function<double(double, double)>& seabed) {
+  SurveyMapMetrics out;
+  Progress progress("evaluation", truth ? 3 : 2, "maps");
+  const std::vector<NavSample>* nav_truth = truth ? truth->nav : nullptr;
+  const std::vector<Eigen::Vector3d> no_anchors;
+  const std::vector<Eigen::Vector3d>& truth_anchors = truth ? truth->anchors : no_anchors;
+  out.dr = evaluate_map(dr.points, config, dr.anchors, truth_anchors, *dr.nav, nav_truth, seabed);
+  progress.advance();
+  out.evaluated = evaluate_map(evaluated.points, config, evaluated.anchors, truth_anchors,
+                               *evaluated.nav, nav_truth, seabed);
+  progress.advance();
+  if (truth) {
+    out.truth = evaluate_map(truth->points, config, truth->anchors, truth->anchors, *truth->nav,
+                             nav_truth, seabed);
+    progress.advance();
+  }
+  progress.finish();
+  return out;
 }
 
 }  // namespace slam

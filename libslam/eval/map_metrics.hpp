@@ -30,4 +30,22 @@ MapMetrics evaluate_map(const std::vector<std::vector<Eigen::Vector3d>>& maps,
                         const std::vector<NavSample>& nav, const std::vector<NavSample>* nav_truth,
                         const std::function<double(double, double)>& seabed);
 
+/// One map as evaluate_survey_maps sees it: the soundings of every submap in the world
+/// frame, the submaps' anchor positions and the navigation that placed them.
+struct MapPlacement {
+  std::vector<std::vector<Eigen::Vector3d>> points;
+  std::vector<Eigen::Vector3d> anchors;
+  const std::vector<NavSample>* nav = nullptr;
+};
+
+/// The maps every report puts side by side: dead reckoning, the evaluated (optimised) one
+/// and the truth (simulated surveys; `truth` null otherwise). Truth-based fields of dr and
+/// evaluated are filled when truth is given; `seabed` (optional) gives the height error.
+struct SurveyMapMetrics {
+  MapMetrics dr, evaluated, truth;
+};
+SurveyMapMetrics evaluate_survey_maps(const MapPlacement& dr, const MapPlacement& evaluated,
+                                      const MapPlacement* truth, const ConsistencyConfig& config,
+                                      const std::function<double(double, double)>& seabed);
+
 }  // namespace slam

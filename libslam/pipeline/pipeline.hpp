@@ -1,7 +1,8 @@
 #pragma once
 // The survey pipeline: load -> submaps -> pairs -> registration -> pose graph ->
-// optimise -> corrected navigation and map -> evaluation. Each step is one call
-// into its module; this file only orchestrates.
+// optimise -> corrected navigation and map -> evaluation. run_pipeline calls the stages of
+// IncrementalMapper (pipeline/incremental_mapper.hpp) in order and times them; each stage
+// is one or a few calls into the module that does the work.
 #include <Eigen/Geometry>
 #include <functional>
 #include <string>

@@ -1,0 +1,326 @@
+#include "pipeline/incremental_mapper.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "core/progress.hpp"
+#include "mapping/nav_correction.hpp"
+#include "overlap/uncertain_pairs.hpp"
+#include "pipeline/factor_builder.hpp"
+#include "pipeline/graph_pruning.hpp"
+#include "pipeline/pose_vote.hpp"
+
+namespace slam {
+namespace {
+
+// Track length [m] of `nav` between two times.
+double track_between(const std::vector<NavSample>& nav, double t0, double t1) {
+  double L = 0;
+  NavSample prev = interpolate_nav(nav, t0);
+  for (const NavSample& n : nav) {
+    if (n.time <= t0 || n.time >= t1) continue;
+    L += std::hypot(n.x - prev.x, n.y - prev.y);
+    prev = n;
+  }
+  const NavSample last = interpolate_nav(nav, t1);
+  return L + std::hypot(last.x - prev.x, last.y - prev.y);
+}
+
+MapPlacement place(const std::vector<Submap>& submaps, const std::vector<Eigen::Isometry3d>& T,
+                   const std::vector<NavSample>& nav) {
+  MapPlacement m;
+  m.nav = &nav;
+  for (std::size_t i = 0; i < submaps.size(); ++i) {
+    m.points.push_back(world_points(submaps[i], T[i]));
+    m.anchors.push_back(T[i].translation());
+  }
+  return m;
+}
+
+}  // namespace
+
+std::string describe_pair(const SubmapPair& pair, const PairReport& rep) {
+  std::ostringstream msg;
+  msg << "  pair " << pair.target << "-" << pair.source << " overlap " << std::round(pair.overlap * 100) << "%";
+  if (pair.dilation > 0) msg << " (candidate within " << pair.dilation << " m)";
+  if (rep.coarse.method != "none")
+    msg << ", coarse " << rep.coarse.method << ": "
+        << (rep.coarse.success ? "moved " + std::to_string(rep.coarse.shift) + " m, " +
+                                     std::to_string(rep.coarse.yaw) + " deg"
+                               : rep.coarse.failure);
+  msg << ": " << rep.verdict << " (" << rep.registration.iterations << " it, inliers "
+      << std::round(rep.registration.inlier_ratio * 100) << "%, rms "
+      << rep.registration.rms_distance << " m, " << rep.registration.time_s << " s";
+  if (rep.truth_translation_error >= 0) msg << ", error vs truth " << rep.truth_translation_error << " m";
+  msg << ")";
+  if (rep.registration.strip_degenerate)
+    msg << "; overlap " << std::round(rep.registration.overlap_length * 100) / 100 << " m x "
+        << std::round(rep.registration.overlap_width * 100) / 100
+        << " m, narrower than registration.min_overlap_extent: translation along its short "
+           "axis and yaw are not observable and were held at the prediction (vertical "
+           "offset and cross-strip position estimated)";
+  return msg.str();
+}
+
+IncrementalMapper::IncrementalMapper(const Survey& survey, const PipelineConfig& config, Log log)
+    : survey_(survey), cfg_(config), fine_only_(config), log_(std::move(log)) {
+  fine_only_.coarse.method = "none";
+}
+
+void IncrementalMapper::say(const std::string& s) const {
+  if (log_) log_(s);
+}
+
+void IncrementalMapper::build_submaps() {
+  set_ = slam::build_submaps(survey_, cfg_);
+  out_.spikes_removed = set_.spikes_removed;
+  out_.filters = set_.filters;
+  n_ = static_cast<int>(set_.submaps.size());
+  T_dr_.resize(n_);
+  for (int i = 0; i < n_; ++i) T_dr_[i] = set_.submaps[i].T_world_submap;
+  say("submaps: " + std::to_string(n_) + " (" + std::to_string(out_.spikes_removed) +
+      " spikes removed)");
+  for (const FilterStageReport& f : out_.filters.stages)
+    say("  filter " + f.stage + ": " + std::to_string(f.removed) + " removed" +
+        (f.stage == "mls" ? ", " + std::to_string(f.moved) + " moved" : std::string()));
+}
+
+void IncrementalMapper::find_pairs() {
+  for (int i = 0; i < n_; ++i)
+    footprints_.push_back(make_footprint(world_points(set_.submaps[i], T_dr_[i]), cfg_.overlap));
+  // Track between consecutive anchors, and the horizontal variance the odometry chain
+  // accumulates from submap 0 (widens the candidates by the pose uncertainty, if on).
+  track_.assign(std::max(0, n_ - 1), 0.0);
+  std::vector<double> chain_variance(n_, 0.0);
+  for (int i = 0; i + 1 < n_; ++i) {
+    track_[i] = track_between(survey_.nav, set_.submaps[i].anchor_time, set_.submaps[i + 1].anchor_time);
+    const double s = std::max(cfg_.odometry.sigma_xy_min, cfg_.odometry.sigma_xy_per_m * track_[i]);
+    chain_variance[i + 1] = chain_variance[i] + s * s;
+  }
+  pairs_ = find_candidate_pairs(footprints_, chain_variance, cfg_.overlap);
+  say("overlapping pairs: " + std::to_string(pairs_.size()));
+  if (pairs_.empty())
+    out_.warnings.push_back("no overlapping submap pairs found: the map is dead reckoning only");
+  // Pose graph: one node per submap at its DR pose (first one fixed: the gauge),
+  // odometry factors between consecutive submaps.
+  for (int i = 0; i < n_; ++i) graph_.nodes.push_back({i, T_dr_[i], i == 0});
+  for (int i = 0; i + 1 < n_; ++i) {
+    const double gap = survey_.pings[set_.submaps[i + 1].span.first_ping].time -
+                       survey_.pings[set_.submaps[i].span.last_ping].time;
+    graph_.edges.push_back(odometry_edge(i, i + 1, T_dr_[i], T_dr_[i + 1], track_[i], cfg_.odometry, gap));
+  }
+  edge_of_pair_.assign(pairs_.size(), -1);
+  out_.pairs.resize(pairs_.size());
+  pairs_of_source_.assign(n_, {});
+  for (std::size_t k = 0; k < pairs_.size(); ++k) pairs_of_source_[pairs_[k].source].push_back(k);
+  footprint_now_ = footprints_;
+  footprint_pose_ = T_dr_;
+}
+
+// Solves the graph; loop factors inconsistent with the rest (chi2 above the 99.9 % bound
+// of their DOF) are switched off one at a time and their pairs marked so.
+void IncrementalMapper::prune(Progress* progress) {
+  LoopConsistencyOptions consistency;
+  consistency.enabled = cfg_.validation.loop_consistency;
+  consistency.max_cycle_chi2 = cfg_.validation.loop_consistency_chi2;
+  const PrunedSolve r = solve_and_prune(graph_, cfg_.graph, consistency, progress);
+  out_.graph = r.summary;
+  for (std::size_t k = 0; k < pairs_.size(); ++k)
+    if (edge_of_pair_[k] >= 0 && graph_.edges[edge_of_pair_[k]].enabled)
+      out_.pairs[k].chi2_after = r.chi2[edge_of_pair_[k]];
+  for (const PrunedEdge& off : r.switched_off) {
+    for (std::size_t k = 0; k < pairs_.size(); ++k) {
+      if (edge_of_pair_[k] != off.edge) continue;
+      out_.pairs[k].accepted = false;
+      out_.pairs[k].chi2_after = off.chi2;
+      out_.pairs[k].verdict = off.reason;
+      say("  pair " + std::to_string(pairs_[k].target) + "-" + std::to_string(pairs_[k].source) +
+          " switched off: " + off.reason);
+    }
+    for (InjectedLoop& inj : out_.injected_loops)
+      if (inj.edge == off.edge) inj.rejected = true, inj.verdict = off.reason;
+  }
+}
+
+// Fraction of pair k's source footprint shared with its target (dead reckoning).
+double IncrementalMapper::source_overlap(std::size_t k) const {
+  return static_cast<double>(pairs_[k].shared_cells) /
+         static_cast<double>(std::max<std::size_t>(1, footprints_[pairs_[k].source].cells.size()));
+}
+
+// Pair k registered from a world pose of its source, its target where the graph has it.
+PairReport IncrementalMapper::register_at(std::size_t k, const Eigen::Isometry3d& T_world_source,
+                                          const PipelineConfig& c) const {
+  const Eigen::Isometry3d T_init = graph_.nodes[pairs_[k].target].T_world_node.inverse() * T_world_source;
+  return register_pair(set_, pairs_[k], T_init, source_overlap(k), c);
+}
+
+// Pair k registered from the relative pose of its nodes in the graph as solved so far.
+PairReport IncrementalMapper::register_from_graph(std::size_t k) const {
+  return register_at(k, graph_.nodes[pairs_[k].source].T_world_node, cfg_);
+}
+
+// When the registrations of submap j disagree on its pose: the pose vote decides.
+void IncrementalMapper::vote(int j) {
+  const std::vector<std::size_t>& ks = pairs_of_source_[j];
+  std::vector<VotePair> vp;
+  for (std::size_t k : ks) vp.push_back({out_.pairs[k], graph_.nodes[pairs_[k].target].T_world_node});
+  auto from = [&](std::size_t i, const Eigen::Isometry3d& T_world_source) {
+    return register_at(ks[i], T_world_source, fine_only_);
+  };
+  const PoseVoteResult v = vote_submap_pose(vp, from, {cfg_.validation.vote_distance, cfg_.validation.vote_yaw});
+  if (!v.contested) return;
+  for (std::size_t i = 0; i < ks.size(); ++i) out_.pairs[ks[i]] = v.reports[i];
+  ++out_.pose_votes;
+  std::ostringstream msg;
+  msg << "  submap " << j << ": registrations disagree on its pose; vote between "
+      << v.hypotheses.size() << " poses:";
+  for (std::size_t h = 0; h < v.hypotheses.size(); ++h)
+    msg << (static_cast<int>(h) == v.winner ? " [" : " ") << v.hypotheses[h].confirmed_by.size()
+        << " pairs, score " << v.hypotheses[h].score << (static_cast<int>(h) == v.winner ? "]" : "");
+  say(msg.str());
+}
+
+// Pairs that overlap at the poses of the graph solved so far (overlap.predicted_poses);
+// footprints are recomputed only for submaps that moved by more than a quarter cell.
+void IncrementalMapper::add_predicted_pairs(int j) {
+  for (int i = 0; i <= j; ++i) {
+    const Eigen::Isometry3d D = footprint_pose_[i].inverse() * graph_.nodes[i].T_world_node;
+    const double reach = 100.0;  // [m] a rotation moves a submap's far end by about this lever arm
+    if (D.translation().norm() + reach * Eigen::AngleAxisd(D.linear()).angle() < 0.25 * cfg_.overlap.cell_size)
+      continue;
+    footprint_now_[i] = make_footprint(world_points(set_.submaps[i], graph_.nodes[i].T_world_node), cfg_.overlap);
+    footprint_pose_[i] = graph_.nodes[i].T_world_node;
+  }
+  for (int i = 0; i < j; ++i) {
+    bool known = false;
+    for (std::size_t k : pairs_of_source_[j]) known |= pairs_[k].target == i;
+    SubmapPair p;
+    if (known || !overlapping_pair(footprint_now_[i], footprint_now_[j], i, j, cfg_.overlap, p)) continue;
+    pairs_.push_back(p);
+    pairs_of_source_[j].push_back(pairs_.size() - 1);
+    edge_of_pair_.push_back(-1);
+    out_.pairs.emplace_back();
+    say("  pair " + std::to_string(i) + "-" + std::to_string(j) +
+        ": a candidate at the poses solved so far (not at dead reckoning)");
+  }
+}
+
+bool IncrementalMapper::add_loop_factors(int j) {
+  bool added = false;
+  for (std::size_t k : pairs_of_source_[j]) {
+    const PairReport& rep = out_.pairs[k];
+    if (rep.accepted) {
+      edge_of_pair_[k] = static_cast<int>(graph_.edges.size());
+      graph_.edges.push_back(registration_edge(pairs_[k].target, pairs_[k].source, rep.registration, cfg_.validation));
+      added = true;
+    }
+    say(describe_pair(pairs_[k], rep));
+  }
+  return added;
+}
+
+// Each submap's pose is predicted from the graph solved so far (its predecessor's
+// optimised pose plus odometry), so late crossings start from a corrected guess instead of
+// the full accumulated drift. Every registration is checked before it becomes a factor.
+void IncrementalMapper::register_incrementally() {
+  Progress registering("pair registration", pairs_.size(), "pairs");
+  for (int j = 1; j < n_; ++j) {
+    if (cfg_.overlap.predicted_poses) add_predicted_pairs(j);
+    registering.set_total(pairs_.size());
+    registering.advance(pairs_of_source_[j].size());
+    if (pairs_of_source_[j].empty()) continue;
+    for (std::size_t k : pairs_of_source_[j]) out_.pairs[k] = register_from_graph(k);
+    if (cfg_.validation.pose_vote) vote(j);
+    if (add_loop_factors(j)) prune();
+  }
+  registering.finish();
+}
+
+// With large drift the first predictions were metres off; now they are decimetres off,
+// inside the fine registration's basin. Every loop is judged afresh, including those
+// switched off before.
+void IncrementalMapper::refinement_passes() {
+  for (int pass = 1; pass <= cfg_.refine_passes && !pairs_.empty(); ++pass) {
+    graph_.edges.resize(static_cast<std::size_t>(std::max(0, n_ - 1)));  // the odometry factors
+    std::fill(edge_of_pair_.begin(), edge_of_pair_.end(), -1);
+    int accepted = 0;
+    Progress refining("refinement pass " + std::to_string(pass), pairs_.size(), "pairs");
+    for (std::size_t k = 0; k < pairs_.size(); ++k) {
+      refining.advance();
+      out_.pairs[k] = register_from_graph(k);
+      if (!out_.pairs[k].accepted) continue;
+      edge_of_pair_[k] = static_cast<int>(graph_.edges.size());
+      graph_.edges.push_back(registration_edge(pairs_[k].target, pairs_[k].source,
+                                               out_.pairs[k].registration, cfg_.validation));
+      ++accepted;
+    }
+    prune();
+    refining.finish();
+    int kept = 0;
+    for (const PairReport& r : out_.pairs) kept += r.accepted;
+    say("refinement pass " + std::to_string(pass) + ": " + std::to_string(accepted) + " of " +
+        std::to_string(pairs_.size()) + " pairs accepted from the solved poses, " +
+        std::to_string(kept) + " kept by the graph");
+  }
+}
+
+void IncrementalMapper::inject_wrong_loops() {
+  if (cfg_.validation.inject_wrong_loops <= 0) return;
+  LoopInjectionOptions inject;
+  inject.fraction = cfg_.validation.inject_wrong_loops;
+  inject.seed = static_cast<std::uint64_t>(cfg_.validation.inject_seed);
+  out_.injected_loops = slam::inject_wrong_loops(graph_, inject);
+  say("injected " + std::to_string(out_.injected_loops.size()) + " wrong loop factors (test aid)");
+}
+
+void IncrementalMapper::solve_and_check() {
+  {
+    Progress solving("optimisation", 0, "solves");
+    prune(&solving);
+  }
+  out_.solution_check = check_solution(graph_, T_dr_, set_.submaps, cfg_);
+  if (out_.solution_check.ran) say("solution check: " + out_.solution_check.reason);
+  if (!out_.solution_check.passed) {
+    for (int i = 0; i < n_; ++i) graph_.nodes[i].T_world_node = T_dr_[i];
+    out_.warnings.push_back("solution check failed: " + out_.solution_check.reason +
+                            "; the result is dead reckoning");
+  }
+  out_.T_world_submap_opt.resize(n_);
+  for (int i = 0; i < n_; ++i) out_.T_world_submap_opt[i] = graph_.nodes[i].T_world_node;
+}
+
+void IncrementalMapper::correct_navigation() {
+  std::vector<SubmapCorrection> corr(n_);
+  for (int i = 0; i < n_; ++i) {
+    corr[i].t_begin = survey_.pings[set_.submaps[i].span.first_ping].time;
+    corr[i].t_end = survey_.pings[set_.submaps[i].span.last_ping].time;
+    corr[i].T_world_submap_dr = T_dr_[i];
+    corr[i].T_world_submap_opt = out_.T_world_submap_opt[i];
+  }
+  out_.nav_corrected = slam::correct_navigation(survey_.nav, corr);
+  say("pose graph: " + out_.graph.message);
+}
+
+void IncrementalMapper::evaluate(const std::function<double(double, double)>& seabed) {
+  std::vector<Eigen::Isometry3d> T_truth;
+  for (const Submap& t : set_.truth_submaps) T_truth.push_back(t.T_world_submap);
+  const MapPlacement dr = place(set_.submaps, T_dr_, survey_.nav);
+  const MapPlacement opt = place(set_.submaps, out_.T_world_submap_opt, out_.nav_corrected);
+  MapPlacement truth;
+  if (survey_.nav_truth) truth = place(set_.truth_submaps, T_truth, *survey_.nav_truth);
+  const SurveyMapMetrics m =
+      evaluate_survey_maps(dr, opt, survey_.nav_truth ? &truth : nullptr, cfg_.evaluation, seabed);
+  out_.metrics_dr = m.dr;
+  out_.metrics_optimized = m.evaluated;
+  out_.metrics_truth = m.truth;
+}
+
+PipelineResult IncrementalMapper::take_result() {
+  out_.submaps = std::move(set_.submaps);
+  return std::move(out_);
+}
+
+}  // namespace slam

@@ -1,0 +1,83 @@
+#pragma once
+// The submap pose-graph mapper behind `bathyslam run`: it owns the submaps, the candidate
+// pairs, their registrations and the pose graph, and advances them one stage per call.
+// run_pipeline (pipeline/pipeline.hpp) calls the stages in order; each stage is one or a
+// few calls into the modules that do the work (submap/, overlap/, registration/,
+// posegraph/, mapping/, eval/).
+#include <Eigen/Geometry>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "overlap/footprint.hpp"
+#include "pipeline/pipeline.hpp"
+#include "pipeline/submap_builder.hpp"
+#include "posegraph/pose_graph.hpp"
+
+namespace slam {
+
+class Progress;
+
+class IncrementalMapper {
+ public:
+  IncrementalMapper(const Survey& survey, const PipelineConfig& config, Log log);
+
+  /// 1. Submaps cut from dead reckoning and cleaned by the filters.
+  void build_submaps();
+  /// 2. Candidate pairs from the swath footprints (widened by the odometry chain's
+  ///    uncertainty when configured) and the graph's nodes and odometry factors.
+  void find_pairs();
+  /// 3. Every submap in time order: its pairs registered from the graph solved so far,
+  ///    the pose vote when they disagree, the accepted ones added as loop factors and the
+  ///    graph solved and pruned.
+  void register_incrementally();
+  /// 3b. config.refine_passes times: every pair registered again from the solved poses.
+  void refinement_passes();
+  /// Testing aid (validation.inject_wrong_loops): deliberately wrong loop factors.
+  void inject_wrong_loops();
+  /// 4. Final solve and pruning; the truth-free solution check (dead reckoning if it fails).
+  void solve_and_check();
+  /// Corrected navigation from the solved submap poses (mapping/nav_correction.hpp).
+  void correct_navigation();
+  /// 5. Dead-reckoning, optimised and (simulated surveys) true maps scored side by side.
+  void evaluate(const std::function<double(double, double)>& seabed);
+
+  /// The result so far (moves the submaps out: call last).
+  PipelineResult take_result();
+  StageTimes& times() { return out_.times; }
+
+ private:
+  void say(const std::string& s) const;
+  void prune(Progress* progress = nullptr);
+  double source_overlap(std::size_t k) const;
+  PairReport register_at(std::size_t k, const Eigen::Isometry3d& T_world_source,
+                         const PipelineConfig& config) const;
+  PairReport register_from_graph(std::size_t k) const;
+  void vote(int j);
+  void add_predicted_pairs(int j);
+  /// Pairs of submap j registered (and voted on): the accepted ones become loop factors.
+  /// Returns whether any was added.
+  bool add_loop_factors(int j);
+
+  const Survey& survey_;
+  const PipelineConfig& cfg_;
+  PipelineConfig fine_only_;  ///< cfg_ without coarse alignment (pose vote restarts)
+  Log log_;
+  PipelineResult out_;
+  SubmapSet set_;
+  int n_ = 0;
+  std::vector<Eigen::Isometry3d> T_dr_;              ///< dead-reckoning submap poses
+  std::vector<Footprint> footprints_;                ///< at dead reckoning
+  std::vector<double> track_;                        ///< [m] between consecutive anchors
+  std::vector<SubmapPair> pairs_;
+  std::vector<std::vector<std::size_t>> pairs_of_source_;
+  std::vector<int> edge_of_pair_;                    ///< graph edge of pair k, -1 none
+  PoseGraph graph_;
+  std::vector<Footprint> footprint_now_;             ///< at footprint_pose_ (predicted pairs)
+  std::vector<Eigen::Isometry3d> footprint_pose_;
+};
+
+/// One line of the run's log for pair `pair` and its registration `report`.
+std::string describe_pair(const SubmapPair& pair, const PairReport& report);
+
+}  // namespace slam
