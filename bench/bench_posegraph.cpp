@@ -123,7 +123,7 @@ Run plain_lm(PoseGraph& g, slam::PoseGraphOptions::Objective objective) {
   slam::PoseGraphOptions o;
   o.dof = slam::PoseGraphOptions::Dof::kSix;
   o.objective = objective;
-  o.loss = "none";
+  o.loss = slam::PoseGraphOptions::Loss::kNone;
   const ceres::Solver::Options ex = example_solver_options();
   o.max_iterations = ex.max_num_iterations;
   o.function_tolerance = ex.function_tolerance;

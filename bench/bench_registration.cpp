@@ -129,7 +129,11 @@ int main(int argc, char** argv) {
     const Scene sc = make_scene(kind, scale, 42);
     for (const std::string& m : methods) {
       RegistrationSettings s;
-      s.method = m;
+      if (!parse_enum(m, &s.method) || !registration_method_available(s.method)) {
+        std::fprintf(stderr, "bench_registration: unknown method '%s' (known: %s)\n", m.c_str(),
+                     enum_choices<RegistrationMethod>().c_str());
+        return 2;
+      }
       s.num_threads = threads;
       s.max_correspondence_distance = 3.0;
       RegistrationResult best;

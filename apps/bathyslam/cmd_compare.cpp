@@ -40,7 +40,7 @@ RegisterCommand reg("compare", "Compare registration methods on every overlappin
   sub.add_flag("--quiet", a->quiet, "print only the table");
   return [a]() {
     const slam::PipelineConfig cfg = slam::load_pipeline_config(a->config, a->set);
-    slam::check_method_names(a->methods);
+    slam::parse_method_names(a->methods);  // refused before any work
     std::optional<slam::OutputDir> out;  // locked; --out untouched unless the command succeeds
     if (!a->out.empty()) out.emplace(a->out);
     const slam::Survey survey = slam::load_survey(a->survey);

@@ -42,8 +42,10 @@ Eigen::Isometry3d parse_init(const std::string& s) {
 }
 
 int run_register(const RegisterArgs& a) {
-  slam::RegistrationSettings s = slam::load_pipeline_config(a.config, a.overrides).registration;
-  if (!a.method.empty()) s.method = a.method;
+  // --method is parsed (and refused with the allowed names) like registration.method.
+  std::vector<std::string> overrides = a.overrides;
+  if (!a.method.empty()) overrides.push_back("registration.method=" + a.method);
+  slam::RegistrationSettings s = slam::load_pipeline_config(a.config, overrides).registration;
   if (a.threads > 0) s.num_threads = a.threads;
   const Eigen::Isometry3d init = parse_init(a.init);
   const slam::PointCloud target = slam::read_point_cloud(a.target);
@@ -51,7 +53,7 @@ int run_register(const RegisterArgs& a) {
   const slam::RegistrationResult r = slam::register_clouds(target, source, init, s);
 
   const slam::Vector6d v = slam::pose_vector(r.T_target_source);
-  std::printf("method            %s\n", s.method.c_str());
+  std::printf("method            %s\n", slam::enum_name(s.method));
   std::printf("points            target %zu, source %zu (after downsampling %zu, %zu)\n",
               target.size(), source.size(), r.target_points, r.source_points);
   std::printf("point covariances %s\n",

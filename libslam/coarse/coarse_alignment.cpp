@@ -5,10 +5,6 @@
 
 namespace slam {
 
-bool is_coarse_method(const std::string& m) {
-  return m == "none" || m == "landmark" || m == "heightfield" || m == "auto";
-}
-
 CoarseResult finish_coarse(CoarseResult r, const std::string& why, const Eigen::Isometry3d& T_init,
                            std::chrono::steady_clock::time_point t0) {
   r.failure = why;
@@ -20,9 +16,9 @@ CoarseResult finish_coarse(CoarseResult r, const std::string& why, const Eigen::
 
 CoarseResult coarse_align(const PointCloud& target, const PointCloud& source,
                           const Eigen::Isometry3d& T_init, const CoarseConfig& cfg) {
-  if (cfg.method == "heightfield") return heightfield_align(target, source, T_init, cfg);
-  if (cfg.method == "landmark") return landmark_align(target, source, T_init, cfg);
-  if (cfg.method == "auto") {
+  if (cfg.method == CoarseMethod::kHeightfield) return heightfield_align(target, source, T_init, cfg);
+  if (cfg.method == CoarseMethod::kLandmark) return landmark_align(target, source, T_init, cfg);
+  if (cfg.method == CoarseMethod::kAuto) {
     // The height-field search is the more reliable on our data (docs/results.md); the
     // landmarks are the fallback when it is ambiguous or featureless.
     const CoarseResult hf = heightfield_align(target, source, T_init, cfg);
@@ -35,7 +31,7 @@ CoarseResult coarse_align(const PointCloud& target, const PointCloud& source,
   CoarseResult r;
   r.method = cfg.method;
   r.T_target_source = T_init;
-  r.failure = cfg.method == "none" ? "coarse alignment off" : "unknown coarse method '" + cfg.method + "'";
+  r.failure = "coarse alignment off";
   return r;
 }
 

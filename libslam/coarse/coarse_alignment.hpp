@@ -12,12 +12,26 @@
 #include <chrono>
 #include <string>
 
+#include "core/enum_names.hpp"
 #include "core/point_cloud.hpp"
 
 namespace slam {
 
+/// Coarse alignment before registration: off, landmark centroids, height-field search, or
+/// the height field with the landmarks as fallback.
+enum class CoarseMethod { kNone, kLandmark, kHeightfield, kAuto };
+template <>
+struct EnumNames<CoarseMethod> {
+  static const std::vector<std::pair<CoarseMethod, const char*>>& list() {
+    static const std::vector<std::pair<CoarseMethod, const char*>> l = {
+        {CoarseMethod::kNone, "none"}, {CoarseMethod::kLandmark, "landmark"},
+        {CoarseMethod::kHeightfield, "heightfield"}, {CoarseMethod::kAuto, "auto"}};
+    return l;
+  }
+};
+
 struct CoarseConfig {
-  std::string method = "none";    ///< none | landmark | heightfield | auto
+  CoarseMethod method = CoarseMethod::kNone;  ///< none | landmark | heightfield | auto
   double search_radius = 40;      ///< [m] horizontal search around the prediction (>= 3 sigma of its error)
   double yaw_range = 20;          ///< [deg] +- around the predicted yaw
   // --- heightfield ---
@@ -44,7 +58,7 @@ struct CoarseConfig {
 struct CoarseResult {
   Eigen::Isometry3d T_target_source = Eigen::Isometry3d::Identity();  ///< the prediction if failed
   bool success = false;
-  std::string method;      ///< the method that produced the answer (or was tried last)
+  CoarseMethod method = CoarseMethod::kNone;  ///< that produced the answer (or was tried last)
   std::string failure;     ///< empty on success, else why not
   double score = 0;        ///< heightfield: NCC of the best peak; landmark: inlier matches
   double second_score = 0; ///< best alternative at least exclusion_radius away (same units; heightfield: see heightfield_alignment.hpp)
@@ -66,7 +80,5 @@ CoarseResult coarse_align(const PointCloud& target, const PointCloud& source,
 CoarseResult finish_coarse(CoarseResult r, const std::string& why, const Eigen::Isometry3d& T_init,
                            std::chrono::steady_clock::time_point t0);
 
-/// Names accepted by CoarseConfig::method.
-bool is_coarse_method(const std::string& name);
 
 }  // namespace slam

@@ -216,7 +216,7 @@ CoarseResult heightfield_align(const PointCloud& target, const PointCloud& sourc
                                const Eigen::Isometry3d& T_init, const CoarseConfig& cfg) {
   const auto t0 = std::chrono::steady_clock::now();
   CoarseResult r;
-  r.method = "heightfield";
+  r.method = CoarseMethod::kHeightfield;
   r.T_target_source = T_init;
   auto done = [&](const std::string& why) { return finish_coarse(r, why, T_init, t0); };
   if (!(cfg.cell_size > 0) || cfg.levels < 1 || cfg.levels > 8 || !(cfg.search_radius >= 0) ||

@@ -77,7 +77,7 @@ CoarseResult landmark_align(const PointCloud& target, const PointCloud& source,
                             const Eigen::Isometry3d& T_init, const CoarseConfig& cfg) {
   const auto t0 = std::chrono::steady_clock::now();
   CoarseResult r;
-  r.method = "landmark";
+  r.method = CoarseMethod::kLandmark;
   r.T_target_source = T_init;
   auto done = [&](const std::string& why) { return finish_coarse(r, why, T_init, t0); };
   if (!(cfg.cell_size > 0) || !(cfg.ground_window > cfg.cell_size) || cfg.min_landmark_matches < 2)

@@ -88,29 +88,34 @@ std::string csv_num(double v, int prec) { return fixed(v, prec); }
 
 }  // namespace
 
-void check_method_names(const std::vector<std::string>& methods) {
+std::vector<RegistrationMethod> parse_method_names(const std::vector<std::string>& methods) {
   const std::vector<std::string> known = registration_methods();
   if (methods.empty()) throw ConfigError("--methods", "give at least one registration method");
-  for (const std::string& m : methods)
-    if (std::find(known.begin(), known.end(), m) == known.end()) {
+  std::vector<RegistrationMethod> out;
+  for (const std::string& m : methods) {
+    RegistrationMethod parsed;
+    if (!parse_enum(m, &parsed) || !registration_method_available(parsed)) {
       std::string list;
       for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
       throw ConfigError("--methods", "unknown registration method '" + m + "' (known: " + list + ")");
     }
+    out.push_back(parsed);
+  }
+  return out;
 }
 
 ComparisonResult compare_methods(const Survey& survey, const PipelineConfig& cfg,
                                  const std::vector<std::string>& methods,
                                  const std::function<void(const std::string&)>& log,
                                  const ComparisonTruth& tol) {
-  check_method_names(methods);
+  const std::vector<RegistrationMethod> parsed = parse_method_names(methods);
 
   ComparisonResult out;
   // One set of submaps for every method: with per-point covariances if any method uses them.
   PipelineConfig build_cfg = cfg;
-  if (cfg.point_noise.attach == "auto" &&
-      std::any_of(methods.begin(), methods.end(), method_uses_point_covariances))
-    build_cfg.point_noise.attach = "always";
+  if (cfg.point_noise.attach == CovarianceAttach::kAuto &&
+      std::any_of(parsed.begin(), parsed.end(), method_uses_point_covariances))
+    build_cfg.point_noise.attach = CovarianceAttach::kAlways;
   const SubmapSet set = build_submaps(survey, build_cfg);
   const int n = static_cast<int>(set.submaps.size());
   out.submaps = n;
@@ -144,9 +149,10 @@ ComparisonResult compare_methods(const Survey& survey, const PipelineConfig& cfg
         truth_error(set, pair.target, pair.source, T_init);
     out.rows.push_back(dr);
 
-    for (const std::string& method : methods) {
+    for (std::size_t mi = 0; mi < methods.size(); ++mi) {
+      const std::string& method = methods[mi];
       PipelineConfig c = cfg;
-      c.registration.method = method;
+      c.registration.method = parsed[mi];
       const PairReport rep = register_pair(set, pair, T_init, source_overlap, c);
       PairMethodResult r;
       r.pair = pair;
@@ -161,7 +167,7 @@ ComparisonResult compare_methods(const Survey& survey, const PipelineConfig& cfg
       std::tie(r.translation_error, r.rotation_error) =
           truth_error(set, pair.target, pair.source, T);
       // PCL's methods estimate no covariance (they return the "unknown" one): no NEES.
-      const bool has_covariance = method.rfind("pcl-", 0) != 0;
+      const bool has_covariance = !is_pcl_method(parsed[mi]);
       if (out.has_truth && r.accepted && has_covariance) {
         r.nees = relative_pose_nees(T_true, T, rep.registration.covariance, four_dof);
         r.nees_factor = relative_pose_nees(T_true, T, factor_covariance(rep.registration, cfg.validation), four_dof);

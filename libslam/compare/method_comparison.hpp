@@ -62,8 +62,9 @@ struct ComparisonTruth {
   double max_rotation_error = 0.5;     ///< [deg]
 };
 
-/// Throws ConfigError unless every name is a registration method (and there is one).
-void check_method_names(const std::vector<std::string>& methods);
+/// The methods named; throws ConfigError (listing the methods of this build) unless every
+/// name is an available registration method (and there is one).
+std::vector<RegistrationMethod> parse_method_names(const std::vector<std::string>& methods);
 
 /// Runs the comparison. Methods are registration method names (registration_methods());
 /// an unknown one is a ConfigError naming it. Every other setting comes from `config`

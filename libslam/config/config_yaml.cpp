@@ -6,6 +6,7 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <type_traits>
 
 #include "core/error.hpp"
 #include "core/text_format.hpp"
@@ -14,6 +15,12 @@
 namespace slam {
 namespace fs = std::filesystem;
 namespace {
+
+// An enum with names (core/enum_names.hpp): read and written by name.
+template <class T, class = void>
+struct named_enum : std::false_type {};
+template <class T>
+struct named_enum<T, std::void_t<decltype(EnumNames<T>::list())>> : std::true_type {};
 
 // ---- One function per struct: the list of its keys. -------------------------------
 template <class V> void fields(V& v, SubmapConfig& c) {
@@ -149,12 +156,21 @@ class Reader {
   template <class T> void operator()(const char* key, T& value) {
     known_.insert(key);
     if (!node_ || !node_[key]) return;
-    try {
-      convert(node_[key], value);
-    } catch (const YAML::Exception&) {
-      throw ConfigError(prefix_ + key, "bad value '" + echo(YAML::Dump(node_[key])) + "'");
+    if constexpr (named_enum<T>::value) {
+      // Enums parsed here, at the edge: the error lists the allowed names.
+      const YAML::Node& n = node_[key];
+      const std::string name = n.IsScalar() ? n.as<std::string>() : YAML::Dump(n);
+      if (!n.IsScalar() || !parse_enum(name, &value))
+        throw ConfigError(prefix_ + key, "unknown value '" + echo(name) + "' (allowed: " +
+                                             enum_choices<T>() + ")");
+    } else {
+      try {
+        convert(node_[key], value);
+      } catch (const YAML::Exception&) {
+        throw ConfigError(prefix_ + key, "bad value '" + echo(YAML::Dump(node_[key])) + "'");
+      }
+      check_number(prefix_ + key, value);
     }
-    check_number(prefix_ + key, value);
   }
   template <class S> void section(const char* key, S& s) {
     known_.insert(key);
@@ -206,7 +222,10 @@ class Writer {
  public:
   explicit Writer(YAML::Emitter& out) : out_(out) {}
   template <class T> void operator()(const char* key, T& value) {
-    out_ << YAML::Key << key << YAML::Value << value;
+    if constexpr (named_enum<T>::value)
+      out_ << YAML::Key << key << YAML::Value << enum_name(value);
+    else
+      out_ << YAML::Key << key << YAML::Value << value;
   }
   void operator()(const char* key, std::vector<std::string>& list) {
     out_ << YAML::Key << key << YAML::Value << YAML::Flow << list;
@@ -224,26 +243,14 @@ class Writer {
   YAML::Emitter& out_;
 };
 
-/// An enum-like key: the value must be one of `allowed`, listed in the error.
-void one_of(const char* key, const std::string& value, const std::vector<std::string>& allowed) {
-  for (const std::string& a : allowed)
-    if (value == a) return;
-  std::string list;
-  for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
-  throw ConfigError(key, "unknown value '" + echo(value) + "' (allowed: " + list + ")");
-}
-
+/// Every enum is parsed by the Reader; what remains is whether the build has the method.
 void validate_choices(const PipelineConfig& c) {
-  one_of("submaps.split", c.submaps.split, {"turns", "pings", "length"});
-  one_of("registration.method", c.registration.method, registration_methods());
-  one_of("registration.robust_kernel", c.registration.robust_kernel,
-         {"none", "huber", "cauchy", "geman-mcclure"});
-  one_of("registration.covariance_model", c.registration.covariance_model,
-         {"censi", "point-to-plane", "hessian"});
-  one_of("coarse.method", c.coarse.method, {"none", "landmark", "heightfield", "auto"});
-  one_of("point_noise.attach", c.point_noise.attach, {"auto", "always", "never"});
-  one_of("graph.loss", c.graph.loss, {"none", "huber", "cauchy"});
-  one_of("evaluation.mode", c.evaluation.mode, {"point", "surface"});
+  if (registration_method_available(c.registration.method)) return;
+  std::string list;
+  for (const std::string& a : registration_methods()) list += (list.empty() ? "" : ", ") + a;
+  throw ConfigError("registration.method", std::string("'") + enum_name(c.registration.method) +
+                                               "' needs a build with BATHYSLAM_WITH_PCL=ON "
+                                               "(allowed in this build: " + list + ")");
 }
 
 void at_least(const char* key, double v, double min) {
@@ -350,9 +357,6 @@ PipelineConfig load_pipeline_config(const std::filesystem::path& file,
   if (config.output.dem_cell_size <= 0) throw ConfigError("output.dem_cell_size", "must be positive");
   validate(config.filters);
   validate(config.point_noise);
-  if (!is_coarse_method(config.coarse.method))
-    throw ConfigError("coarse.method", "unknown method '" + config.coarse.method +
-                                           "' (expected none, landmark, heightfield or auto)");
   if (config.coarse.cell_size <= 0) throw ConfigError("coarse.cell_size", "must be positive");
   if (config.validation.vote_distance <= 0)
     throw ConfigError("validation.vote_distance", "must be positive");

@@ -81,9 +81,11 @@ inline Eigen::Vector3d so3_log(const Eigen::Matrix3d& R) {
   return aa.angle() * aa.axis();
 }
 
-/// SE(3) update used by every optimiser here: T <- exp(delta) * T applied as a
-/// left perturbation with delta = (rho, phi): translation part rho, rotation phi.
-/// (Rotation and translation updated separately: T.t += rho, T.R = exp(phi) T.R.)
+/// Left update used by every optimiser here, delta = (rho, phi):
+///   R <- exp(phi) R,   t <- exp(phi) t + rho.
+/// The rotation turns the pose about the world origin and rho is added after it; this is
+/// the left perturbation on SO(3) x R^3, not the SE(3) exponential (whose translation part
+/// would be V(phi) rho). Covariances "of the left perturbation" are over this delta.
 inline Eigen::Isometry3d se3_left_update(const Eigen::Isometry3d& T, const Vector6d& delta) {
   Eigen::Isometry3d out = T;
   out.linear() = so3_exp(delta.tail<3>()) * T.linear();

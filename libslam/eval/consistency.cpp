@@ -54,8 +54,6 @@ double surface_distance(const Entry& p, const std::vector<const Entry*>& nb, int
 
 void validate(const ConsistencyConfig& c, const char* prefix) {
   if (!(c.cell_size > 0)) throw ConfigError(std::string(prefix) + "cell_size", "must be positive");
-  if (c.mode != "point" && c.mode != "surface")
-    throw ConfigError(std::string(prefix) + "mode", "expected point or surface, got '" + c.mode + "'");
 }
 
 ConsistencyResult consistency_error(const std::vector<std::vector<Eigen::Vector3d>>& maps,
@@ -85,7 +83,7 @@ ConsistencyResult consistency_error(const std::vector<std::vector<Eigen::Vector3
   index.reserve(keys.size() * 2);
   for (std::size_t k = 0; k < keys.size(); ++k) index[keys[k]] = k;
 
-  const bool surface = c.mode == "surface";
+  const bool surface = c.mode == ConsistencyConfig::Mode::kSurface;
   std::vector<double> cell_err(keys.size(), -1.0);
 #pragma omp parallel for schedule(dynamic, 256)
   for (long k = 0; k < static_cast<long>(keys.size()); ++k) {

@@ -15,11 +15,22 @@
 #include <string>
 #include <vector>
 
+#include "core/enum_names.hpp"
+
 namespace slam {
 
 struct ConsistencyConfig {
-  double cell_size = 1.0;      ///< [m]
-  std::string mode = "point";  ///< point (Roman & Singh) | surface
+  enum class Mode { kPoint, kSurface };
+  double cell_size = 1.0;   ///< [m]
+  Mode mode = Mode::kPoint;  ///< point (Roman & Singh) | surface
+};
+template <>
+struct EnumNames<ConsistencyConfig::Mode> {
+  static const std::vector<std::pair<ConsistencyConfig::Mode, const char*>>& list() {
+    static const std::vector<std::pair<ConsistencyConfig::Mode, const char*>> l = {
+        {ConsistencyConfig::Mode::kPoint, "point"}, {ConsistencyConfig::Mode::kSurface, "surface"}};
+    return l;
+  }
 };
 
 /// Throws ConfigError (key prefix `prefix`, e.g. "evaluation.") on a bad value.

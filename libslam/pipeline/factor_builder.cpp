@@ -42,34 +42,39 @@ PoseGraphEdge odometry_edge(int i, int j, const Eigen::Isometry3d& T_world_i,
   return e;
 }
 
-std::string check_registration(const RegistrationResult& reg,
-                               const Eigen::Isometry3d& T_init, double source_overlap,
-                               const ValidationConfig& c) {
+Check check_registration(const RegistrationResult& reg, const Eigen::Isometry3d& T_init,
+                         double source_overlap, const ValidationConfig& c) {
   std::ostringstream why;
-  if (!reg.converged) return "did not converge" + (reg.failure.empty() ? "" : ": " + reg.failure);
-  if (!reg.T_target_source.matrix().allFinite() || !reg.covariance.allFinite())
-    return "non-finite result";
+  auto fail = [&](Verdict v) { return Check{v, why.str()}; };
+  if (!reg.converged) {
+    why << "did not converge" << (reg.failure.empty() ? "" : ": " + reg.failure);
+    return fail(Verdict::kNoConvergence);
+  }
+  if (!reg.T_target_source.matrix().allFinite() || !reg.covariance.allFinite()) {
+    why << "non-finite result";
+    return fail(Verdict::kNonFinite);
+  }
   const double need = c.min_inlier_ratio * std::max(0.05, source_overlap);
   if (reg.inlier_ratio < need) {
     why << "inlier ratio " << reg.inlier_ratio << " < " << need;
-    return why.str();
+    return fail(Verdict::kFewInliers);
   }
   if (reg.rms_distance > c.max_rms_distance) {
     why << "rms distance " << reg.rms_distance << " m > " << c.max_rms_distance << " m";
-    return why.str();
+    return fail(Verdict::kHighRms);
   }
   const Eigen::Isometry3d D = T_init.inverse() * reg.T_target_source;
   const double jump_t = D.translation().norm();
   const double jump_r = rad2deg(Eigen::AngleAxisd(D.linear()).angle());
   if (jump_t > c.max_translation_jump) {
     why << "moved " << jump_t << " m from dead reckoning (max " << c.max_translation_jump << ")";
-    return why.str();
+    return fail(Verdict::kTranslationJump);
   }
   if (jump_r > c.max_rotation_jump) {
     why << "rotated " << jump_r << " deg from dead reckoning (max " << c.max_rotation_jump << ")";
-    return why.str();
+    return fail(Verdict::kRotationJump);
   }
-  return "";
+  return {};
 }
 
 Matrix6d factor_covariance(const RegistrationResult& reg, const ValidationConfig& c) {
@@ -83,8 +88,8 @@ Matrix6d factor_covariance(const RegistrationResult& reg, const ValidationConfig
 
 namespace {
 
-// chi2 of each x, y, z, yaw difference under `cov`; "" or why the largest fails.
-std::string basin_chi2(const std::vector<Eigen::Vector4d>& diffs, const Matrix6d& cov, double d,
+// chi2 of each x, y, z, yaw difference under `cov`; passed, or why the first one fails.
+Check basin_chi2(const std::vector<Eigen::Vector4d>& diffs, const Matrix6d& cov, double d,
                        double max_chi2) {
   const int idx[4] = {0, 1, 2, 5};
   Eigen::Matrix4d cov4;
@@ -97,20 +102,20 @@ std::string basin_chi2(const std::vector<Eigen::Vector4d>& diffs, const Matrix6d
       std::ostringstream why;
       why << "basin test: from a start " << d << " m away it converged " << e.head<3>().norm()
           << " m / " << rad2deg(std::abs(e[3])) << " deg apart (chi2 " << chi2 << ")";
-      return why.str();
+      return {Verdict::kBasinMismatch, why.str()};
     }
   }
-  return "";
+  return {};
 }
 
 }  // namespace
 
-std::string check_basin(const PointCloud& target, const PointCloud& source,
-                        const Eigen::Isometry3d& T_init, const RegistrationResult& reg,
-                        const RegistrationSettings& settings, const ValidationConfig& c,
-                        Matrix6d* spread_out) {
+Check check_basin(const PointCloud& target, const PointCloud& source,
+                  const Eigen::Isometry3d& T_init, const RegistrationResult& reg,
+                  const RegistrationSettings& settings, const ValidationConfig& c,
+                  Matrix6d* spread_out) {
   if (spread_out) spread_out->setZero();
-  if (c.basin_offset <= 0) return "";
+  if (c.basin_offset <= 0) return {};
   const double d = c.basin_offset;
   const Matrix6d cov = factor_covariance(reg, c);
   // x, y, z, yaw components of the left difference of each start's answer from `reg`.
@@ -119,18 +124,19 @@ std::string check_basin(const PointCloud& target, const PointCloud& source,
     Eigen::Isometry3d start = T_init;
     start.pretranslate(shift);
     const RegistrationResult other = register_clouds(target, source, start, settings);
-    if (!other.converged) return "basin test: from a start " + std::to_string(d) +
-                                 " m away it did not converge";
+    if (!other.converged)
+      return {Verdict::kBasinNoConvergence,
+              "basin test: from a start " + std::to_string(d) + " m away it did not converge"};
     const Eigen::Isometry3d D = other.T_target_source * reg.T_target_source.inverse();
     Eigen::Vector4d e;
     e << D.translation(), rpy_of(D.linear())[2];
     diffs.push_back(e);
     if (!c.basin_covariance) {  // judged under the registration's own covariance, start by start
-      const std::string why = basin_chi2({e}, cov, d, c.basin_max_chi2);
-      if (!why.empty()) return why;
+      Check why = basin_chi2({e}, cov, d, c.basin_max_chi2);
+      if (!why.passed()) return why;
     }
   }
-  if (!c.basin_covariance) return "";
+  if (!c.basin_covariance) return {};
   // The spread of the answers is itself a measured covariance.
   Eigen::Matrix4d spread = Eigen::Matrix4d::Zero();
   for (const Eigen::Vector4d& e : diffs) spread += 0.5 * e * e.transpose();
@@ -140,14 +146,14 @@ std::string check_basin(const PointCloud& target, const PointCloud& source,
     std::ostringstream why;
     why << "basin test: no horizontal basin (answers from starts " << d << " m away spread "
         << std::sqrt(weakest) << " m in every horizontal direction)";
-    return why.str();
+    return {Verdict::kNoHorizontalBasin, why.str()};
   }
   const int idx[4] = {0, 1, 2, 5};
   Matrix6d spread6 = Matrix6d::Zero();
   for (int i = 0; i < 4; ++i)
     for (int j = 0; j < 4; ++j) spread6(idx[i], idx[j]) = spread(i, j);
-  const std::string why = basin_chi2(diffs, cov + spread6, d, c.basin_max_chi2);
-  if (why.empty() && spread_out) *spread_out = spread6;
+  Check why = basin_chi2(diffs, cov + spread6, d, c.basin_max_chi2);
+  if (why.passed() && spread_out) *spread_out = spread6;
   return why;
 }
 

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "pipeline/pipeline_config.hpp"
+#include "pipeline/verdict.hpp"
 
 namespace slam {
 
@@ -13,24 +14,26 @@ PoseGraphEdge odometry_edge(int i, int j, const Eigen::Isometry3d& T_world_i,
                             const Eigen::Isometry3d& T_world_j, double distance,
                             const OdometryConfig& config, double time_gap = 0);
 
-/// Why a registration should not enter the graph ("" if it may).
+/// Whether a registration may enter the graph (Check::passed) and, if not, why; the checks
+/// run in the order convergence, finiteness, inliers, RMS, translation jump, rotation jump,
+/// so a jump verdict means every earlier check passed.
 /// `source_overlap` is the fraction of the source footprint shared with the target.
-std::string check_registration(const RegistrationResult& reg,
-                               const Eigen::Isometry3d& T_target_source_init,
-                               double source_overlap, const ValidationConfig& config);
+Check check_registration(const RegistrationResult& reg,
+                         const Eigen::Isometry3d& T_target_source_init, double source_overlap,
+                         const ValidationConfig& config);
 
 /// The registration's covariance as its factor carries it: scaled by
 /// covariance_scale and floored by min_sigma_* (left perturbation, target frame).
 Matrix6d factor_covariance(const RegistrationResult& reg, const ValidationConfig& config);
 
-/// Basin test (ValidationConfig::basin_offset): "" if registrations started
+/// Basin test (ValidationConfig::basin_offset): passed if registrations started
 /// basin_offset away from `T_init` come back to `reg`, else why not. With
 /// config.basin_covariance, `spread` (if given) receives the answers' spread about `reg`
 /// (left perturbation, x, y, z, yaw; see ValidationConfig::basin_covariance).
-std::string check_basin(const PointCloud& target, const PointCloud& source,
-                        const Eigen::Isometry3d& T_init, const RegistrationResult& reg,
-                        const RegistrationSettings& settings, const ValidationConfig& config,
-                        Matrix6d* spread = nullptr);
+Check check_basin(const PointCloud& target, const PointCloud& source,
+                  const Eigen::Isometry3d& T_init, const RegistrationResult& reg,
+                  const RegistrationSettings& settings, const ValidationConfig& config,
+                  Matrix6d* spread = nullptr);
 
 /// Registration factor target -> source. The registration's covariance (left
 /// perturbation in the target frame) is scaled, floored and moved into the

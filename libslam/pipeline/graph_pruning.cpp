@@ -18,7 +18,7 @@ PrunedSolve solve_and_prune(PoseGraph& graph, const PoseGraphOptions& options,
     for (const LoopVerdict& v : out.consistency.loops) {
       if (v.kept) continue;
       graph.edges[v.edge].enabled = false;
-      out.switched_off.push_back({v.edge, v.worst_chi2, v.reason});
+      out.switched_off.push_back({v.edge, v.worst_chi2, v.reason, Verdict::kPairwiseInconsistent});
     }
   }
   const double bound = loop_chi2_bound(options.dof);
@@ -43,7 +43,7 @@ PrunedSolve solve_and_prune(PoseGraph& graph, const PoseGraphOptions& options,
     graph.edges[worst].enabled = false;
     std::ostringstream msg;
     msg << "inconsistent with the graph (chi2 " << worst_chi2 << ")";
-    out.switched_off.push_back({worst, worst_chi2, msg.str()});
+    out.switched_off.push_back({worst, worst_chi2, msg.str(), Verdict::kGraphInconsistent});
   }
 }
 

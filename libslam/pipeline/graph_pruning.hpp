@@ -7,6 +7,7 @@
 
 #include "posegraph/loop_consistency.hpp"
 #include "posegraph/pose_graph.hpp"
+#include "pipeline/verdict.hpp"
 
 namespace slam {
 
@@ -16,6 +17,7 @@ struct PrunedEdge {
   int edge = -1;     ///< index into PoseGraph::edges
   double chi2 = 0;   ///< its chi2 after the solve that condemned it (or worst cycle chi2)
   std::string reason;  ///< why, for reports ("pairwise inconsistent: ...", "inconsistent with ...")
+  Verdict verdict = Verdict::kGraphInconsistent;  ///< or kPairwiseInconsistent
 };
 
 struct PrunedSolve {

@@ -45,8 +45,8 @@ std::string describe_pair(const SubmapPair& pair, const PairReport& rep) {
   std::ostringstream msg;
   msg << "  pair " << pair.target << "-" << pair.source << " overlap " << std::round(pair.overlap * 100) << "%";
   if (pair.dilation > 0) msg << " (candidate within " << pair.dilation << " m)";
-  if (rep.coarse.method != "none")
-    msg << ", coarse " << rep.coarse.method << ": "
+  if (rep.coarse.method != CoarseMethod::kNone)
+    msg << ", coarse " << enum_name(rep.coarse.method) << ": "
         << (rep.coarse.success ? "moved " + std::to_string(rep.coarse.shift) + " m, " +
                                      std::to_string(rep.coarse.yaw) + " deg"
                                : rep.coarse.failure);
@@ -66,7 +66,7 @@ std::string describe_pair(const SubmapPair& pair, const PairReport& rep) {
 
 IncrementalMapper::IncrementalMapper(const Survey& survey, const PipelineConfig& config, Log log)
     : survey_(survey), cfg_(config), fine_only_(config), log_(std::move(log)) {
-  fine_only_.coarse.method = "none";
+  fine_only_.coarse.method = CoarseMethod::kNone;
 }
 
 void IncrementalMapper::say(const std::string& s) const {
@@ -134,6 +134,7 @@ void IncrementalMapper::prune(Progress* progress) {
     for (std::size_t k = 0; k < pairs_.size(); ++k) {
       if (edge_of_pair_[k] != off.edge) continue;
       out_.pairs[k].accepted = false;
+      out_.pairs[k].outcome = off.verdict;
       out_.pairs[k].chi2_after = off.chi2;
       out_.pairs[k].verdict = off.reason;
       say("  pair " + std::to_string(pairs_[k].target) + "-" + std::to_string(pairs_[k].source) +

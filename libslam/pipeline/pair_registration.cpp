@@ -25,43 +25,43 @@ PairReport register_pair(const SubmapSet& set, const SubmapPair& pair,
   rep.T_target_source_init = T_init;
   const PointCloud& target = set.submaps[pair.target].cloud;
   const PointCloud& source = set.submaps[pair.source].cloud;
-  rep.coarse.method = "none";
+  rep.coarse.method = CoarseMethod::kNone;
   rep.coarse.T_target_source = T_init;
   // Fine registration from the prediction, checked (jump and basin about its start).
+  Check check;
   auto fine = [&](const Eigen::Isometry3d& T_start, double overlap) {
     rep.T_target_source_start = T_start;
     rep.registration = register_clouds(target, source, T_start, cfg.registration);
-    rep.verdict = check_registration(rep.registration, T_start, overlap, cfg.validation);
+    check = check_registration(rep.registration, T_start, overlap, cfg.validation);
     rep.beyond_jump_only = false;
-    if (rep.verdict.empty()) {
+    if (check.passed()) {
       Matrix6d spread;
-      rep.verdict = check_basin(target, source, T_start, rep.registration, cfg.registration,
-                                cfg.validation, &spread);
-      if (rep.verdict.empty()) rep.registration.covariance += spread;  // zero unless basin_covariance
-    } else if (cfg.validation.pose_vote) {
-      ValidationConfig unbounded = cfg.validation;
-      unbounded.max_translation_jump = unbounded.max_rotation_jump = HUGE_VAL;
+      check = check_basin(target, source, T_start, rep.registration, cfg.registration,
+                          cfg.validation, &spread);
+      if (check.passed()) rep.registration.covariance += spread;  // zero unless basin_covariance
+    } else if (cfg.validation.pose_vote && is_jump(check.verdict)) {
+      // Every other check passed (they run before the jump bounds): a far answer if it
+      // also has a basin.
       rep.beyond_jump_only =
-          check_registration(rep.registration, T_start, overlap, unbounded).empty() &&
-          check_basin(target, source, T_start, rep.registration, cfg.registration, cfg.validation).empty();
+          check_basin(target, source, T_start, rep.registration, cfg.registration, cfg.validation).passed();
     }
   };
   fine(T_init, source_overlap);
   // Only if that fails, coarse alignment (if configured) searches the window around the
   // prediction and the fine registration starts again from its answer, checked about that
   // start: the coarse stage is bounded by its own window (>= 3 sigma of the prediction's
-  // error), the fine stage by max_translation_jump. Measured: a coarse answer is good to
-  // 1-3 m, which on smooth seabed can leave the fine registration in a neighbouring
-  // minimum; a prediction the fine registration already accepts is the better start.
-  if (!rep.verdict.empty() && cfg.coarse.method != "none") {
+  // error), the fine stage by max_translation_jump. A coarse answer is coarser than a
+  // prediction the fine registration already accepts (docs/results.md, coarse alignment).
+  if (!check.passed() && cfg.coarse.method != CoarseMethod::kNone) {
     rep.coarse = coarse_align(target, source, T_init, cfg.coarse);
     // After a move of up to search_radius the footprint overlap of the prediction says
-    // nothing; the pair must show the full min_inlier_ratio (measured at full scale: wrong
-    // coarse answers kept 7-23 % inliers, right ones 24-63 %).
+    // nothing; the pair must show the full min_inlier_ratio (docs/results.md: wrong coarse
+    // answers keep fewer inliers than right ones).
     if (rep.coarse.success) fine(rep.coarse.T_target_source, 1.0);
   }
-  rep.accepted = rep.verdict.empty();
-  if (rep.accepted) rep.verdict = "accepted";
+  rep.outcome = check.verdict;
+  rep.accepted = check.passed();
+  rep.verdict = rep.accepted ? "accepted" : check.message;
   std::tie(rep.truth_translation_error, rep.truth_rotation_error) =
       truth_error(set, pair.target, pair.source, rep.registration.T_target_source);
   if (!set.truth_submaps.empty()) {

@@ -9,6 +9,7 @@
 #include "overlap/footprint.hpp"
 #include "pipeline/pipeline_config.hpp"
 #include "pipeline/submap_builder.hpp"
+#include "pipeline/verdict.hpp"
 
 namespace slam {
 
@@ -20,8 +21,9 @@ struct PairReport {
   CoarseResult coarse;             ///< coarse alignment (method "none" when off or not needed)
   /// Start of the reported fine registration: the coarse answer if it was used, else the prediction.
   Eigen::Isometry3d T_target_source_start = Eigen::Isometry3d::Identity();
-  bool accepted = false;
-  std::string verdict;             ///< "accepted" or why it was rejected
+  bool accepted = false;           ///< outcome == Verdict::kAccepted
+  Verdict outcome = Verdict::kNotRegistered;
+  std::string verdict;             ///< "accepted" or why it was rejected (human text)
   /// Rejected only because it moved further from its start than max_translation_jump /
   /// max_rotation_jump allow (every other check, the basin test included, passed): a far
   /// answer that the pose vote may weigh against the submap's other pairs.

@@ -76,9 +76,11 @@ PoseVoteResult vote_submap_pose(const std::vector<VotePair>& pairs, const Regist
       // From the winner's start it returned to its own answer: a relative pose that does
       // not depend on the start. Its disagreement lies in where the graph has its target
       // so far, which the graph itself judges (loop consistency, robust loss).
+      out.reports[k].outcome = Verdict::kAccepted;
       out.reports[k].verdict = "accepted";
     } else if (out.reports[k].accepted) {
       out.reports[k].accepted = false;
+      out.reports[k].outcome = Verdict::kPoseVote;
       out.reports[k].verdict = "disagrees with the submap pose most of its pairs confirm (pose vote: " +
                                std::to_string(win.confirmed_by.size()) + " of " +
                                std::to_string(pairs.size()) + " pairs)";

@@ -51,7 +51,7 @@ SolutionCheck check_solution(const PoseGraph& graph, const std::vector<Eigen::Is
   // The surface metric (distance to the other submap's local plane): the point metric's
   // floor is the sounding spacing, which hides decimetre misalignments on a good survey.
   ConsistencyConfig metric = cfg.evaluation;
-  metric.mode = "surface";
+  metric.mode = ConsistencyConfig::Mode::kSurface;
   auto node_pose = [&](const PoseGraph& g, int id) -> const Eigen::Isometry3d& {
     return g.nodes[static_cast<std::size_t>(id)].T_world_node;
   };

@@ -8,8 +8,9 @@
 namespace slam {
 
 bool wants_point_covariances(const PipelineConfig& cfg) {
-  return cfg.point_noise.attach == "always" ||
-         (cfg.point_noise.attach == "auto" && method_uses_point_covariances(cfg.registration.method));
+  return cfg.point_noise.attach == CovarianceAttach::kAlways ||
+         (cfg.point_noise.attach == CovarianceAttach::kAuto &&
+          method_uses_point_covariances(cfg.registration.method));
 }
 
 SubmapSet build_submaps(const Survey& survey, const PipelineConfig& cfg) {

@@ -22,7 +22,7 @@ struct GlobalSolveOptions {
   PoseGraphOptions solver = [] {
     PoseGraphOptions o;
     o.dof = PoseGraphOptions::Dof::kSix;
-    o.loss = "none";
+    o.loss = PoseGraphOptions::Loss::kNone;
     o.max_iterations = 100;
     // Ceres' default (and the baseline's). 1e-9 cost one more factorisation per solve; the
     // value reached differs by < 5e-7 relative (smallGrid3D ml, the largest on the benchmarks).

@@ -53,10 +53,12 @@ Eigen::Isometry3d pose_of(const NodeBlocks& b, PoseGraphOptions::Dof dof) {
 }
 
 ceres::LossFunction* make_loss(const PoseGraphOptions& o) {
-  if (o.loss == "none") return nullptr;
-  if (o.loss == "huber") return new ceres::HuberLoss(o.loss_scale);
-  if (o.loss == "cauchy") return new ceres::CauchyLoss(o.loss_scale);
-  throw std::invalid_argument("pose graph: unknown loss '" + o.loss + "' (none|huber|cauchy)");
+  switch (o.loss) {
+    case PoseGraphOptions::Loss::kNone: return nullptr;
+    case PoseGraphOptions::Loss::kHuber: return new ceres::HuberLoss(o.loss_scale);
+    case PoseGraphOptions::Loss::kCauchy: return new ceres::CauchyLoss(o.loss_scale);
+  }
+  return nullptr;
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "core/enum_names.hpp"
 #include "core/pose.hpp"
 
 namespace slam {
@@ -40,7 +41,8 @@ struct PoseGraph {
 struct PoseGraphOptions {
   enum class Dof { kFour, kSix };
   Dof dof = Dof::kFour;         ///< kFour: x, y, z, yaw (roll, pitch held); kSix: full SE(3)
-  std::string loss = "cauchy";  ///< robust loss on loop edges: none|huber|cauchy
+  enum class Loss { kNone, kHuber, kCauchy };
+  Loss loss = Loss::kCauchy;    ///< robust loss on loop edges: none|huber|cauchy
   double loss_scale = 3.0;      ///< [sigma] scale of the robust loss on whitened residuals
   int max_iterations = 200;
   double function_tolerance = 1e-10;
@@ -59,6 +61,16 @@ struct PoseGraphOptions {
   /// Accept steps that raise the cost briefly (Ceres' non-monotonic trust region): crosses
   /// curved valleys in far fewer steps (parking-garage ml: 9 instead of 21).
   bool nonmonotonic_steps = false;
+};
+
+template <>
+struct EnumNames<PoseGraphOptions::Loss> {
+  static const std::vector<std::pair<PoseGraphOptions::Loss, const char*>>& list() {
+    using L = PoseGraphOptions::Loss;
+    static const std::vector<std::pair<L, const char*>> l = {
+        {L::kNone, "none"}, {L::kHuber, "huber"}, {L::kCauchy, "cauchy"}};
+    return l;
+  }
 };
 
 struct PoseGraphSummary {

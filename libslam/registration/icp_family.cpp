@@ -65,8 +65,7 @@ Eigen::Matrix3d ndt_information(const LocalSurface& s) {
 class Loop {
  public:
   Loop(IcpFactorType type, const IcpProblem& p, const RegistrationSettings& s)
-      : type_(type), p_(p), s_(s), n_(p.source->size()) {
-    parse_robust_kernel(s.robust_kernel, &kernel_);
+      : type_(type), p_(p), s_(s), n_(p.source->size()), kernel_(s.robust_kernel) {
     pairs_.target.assign(n_, -1);
     pairs_.sq_dist.assign(n_, 0);
     pairs_.e2.assign(n_, -1);
@@ -513,12 +512,14 @@ RegistrationResult align_icp_family(IcpFactorType type, const IcpProblem& proble
   for (; it < s.max_iterations && !converged; ++it) {
     loop.match(T);
     if (loop.pairs().found == 0) {
+      result.status = RegistrationStatus::kNoOverlap;
       result.failure = "no correspondences within " + fmt(s.max_correspondence_distance) +
                        " m: the clouds do not overlap at this guess";
       result.iterations = it;
       return result;
     }
     if (loop.pairs().num_kept < static_cast<std::size_t>(std::max(6, s.min_correspondences))) {
+      result.status = RegistrationStatus::kTooFewCorrespondences;
       result.failure = "only " + std::to_string(loop.pairs().num_kept) +
                        " usable correspondences (minimum " +
                        std::to_string(s.min_correspondences) + ")";
@@ -537,6 +538,7 @@ RegistrationResult align_icp_family(IcpFactorType type, const IcpProblem& proble
       const Eigen::Isometry3d D = closed_form_alignment(p, f, s.four_dof);  // q -> foot points
       const Eigen::Isometry3d T_new = D * T;
       if (!T_new.matrix().allFinite()) {
+        result.status = RegistrationStatus::kNumericalFailure;
         result.failure = "non-finite closed-form solution";
         result.iterations = it;
         return result;
@@ -550,6 +552,7 @@ RegistrationResult align_icp_family(IcpFactorType type, const IcpProblem& proble
          ++inner) {
       const LinearSystem sys = loop.linearize(T, pivot);
       if (!sys.H.allFinite() || !std::isfinite(sys.cost)) {
+        result.status = RegistrationStatus::kNumericalFailure;
         result.failure = "non-finite normal equations";
         result.iterations = it;
         return result;
@@ -616,6 +619,7 @@ RegistrationResult align_icp_family(IcpFactorType type, const IcpProblem& proble
   const Pairs& pairs = loop.pairs();
   if (pairs.num_kept < static_cast<std::size_t>(std::max(6, s.min_correspondences))) {
     result.T_target_source = T;
+    result.status = RegistrationStatus::kTooFewCorrespondences;
     result.failure = "only " + std::to_string(pairs.num_kept) +
                      " usable correspondences at the solution";
     return result;
@@ -658,7 +662,7 @@ RegistrationResult align_icp_family(IcpFactorType type, const IcpProblem& proble
   result.overlap_short_axis = strip.short_axis;
   result.strip_degenerate = !strip.held.empty();
   RegistrationCovariance cov;
-  if (s.covariance_model == "hessian") {
+  if (s.covariance_model == CovarianceModel::kHessian) {
     // The method's own Hessian about the pairs' centroid, scaled by its residual variance.
     Eigen::Vector3d c = Eigen::Vector3d::Zero();
     double lever2 = 0;
@@ -672,12 +676,13 @@ RegistrationResult align_icp_family(IcpFactorType type, const IcpProblem& proble
                               std::sqrt(lever2 / std::max<double>(1, obs.size())), co);
     cov.residual_variance = sigma2;
   } else {
-    cov = point_to_plane_covariance(obs, s.covariance_model == "censi", co);
+    cov = point_to_plane_covariance(obs, s.covariance_model == CovarianceModel::kCensi, co);
   }
   result.covariance = cov.covariance;
   result.degenerate_directions = cov.degenerate_directions;
   result.residual_variance = cov.residual_variance;
   result.converged = converged;
+  result.status = converged ? RegistrationStatus::kConverged : RegistrationStatus::kIterationLimit;
   if (!converged)
     result.failure = "no convergence in " + std::to_string(s.max_iterations) + " iterations";
   return result;

@@ -31,7 +31,6 @@ pcl::PointCloud<P>::Ptr to_pcl(const PointCloud& c, const Eigen::Vector3d& shift
 
 }  // namespace
 
-std::vector<std::string> pcl_registration_methods() { return {"pcl-icp", "pcl-gicp", "pcl-ndt"}; }
 
 RegistrationResult register_pcl(const PointCloud& target, const PointCloud& source,
                                 const Eigen::Isometry3d& T_init, const RegistrationSettings& s) {
@@ -44,19 +43,20 @@ RegistrationResult register_pcl(const PointCloud& target, const PointCloud& sour
   const auto t = to_pcl(target, c);
   const auto src = to_pcl(source, Eigen::Vector3d::Zero());
   std::unique_ptr<pcl::Registration<P, P, float>> reg;
-  if (s.method == "pcl-icp") {
+  if (s.method == RegistrationMethod::kPclIcp) {
     reg = std::make_unique<pcl::IterativeClosestPoint<P, P>>();
-  } else if (s.method == "pcl-gicp") {
+  } else if (s.method == RegistrationMethod::kPclGicp) {
     auto g = std::make_unique<pcl::GeneralizedIterativeClosestPoint<P, P>>();
     g->setCorrespondenceRandomness(s.num_neighbors);
     reg = std::move(g);
-  } else if (s.method == "pcl-ndt") {
+  } else if (s.method == RegistrationMethod::kPclNdt) {
     auto n = std::make_unique<pcl::NormalDistributionsTransform<P, P>>();
     n->setResolution(static_cast<float>(s.ndt_resolution));
     n->setStepSize(0.1);
     reg = std::move(n);
   } else {
-    r.failure = "unknown registration method '" + s.method + "'";
+    r.status = RegistrationStatus::kInvalidInput;
+    r.failure = std::string("not a PCL method: '") + enum_name(s.method) + "'";
     return r;
   }
   reg->setInputTarget(t);
@@ -74,10 +74,11 @@ RegistrationResult register_pcl(const PointCloud& target, const PointCloud& sour
   T.translation() += c;
   r.T_target_source = T;
   r.converged = reg->hasConverged();
+  r.status = r.converged ? RegistrationStatus::kConverged : RegistrationStatus::kNotConverged;
   const double fitness = reg->getFitnessScore(s.max_correspondence_distance);
   r.rms_distance = std::isfinite(fitness) ? std::sqrt(fitness) : 0;
   r.final_error = r.rms_distance;
-  if (!r.converged) r.failure = s.method + " did not converge";
+  if (!r.converged) r.failure = std::string(enum_name(s.method)) + " did not converge";
   return r;
 }
 

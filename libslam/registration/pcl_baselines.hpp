@@ -9,9 +9,6 @@
 
 namespace slam {
 
-/// Names available in this build (empty without PCL).
-std::vector<std::string> pcl_registration_methods();
-
 /// Runs the named PCL method; failure set if unknown or not built.
 RegistrationResult register_pcl(const PointCloud& target, const PointCloud& source,
                                 const Eigen::Isometry3d& T_target_source_init,

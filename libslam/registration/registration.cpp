@@ -21,17 +21,10 @@ long first_non_finite(const PointCloud& c) {
 }
 
 std::string check_settings(const RegistrationSettings& s) {
-  RobustKernel k;
-  if (!parse_robust_kernel(s.robust_kernel, &k))
-    return "unknown robust kernel '" + s.robust_kernel + "' (none|huber|cauchy|geman-mcclure)";
   if (!(s.max_correspondence_distance > 0)) return "max_correspondence_distance must be > 0";
   if (!(s.trim_fraction > 0 && s.trim_fraction <= 1)) return "trim_fraction must be in (0, 1]";
   if (s.max_iterations < 1) return "max_iterations must be >= 1";
   if (!(s.kernel_scale > 0)) return "kernel_scale must be > 0";
-  if (s.covariance_model != "point-to-plane" && s.covariance_model != "hessian" &&
-      s.covariance_model != "censi")
-    return "unknown covariance_model '" + s.covariance_model +
-           "' (point-to-plane|hessian|censi)";
   return "";
 }
 
@@ -60,26 +53,26 @@ void score_nearest_neighbours(const PointCloud& target, const PointCloud& source
 RegistrationResult run_method(const PointCloud& target, const PointCloud& source,
                               const Eigen::Isometry3d& init, const RegistrationSettings& s) {
   RegistrationResult r;
-  if (s.method.rfind("pcl-", 0) == 0) {
+  if (is_pcl_method(s.method)) {
 #ifdef BATHYSLAM_WITH_PCL
     r = register_pcl(target, source, init, s);
     score_nearest_neighbours(target, source, s.max_correspondence_distance, r);
     return r;
 #else
-    r.failure = "method '" + s.method + "' needs a build with BATHYSLAM_WITH_PCL=ON";
+    r.status = RegistrationStatus::kUnavailable;
+    r.failure = std::string("method '") + enum_name(s.method) + "' needs a build with BATHYSLAM_WITH_PCL=ON";
     return r;
 #endif
   }
-  IcpFactorType type;
-  if (s.method == "icp") type = IcpFactorType::kPointToPoint;
-  else if (s.method == "point-to-plane") type = IcpFactorType::kPointToPlane;
-  else if (s.method == "gicp") type = IcpFactorType::kGicp;
-  else if (s.method == "picp") type = IcpFactorType::kPicp;
-  else if (s.method == "semi-picp") type = IcpFactorType::kSemiPicp;
-  else if (s.method == "ndt") type = IcpFactorType::kNdt;
-  else {
-    r.failure = "unknown registration method '" + s.method + "'";
-    return r;
+  IcpFactorType type = IcpFactorType::kGicp;
+  switch (s.method) {
+    case RegistrationMethod::kIcp: type = IcpFactorType::kPointToPoint; break;
+    case RegistrationMethod::kPointToPlane: type = IcpFactorType::kPointToPlane; break;
+    case RegistrationMethod::kGicp: type = IcpFactorType::kGicp; break;
+    case RegistrationMethod::kPicp: type = IcpFactorType::kPicp; break;
+    case RegistrationMethod::kSemiPicp: type = IcpFactorType::kSemiPicp; break;
+    case RegistrationMethod::kNdt: type = IcpFactorType::kNdt; break;
+    default: break;  // pcl-* handled above
   }
   const KdTree target_tree(target.points);
   // NDT: cells of ndt_resolution, each the 3x3x3 block of voxels a third of that size.
@@ -115,7 +108,7 @@ RegistrationResult run_method(const PointCloud& target, const PointCloud& source
     // point-to-plane on the same surfaces, then the probabilistic stage from its result.
     const RegistrationResult coarse =
         align_icp_family(IcpFactorType::kPointToPlane, problem, init, s);
-    if (!coarse.failure.empty() && coarse.num_inliers == 0) return coarse;
+    if (coarse.status != RegistrationStatus::kConverged && coarse.num_inliers == 0) return coarse;
     RegistrationResult fine = align_icp_family(type, problem, coarse.T_target_source, s);
     fine.iterations += coarse.iterations;
     return fine;
@@ -125,11 +118,34 @@ RegistrationResult run_method(const PointCloud& target, const PointCloud& source
 
 }  // namespace
 
-std::vector<std::string> registration_methods() {
-  std::vector<std::string> m = {"icp", "point-to-plane", "gicp", "ndt", "picp", "semi-picp"};
+const char* registration_status_name(RegistrationStatus status) {
+  switch (status) {
+    case RegistrationStatus::kConverged: return "converged";
+    case RegistrationStatus::kIterationLimit: return "iteration-limit";
+    case RegistrationStatus::kNotConverged: return "not-converged";
+    case RegistrationStatus::kInvalidInput: return "invalid-input";
+    case RegistrationStatus::kTooFewPoints: return "too-few-points";
+    case RegistrationStatus::kNoOverlap: return "no-overlap";
+    case RegistrationStatus::kTooFewCorrespondences: return "too-few-correspondences";
+    case RegistrationStatus::kNumericalFailure: return "numerical-failure";
+    case RegistrationStatus::kUnavailable: return "unavailable";
+  }
+  return "unknown";
+}
+
+bool registration_method_available(RegistrationMethod m) {
 #ifdef BATHYSLAM_WITH_PCL
-  for (const std::string& p : pcl_registration_methods()) m.push_back(p);
+  (void)m;
+  return true;
+#else
+  return !is_pcl_method(m);
 #endif
+}
+
+std::vector<std::string> registration_methods() {
+  std::vector<std::string> m;
+  for (const auto& [method, name] : EnumNames<RegistrationMethod>::list())
+    if (registration_method_available(method)) m.push_back(name);
   return m;
 }
 
@@ -143,6 +159,7 @@ RegistrationResult register_clouds(const PointCloud& target, const PointCloud& s
     return r;
   };
   RegistrationResult bad;
+  bad.status = RegistrationStatus::kInvalidInput;
   bad.T_target_source = T_target_source_init;
   bad.covariance = Matrix6d::Identity() * settings.degenerate_variance;
   bad.failure = check_settings(settings);
@@ -169,6 +186,7 @@ RegistrationResult register_clouds(const PointCloud& target, const PointCloud& s
   bad.source_points = source_ds.size();
   const std::size_t min_points = static_cast<std::size_t>(std::max(settings.min_points, 3));
   if (target_ds.size() < min_points || source_ds.size() < min_points) {
+    bad.status = RegistrationStatus::kTooFewPoints;
     bad.failure = "too few points (target " + std::to_string(target_ds.size()) + ", source " +
                   std::to_string(source_ds.size()) + ", minimum " + std::to_string(min_points) +
                   ")";
@@ -177,7 +195,7 @@ RegistrationResult register_clouds(const PointCloud& target, const PointCloud& s
   RegistrationResult r = run_method(target_ds, source_ds, T_target_source_init, settings);
   r.target_points = target_ds.size();
   r.source_points = source_ds.size();
-  if (!r.converged && r.failure.find("no convergence") == std::string::npos) {
+  if (!r.converged && r.status != RegistrationStatus::kIterationLimit) {
     // Failed before a solution: report the initial guess, not a half-optimised pose.
     if (r.num_inliers == 0) r.T_target_source = T_target_source_init;
     r.covariance = bad.covariance;

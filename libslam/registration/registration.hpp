@@ -6,13 +6,53 @@
 #include <string>
 #include <vector>
 
+#include "core/enum_names.hpp"
 #include "core/point_cloud.hpp"
 #include "core/pose.hpp"
+#include "registration/robust_kernel.hpp"
 
 namespace slam {
 
+/// The registration methods. The pcl-* baselines exist only in a build with
+/// BATHYSLAM_WITH_PCL (registration_method_available).
+enum class RegistrationMethod { kIcp, kPointToPlane, kGicp, kNdt, kPicp, kSemiPicp, kPclIcp, kPclGicp, kPclNdt };
+template <>
+struct EnumNames<RegistrationMethod> {
+  static const std::vector<std::pair<RegistrationMethod, const char*>>& list() {
+    using M = RegistrationMethod;
+    static const std::vector<std::pair<M, const char*>> l = {
+        {M::kIcp, "icp"},         {M::kPointToPlane, "point-to-plane"}, {M::kGicp, "gicp"},
+        {M::kNdt, "ndt"},         {M::kPicp, "picp"},                   {M::kSemiPicp, "semi-picp"},
+        {M::kPclIcp, "pcl-icp"}, {M::kPclGicp, "pcl-gicp"},            {M::kPclNdt, "pcl-ndt"}};
+    return l;
+  }
+};
+inline bool is_pcl_method(RegistrationMethod m) {
+  return m == RegistrationMethod::kPclIcp || m == RegistrationMethod::kPclGicp || m == RegistrationMethod::kPclNdt;
+}
+/// True if the method weighs points by their sensor covariance (submap/point_noise.hpp).
+inline bool method_uses_point_covariances(RegistrationMethod m) {
+  return m == RegistrationMethod::kPicp || m == RegistrationMethod::kSemiPicp;
+}
+/// False for the pcl-* baselines in a build without PCL.
+bool registration_method_available(RegistrationMethod m);
+
+/// Covariance of a registration: the Hessian of the point-to-plane cost at the solution
+/// scaled by its residual variance, the method's own Gauss-Newton Hessian scaled the same
+/// way, or Censi's (2007) closed form for point-to-plane.
+enum class CovarianceModel { kCensi, kPointToPlane, kHessian };
+template <>
+struct EnumNames<CovarianceModel> {
+  static const std::vector<std::pair<CovarianceModel, const char*>>& list() {
+    static const std::vector<std::pair<CovarianceModel, const char*>> l = {
+        {CovarianceModel::kCensi, "censi"}, {CovarianceModel::kPointToPlane, "point-to-plane"},
+        {CovarianceModel::kHessian, "hessian"}};
+    return l;
+  }
+};
+
 struct RegistrationSettings {
-  std::string method = "gicp";               ///< see registration_methods()
+  RegistrationMethod method = RegistrationMethod::kGicp;  ///< see registration_methods()
   double max_correspondence_distance = 2.0;  ///< [m]
   int max_iterations = 50;                   ///< correspondence searches
   double translation_tolerance = 1e-4;       ///< [m] convergence on the update
@@ -20,7 +60,7 @@ struct RegistrationSettings {
   int num_neighbors = 20;                    ///< for local covariance / normal estimation
   double voxel_size = 0.0;                   ///< [m] downsampling before registration, 0 = off
   bool four_dof = false;                     ///< estimate x, y, z, yaw only (roll, pitch held)
-  std::string robust_kernel = "none";        ///< none|huber|cauchy|geman-mcclure
+  RobustKernel robust_kernel = RobustKernel::kNone;  ///< none|huber|cauchy|geman-mcclure
   double kernel_scale = 1.0;                 ///< [m] or [sigma] for whitened residuals
   double trim_fraction = 1.0;                ///< least trimmed squares: keep this best fraction
   int num_threads = 2;                       ///< answers identical for any count (fp noise)
@@ -36,10 +76,7 @@ struct RegistrationSettings {
   double surface_support_gate = 2.0;
   int min_points = 10;               ///< fewer points (after downsampling) -> failure
   int min_correspondences = 30;      ///< fewer inlier pairs -> failure
-  /// Covariance model: "point-to-plane" (Hessian of the point-to-plane cost at the
-  /// solution, scaled by its residual variance), "hessian" (the method's own Gauss-Newton
-  /// Hessian, scaled the same way) or "censi" (Censi 2007 closed form, point-to-plane).
-  std::string covariance_model = "censi";
+  CovarianceModel covariance_model = CovarianceModel::kCensi;  ///< censi|point-to-plane|hessian
   double covariance_scale = 1.0;     ///< extra multiplier on the covariance (NEES calibration)
   double degeneracy_ratio = 1e-3;    ///< eigenvalue / largest of the normalised information
   bool degeneracy_aware = true;      ///< never move along degenerate directions (keep the guess)
@@ -59,9 +96,27 @@ struct RegistrationSettings {
   double chi2_gate = 11.34;          ///< PICP Mahalanobis gate (chi^2, 3 dof, 99%)
 };
 
+/// How a registration ended. Only kConverged and kIterationLimit report an optimised pose;
+/// every other outcome reports the initial guess and a degenerate covariance.
+enum class RegistrationStatus {
+  kConverged,
+  kIterationLimit,         ///< max_iterations reached: the pose and covariance so far
+  kNotConverged,           ///< a baseline (pcl-*) reported no convergence
+  kInvalidInput,           ///< settings, an empty or non-finite cloud, a non-finite guess
+  kTooFewPoints,           ///< after downsampling, below min_points
+  kNoOverlap,              ///< no correspondence within max_correspondence_distance
+  kTooFewCorrespondences,  ///< below min_correspondences
+  kNumericalFailure,       ///< non-finite normal equations or closed-form solution
+  kUnavailable,            ///< the method is not in this build
+};
+
+/// Stable short name ("iteration-limit").
+const char* registration_status_name(RegistrationStatus status);
+
 struct RegistrationResult {
   Eigen::Isometry3d T_target_source = Eigen::Isometry3d::Identity();
-  bool converged = false;
+  bool converged = false;        ///< status == kConverged
+  RegistrationStatus status = RegistrationStatus::kNotConverged;
   int iterations = 0;
   std::size_t num_inliers = 0;   ///< correspondences used in the last iteration
   double inlier_ratio = 0;       ///< num_inliers / source points
@@ -79,14 +134,14 @@ struct RegistrationResult {
   /// overlap_width < min_overlap_extent: translation along the short axis and yaw were held
   /// at the guess (they are among degenerate_directions).
   bool strip_degenerate = false;
-  std::string failure;           ///< empty on success, else why it failed
+  std::string failure;           ///< empty on success, else why it failed (human text)
   double time_s = 0;             ///< wall time including preprocessing
   double residual_variance = 0;  ///< variance that scaled the covariance (model units^2)
   std::size_t source_points = 0; ///< after downsampling
   std::size_t target_points = 0; ///< after downsampling
 };
 
-/// Names accepted by RegistrationSettings::method.
+/// Names of the methods available in this build.
 std::vector<std::string> registration_methods();
 
 /// Registers source onto target starting from T_target_source_init.

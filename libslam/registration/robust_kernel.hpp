@@ -4,19 +4,20 @@
 #include <cmath>
 #include <string>
 
+#include "core/enum_names.hpp"
+
 namespace slam {
 
 enum class RobustKernel { kNone, kHuber, kCauchy, kGemanMcClure };
-
-/// Parses none|huber|cauchy|geman-mcclure; returns false for anything else.
-inline bool parse_robust_kernel(const std::string& name, RobustKernel* out) {
-  if (name == "none") *out = RobustKernel::kNone;
-  else if (name == "huber") *out = RobustKernel::kHuber;
-  else if (name == "cauchy") *out = RobustKernel::kCauchy;
-  else if (name == "geman-mcclure") *out = RobustKernel::kGemanMcClure;
-  else return false;
-  return true;
-}
+template <>
+struct EnumNames<RobustKernel> {
+  static const std::vector<std::pair<RobustKernel, const char*>>& list() {
+    static const std::vector<std::pair<RobustKernel, const char*>> l = {
+        {RobustKernel::kNone, "none"}, {RobustKernel::kHuber, "huber"},
+        {RobustKernel::kCauchy, "cauchy"}, {RobustKernel::kGemanMcClure, "geman-mcclure"}};
+    return l;
+  }
+};
 
 /// rho of a squared norm s2 = s^2 (rho(s) = s^2 / 2 for kNone).
 inline double robust_cost(RobustKernel k, double s2, double scale) {

@@ -8,8 +8,6 @@
 namespace slam {
 
 void validate(const PointNoiseConfig& c) {
-  if (c.attach != "auto" && c.attach != "always" && c.attach != "never")
-    throw ConfigError("point_noise.attach", "expected auto, always or never, got '" + c.attach + "'");
   const std::pair<const char*, double> sigmas[] = {
       {"range_sigma", c.range_sigma},       {"range_sigma_rel", c.range_sigma_rel},
       {"beam_angle_sigma", c.beam_angle_sigma}, {"along_sigma", c.along_sigma},
@@ -22,10 +20,6 @@ void validate(const PointNoiseConfig& c) {
   if (c.range_sigma + c.range_sigma_rel <= 0)
     throw ConfigError("point_noise.range_sigma", "range_sigma and range_sigma_rel are both 0: "
                                                  "the covariances would be singular along the beam");
-}
-
-bool method_uses_point_covariances(const std::string& method) {
-  return method == "picp" || method == "semi-picp";
 }
 
 Eigen::Matrix3d sonar_covariance(const Eigen::Vector3d& p, const PointNoiseConfig& c) {

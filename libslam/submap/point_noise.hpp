@@ -19,15 +19,27 @@
 #include <string>
 #include <vector>
 
+#include "core/enum_names.hpp"
 #include "core/survey.hpp"
 #include "submap/submap.hpp"
 
 namespace slam {
 
+/// When the submap builder attaches per-point covariances: auto (only when the
+/// registration method uses them: picp, semi-picp), always, never.
+enum class CovarianceAttach { kAuto, kAlways, kNever };
+template <>
+struct EnumNames<CovarianceAttach> {
+  static const std::vector<std::pair<CovarianceAttach, const char*>>& list() {
+    static const std::vector<std::pair<CovarianceAttach, const char*>> l = {
+        {CovarianceAttach::kAuto, "auto"}, {CovarianceAttach::kAlways, "always"},
+        {CovarianceAttach::kNever, "never"}};
+    return l;
+  }
+};
+
 struct PointNoiseConfig {
-  /// When the submap builder attaches covariances: "auto" (only when the registration
-  /// method uses them: picp, semi-picp), "always", "never".
-  std::string attach = "auto";
+  CovarianceAttach attach = CovarianceAttach::kAuto;
   // --- sonar ---
   double range_sigma = 0.02;          ///< [m] constant part of the range noise
   double range_sigma_rel = 0.001;     ///< [-] part proportional to the range
@@ -44,9 +56,6 @@ struct PointNoiseConfig {
 
 /// Throws ConfigError naming the key (prefix "point_noise.") on a bad value.
 void validate(const PointNoiseConfig& config);
-
-/// True if `method` (RegistrationSettings::method) weighs points by their covariance.
-bool method_uses_point_covariances(const std::string& method);
 
 /// Sonar covariance [m^2] of the sounding at `p_vehicle` (vehicle frame: x forward, y port,
 /// z up, the transducer at the origin).

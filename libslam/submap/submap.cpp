@@ -17,8 +17,6 @@ double heading_diff(double a, double b) {
 
 std::vector<SubmapSpan> split_into_submaps(const Survey& survey, const std::vector<NavSample>& nav,
                                            const SubmapConfig& c) {
-  if (c.split != "turns" && c.split != "pings" && c.split != "length")
-    throw ConfigError("submaps.split", "expected turns, pings or length, got '" + c.split + "'");
   std::vector<SubmapSpan> spans;
   const std::size_t n = survey.pings.size();
   if (n == 0) return spans;
@@ -34,10 +32,10 @@ std::vector<SubmapSpan> split_into_submaps(const Survey& survey, const std::vect
     if (!cut) {
       const double step = std::hypot(at[i].x - at[i - 1].x, at[i].y - at[i - 1].y);
       cut = survey.pings[i].time - survey.pings[i - 1].time > c.max_time_gap;
-      if (c.split == "turns")
+      if (c.split == SubmapSplit::kTurns)
         cut |= heading_diff(at[i].heading_deg, at[start].heading_deg) > c.turn_threshold;
-      if (c.split == "pings") cut |= static_cast<int>(i - start) >= c.max_pings;
-      if (c.split == "length") cut |= length + step > c.max_length;
+      if (c.split == SubmapSplit::kPings) cut |= static_cast<int>(i - start) >= c.max_pings;
+      if (c.split == SubmapSplit::kLength) cut |= length + step > c.max_length;
       if (!cut) length += step;
     }
     if (cut) {
@@ -55,7 +53,7 @@ std::vector<SubmapSpan> split_into_submaps(const Survey& survey, const std::vect
   std::vector<std::pair<std::size_t, std::size_t>> parts;
   for (const auto& [a, b] : pieces) {
     const double L = track(a, b);
-    const int k = c.split == "turns"
+    const int k = c.split == SubmapSplit::kTurns
                       ? std::max({1, static_cast<int>(std::ceil(L / c.max_length - 1e-9)),
                                   static_cast<int>(std::ceil((b - a + 1.0) / c.max_pings - 1e-9))})
                       : 1;

@@ -6,13 +6,26 @@
 #include <string>
 #include <vector>
 
+#include "core/enum_names.hpp"
 #include "core/point_cloud.hpp"
 #include "core/survey.hpp"
 
 namespace slam {
 
+/// How the survey is cut: at turns (and long straights in equal pieces), every max_pings
+/// pings, or every max_length metres.
+enum class SubmapSplit { kTurns, kPings, kLength };
+template <>
+struct EnumNames<SubmapSplit> {
+  static const std::vector<std::pair<SubmapSplit, const char*>>& list() {
+    static const std::vector<std::pair<SubmapSplit, const char*>> l = {
+        {SubmapSplit::kTurns, "turns"}, {SubmapSplit::kPings, "pings"}, {SubmapSplit::kLength, "length"}};
+    return l;
+  }
+};
+
 struct SubmapConfig {
-  std::string split = "turns";  ///< turns | pings | length
+  SubmapSplit split = SubmapSplit::kTurns;  ///< turns | pings | length
   int max_pings = 600;          ///< pings: pings per submap; turns/length: upper bound too
   double max_length = 260;      ///< [m] longest track of one submap (turns, length)
   double turn_threshold = 25;   ///< [deg] heading change from the submap start that ends it

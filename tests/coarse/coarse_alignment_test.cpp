@@ -80,7 +80,7 @@ std::pair<double, double> error(const Eigen::Isometry3d& T_true, const Eigen::Is
 
 CoarseConfig config(const std::string& method) {
   CoarseConfig c;
-  c.method = method;
+  EXPECT_TRUE(parse_enum(method, &c.method)) << method;
   c.search_radius = 45;
   c.yaw_range = 20;
   return c;
@@ -111,7 +111,7 @@ TEST_P(CoarseRecovery, LargeOffsetWithinBasinOrReportedFailure) {
     const Eigen::Isometry3d T_init = perturbed(c, shifts[tried], yaws[tried]);
     const CoarseResult r = coarse_align(*c.target, *c.source, T_init, cfg);
     const auto [et, er] = error(c.T_true, r.T_target_source);
-    std::cout << GetParam().scene << " " << r.method << " pair " << c.a << "-" << c.b << " overlap "
+    std::cout << GetParam().scene << " " << enum_name(r.method) << " pair " << c.a << "-" << c.b << " overlap "
               << c.overlap << ": " << (r.success ? "ok" : r.failure) << ", error " << et << " m "
               << er << " deg, score " << r.score << " ambiguity " << r.ambiguity << ", "
               << r.time_s << " s\n";
@@ -186,12 +186,15 @@ TEST(CoarseFailure, BadInputGivesAFailedResult) {
   CoarseConfig c = config("heightfield");
   c.cell_size = 0;
   EXPECT_FALSE(coarse_align(good, good, Eigen::Isometry3d::Identity(), c).success);
-  c = config("nonsense");
+  c = config("none");
   const CoarseResult r = coarse_align(good, good, Eigen::Isometry3d::Identity(), c);
   EXPECT_FALSE(r.success);
-  EXPECT_NE(r.failure.find("unknown"), std::string::npos);
-  EXPECT_FALSE(is_coarse_method("nonsense"));
-  EXPECT_TRUE(is_coarse_method("auto"));
+  EXPECT_EQ(r.failure, "coarse alignment off");
+  // Unknown names are refused where they are parsed (the configuration loader).
+  CoarseMethod m = CoarseMethod::kNone;
+  EXPECT_FALSE(parse_enum("nonsense", &m));
+  EXPECT_TRUE(parse_enum("auto", &m));
+  EXPECT_EQ(m, CoarseMethod::kAuto);
 }
 
 TEST(CoarseDeterminism, ThreadCountDoesNotChangeTheAnswer) {

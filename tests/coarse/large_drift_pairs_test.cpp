@@ -47,7 +47,7 @@ TEST_P(LargeDriftPairs, NoWrongAnswerFromTheDeadReckoningPrediction) {
     truth.push_back(make_footprint(world_points(t, t.T_world_submap), cfg.overlap));
   }
   CoarseConfig coarse = cfg.coarse;
-  coarse.method = "heightfield";
+  coarse.method = CoarseMethod::kHeightfield;
   int wrong = 0, answered = 0, overlapping = 0, tried = 0;
   for (std::size_t a = 0; a < set.submaps.size(); ++a)
     for (std::size_t b = a + 1; b < set.submaps.size(); ++b) {
@@ -127,11 +127,11 @@ TEST(PairRegistration, CoarseOnlyWhenThePredictionFails) {
         set.truth_submaps[p.target].T_world_submap.inverse() * set.truth_submaps[p.source].T_world_submap;
     const PairReport near = register_pair(set, p, T_true, p.overlap, cfg);
     EXPECT_TRUE(near.accepted) << near.verdict;
-    EXPECT_EQ(near.coarse.method, "none") << "a good prediction needs no coarse search";
+    EXPECT_EQ(near.coarse.method, CoarseMethod::kNone) << "a good prediction needs no coarse search";
     Eigen::Isometry3d far = T_true;
     far.pretranslate(Eigen::Vector3d(22, -20, 0));
     const PairReport r = register_pair(set, p, far, p.overlap, cfg);
-    EXPECT_NE(r.coarse.method, "none") << "a failed prediction must try the coarse search";
+    EXPECT_NE(r.coarse.method, CoarseMethod::kNone) << "a failed prediction must try the coarse search";
     if (r.accepted) {
       EXPECT_LT(r.truth_translation_error, 2.0);
       recovered += r.coarse.success;

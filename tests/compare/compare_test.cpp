@@ -90,7 +90,7 @@ TEST(Compare, UnknownMethodIsAConfigErrorNamingIt) {
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("'sift-icp'"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(check_method_names({}), ConfigError);
+  EXPECT_THROW(parse_method_names({}), ConfigError);
 }
 
 TEST(Compare, CommandWritesTheTablesOrNothing) {

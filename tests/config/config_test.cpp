@@ -25,7 +25,7 @@ TEST(Config, ShippedConfigsLoad) {
   for (const char* name : {"pockmarks.yaml", "pipeline.yaml"}) {
     const PipelineConfig c =
         load_pipeline_config(std::string(BATHYSLAM_SOURCE_DIR) + "/configs/" + name);
-    EXPECT_FALSE(c.registration.method.empty()) << name;
+    EXPECT_TRUE(registration_method_available(c.registration.method)) << name;
   }
 }
 
@@ -34,9 +34,9 @@ TEST(Config, ReadsValuesAndOverrides) {
   write_file(d / "c.yaml", "registration:\n  method: icp\n  max_iterations: 7\ngraph:\n  dof: 6\n");
   const PipelineConfig c = load_pipeline_config(d / "c.yaml", {"registration.max_iterations=9",
                                                                "submaps.split=pings"});
-  EXPECT_EQ(c.registration.method, "icp");
+  EXPECT_EQ(c.registration.method, RegistrationMethod::kIcp);
   EXPECT_EQ(c.registration.max_iterations, 9);
-  EXPECT_EQ(c.submaps.split, "pings");
+  EXPECT_EQ(c.submaps.split, SubmapSplit::kPings);
   EXPECT_EQ(c.graph.dof, PoseGraphOptions::Dof::kSix);
 }
 
@@ -56,7 +56,7 @@ TEST(Config, UnknownKeysAndBadValuesNameTheKey) {
 
 TEST(Config, ResolvedYamlReadsBackIdentically) {
   PipelineConfig a;
-  a.registration.method = "point-to-plane";
+  a.registration.method = RegistrationMethod::kPointToPlane;
   a.overlap.min_overlap = 0.33;
   a.graph.dof = PoseGraphOptions::Dof::kSix;
   TempDir d;

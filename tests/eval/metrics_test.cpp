@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "config/config_yaml.hpp"
 #include "core/error.hpp"
 #include "core/pose.hpp"
 #include "eval/consistency.hpp"
@@ -60,7 +61,7 @@ std::vector<Eigen::Vector3d> sloped(double x0, double dz, double step = 1.3) {
 
 TEST(Consistency, SurfaceModeRemovesTheSamplingFloor) {
   ConsistencyConfig point, surface;
-  surface.mode = "surface";
+  surface.mode = ConsistencyConfig::Mode::kSurface;
   const auto a = sloped(0, 0), b = sloped(0.65, 0);
   const double floor_point = consistency_error({a, b}, point).rms;
   const double floor_surface = consistency_error({a, b}, surface).rms;
@@ -73,10 +74,19 @@ TEST(Consistency, SurfaceModeRemovesTheSamplingFloor) {
 }
 
 TEST(Consistency, UnknownModeIsAConfigError) {
+  // The mode is parsed at load (the allowed names in the error); the cell size checked here.
+  try {
+    load_pipeline_config("", {"evaluation.mode=volume"});
+    FAIL() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("allowed: point, surface"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(load_pipeline_config("", {"evaluation.mode=surface"}).evaluation.mode,
+            ConsistencyConfig::Mode::kSurface);
   ConsistencyConfig c;
-  c.mode = "volume";
+  c.cell_size = 0;
   EXPECT_THROW(validate(c, "evaluation."), ConfigError);
-  c.mode = "surface";
+  c.cell_size = 1;
   EXPECT_NO_THROW(validate(c, "evaluation."));
 }
 

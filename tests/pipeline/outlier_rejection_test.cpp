@@ -27,7 +27,7 @@ Outcome run(const SimulatedSurvey& sim, const std::vector<std::string>& override
   o.injected = static_cast<int>(r.injected_loops.size());
   for (const InjectedLoop& i : r.injected_loops) o.injected_rejected += i.rejected;
   for (const PairReport& p : r.pairs)
-    o.real_rejected_by_consistency += p.verdict.rfind("pairwise inconsistent", 0) == 0;
+    o.real_rejected_by_consistency += p.outcome == Verdict::kPairwiseInconsistent;
   return o;
 }
 

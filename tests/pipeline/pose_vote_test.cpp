@@ -21,6 +21,7 @@ double distance(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
 PairReport report(int k, const Eigen::Isometry3d& T_world_source, bool accepted, double inliers = 0.5) {
   PairReport r;
   r.accepted = accepted;
+  r.outcome = accepted ? Verdict::kAccepted : Verdict::kTranslationJump;
   r.verdict = accepted ? "accepted" : "moved 17 m from dead reckoning (max 10)";
   r.registration.T_target_source = target_pose(k).inverse() * T_world_source;
   r.registration.inlier_ratio = inliers;
@@ -80,6 +81,7 @@ TEST(PoseVote, RegistrationsThatDoNotConfirmTheWinnerAreRejected) {
   EXPECT_TRUE(v.reports[0].accepted);
   EXPECT_TRUE(v.reports[1].accepted);
   EXPECT_FALSE(v.reports[2].accepted);
+  EXPECT_EQ(v.reports[2].outcome, Verdict::kPoseVote);
   EXPECT_NE(v.reports[2].verdict.find("pose vote"), std::string::npos);
 }
 

@@ -129,7 +129,9 @@ TEST(PipelineSafety, BadRegistrationsNeverMakeTheMapWorseThanDeadReckoning) {
       std::string(BATHYSLAM_SOURCE_DIR) + "/configs/pockmarks.yaml", {"registration.method=icp"});
   const PipelineResult r = run_pipeline(sim.survey, cfg, nullptr);
   int basin_rejections = 0;
-  for (const auto& p : r.pairs) basin_rejections += p.verdict.rfind("basin test", 0) == 0;
+  for (const auto& p : r.pairs) basin_rejections += p.outcome == Verdict::kBasinMismatch ||
+                                            p.outcome == Verdict::kBasinNoConvergence ||
+                                            p.outcome == Verdict::kNoHorizontalBasin;
   std::cout << "icp: " << basin_rejections << " of " << r.pairs.size()
             << " pairs failed the basin test; submap ATE DR " << r.metrics_dr.submap_ate.ate_rms
             << " -> " << r.metrics_optimized.submap_ate.ate_rms << " m\n";

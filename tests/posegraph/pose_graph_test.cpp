@@ -180,7 +180,7 @@ TEST_P(Recovery, KnownTruthFromPerturbedStart) {
   PoseGraphOptions options;
   options.dof = c.dof;
   options.objective = c.objective;
-  options.loss = "none";
+  options.loss = PoseGraphOptions::Loss::kNone;
   const PoseGraphSummary s = optimize_pose_graph(g, options);
   EXPECT_TRUE(s.converged) << s.message;
   EXPECT_GT(s.initial_cost, 1.0);
@@ -220,10 +220,10 @@ TEST_P(OutlierLoop, RobustLossAndDisabledEdges) {
   options.dof = GetParam();
 
   PoseGraph plain = bad;
-  options.loss = "none";
+  options.loss = PoseGraphOptions::Loss::kNone;
   optimize_pose_graph(plain, options);
   PoseGraph robust = bad;
-  options.loss = "cauchy";
+  options.loss = PoseGraphOptions::Loss::kCauchy;
   optimize_pose_graph(robust, options);
   const double err_plain = testing::max_pose_error(truth, plain).first;
   const double err_robust = testing::max_pose_error(truth, robust).first;

@@ -37,7 +37,7 @@ TEST_P(CovarianceCalibration, AverageNeesWithinHalfToTwiceDof) {
     const PointCloud target = test::sample_seabed(bed, 0, 60, 0, 40, 0.5, 0.05, rng);
     const PointCloud source = test::sample_seabed(bed, 25, 95, 0, 40, 0.5, 0.05, rng, T_true);
     RegistrationSettings s;
-    s.method = c.method;
+    ASSERT_TRUE(parse_enum(c.method, &s.method)) << c.method;
     s.four_dof = c.four_dof;
     s.max_correspondence_distance = 3.0;
     const RegistrationResult r = register_clouds(target, source, T_init, s);

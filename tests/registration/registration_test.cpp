@@ -49,7 +49,7 @@ TEST_P(RecoveryTest, RecoversKnownTransformWithNoiseAndPartialOverlap) {
   const MethodCase c = GetParam();
   const Pair p = make_pair(7);
   RegistrationSettings s;
-  s.method = c.method;
+  ASSERT_TRUE(parse_enum(c.method, &s.method)) << c.method;
   s.max_correspondence_distance = 3.0;
   s.max_iterations = 100;
   const RegistrationResult r = register_clouds(p.target, p.source, p.T_init, s);
@@ -88,7 +88,7 @@ TEST(Registration, PointToPointIcpRecoversFromSmallOffsetOnRoughSeabed) {
   Pair p = make_pair(11, false, rough);
   p.T_init = p.T_true * make_pose(0.3, -0.2, 0.1, 0, 0, deg2rad(0.3));
   RegistrationSettings s;
-  s.method = "icp";
+  s.method = RegistrationMethod::kIcp;
   s.max_correspondence_distance = 1.5;
   s.max_iterations = 200;
   const RegistrationResult r = register_clouds(p.target, p.source, p.T_init, s);
@@ -104,7 +104,7 @@ TEST(Registration, PicpUsesSensorCovariances) {
   p.target.sensor_covariances.assign(p.target.size(), 0.05 * 0.05 * Eigen::Matrix3d::Identity());
   p.source.sensor_covariances.assign(p.source.size(), 0.05 * 0.05 * Eigen::Matrix3d::Identity());
   RegistrationSettings s;
-  s.method = "picp";
+  s.method = RegistrationMethod::kPicp;
   s.max_correspondence_distance = 3.0;
   const RegistrationResult r = register_clouds(p.target, p.source, p.T_init, s);
   ASSERT_TRUE(r.converged) << r.failure;
@@ -150,7 +150,7 @@ TEST(Registration, GicpWithTrimmingAndRobustKernelIgnoresOutliers) {
   RegistrationSettings s;
   s.max_correspondence_distance = 3.0;
   s.trim_fraction = 0.8;
-  s.robust_kernel = "cauchy";
+  s.robust_kernel = RobustKernel::kCauchy;
   const RegistrationResult r = register_clouds(p.target, p.source, p.T_init, s);
   ASSERT_TRUE(r.converged) << r.failure;
   const Vector6d e = pose_error(p.T_true, r.T_target_source);
@@ -253,6 +253,7 @@ TEST(RegistrationBadInput, TooFewPoints) {
   few.points.assign(p.source.points.begin(), p.source.points.begin() + 5);
   const RegistrationResult r = try_register(p.target, few);
   EXPECT_FALSE(r.converged);
+  EXPECT_EQ(r.status, RegistrationStatus::kTooFewPoints);
   EXPECT_EQ(r.failure, "too few points (target " + std::to_string(p.target.size()) +
                            ", source 5, minimum 10)");
 }
@@ -261,10 +262,11 @@ TEST(RegistrationBadInput, ZeroOverlap) {
   const Pair p = make_pair(1);
   for (const char* m : {"icp", "point-to-plane", "gicp", "ndt", "picp", "semi-picp"}) {
     RegistrationSettings s;
-    s.method = m;
+    ASSERT_TRUE(parse_enum(m, &s.method)) << m;
     const Eigen::Isometry3d far = make_pose(1000, 0, 0, 0, 0, 0);
     const RegistrationResult r = register_clouds(p.target, p.source, far, s);
     EXPECT_FALSE(r.converged) << m;
+    EXPECT_EQ(r.status, RegistrationStatus::kNoOverlap) << m;
     EXPECT_EQ(r.failure, "no correspondences within 2 m: the clouds do not overlap at this guess");
     EXPECT_TRUE(r.T_target_source.isApprox(far));
   }
@@ -273,15 +275,24 @@ TEST(RegistrationBadInput, ZeroOverlap) {
 TEST(RegistrationBadInput, UnknownMethodAndBadSettings) {
   const Pair p = make_pair(1);
   RegistrationSettings s;
-  s.method = "magic";
-  EXPECT_EQ(try_register(p.target, p.source, s).failure, "unknown registration method 'magic'");
-  s = {};
-  s.robust_kernel = "tukey";
-  EXPECT_NE(try_register(p.target, p.source, s).failure.find("unknown robust kernel 'tukey'"),
-            std::string::npos);
-  s = {};
+  // Names are parsed at the edge (the configuration loader refuses them, listing the
+  // allowed ones: tests/hostile); here only the names' round trip.
+  RegistrationMethod m = RegistrationMethod::kGicp;
+  EXPECT_FALSE(parse_enum("magic", &m));
+  EXPECT_EQ(m, RegistrationMethod::kGicp);
+  for (const std::string& name : registration_methods()) {
+    ASSERT_TRUE(parse_enum(name, &m)) << name;
+    EXPECT_EQ(enum_name(m), name);
+  }
+  RobustKernel k = RobustKernel::kNone;
+  EXPECT_FALSE(parse_enum("tukey", &k));
+  EXPECT_TRUE(parse_enum("geman-mcclure", &k));
+  EXPECT_EQ(k, RobustKernel::kGemanMcClure);
   s.trim_fraction = 0;
-  EXPECT_EQ(try_register(p.target, p.source, s).failure, "trim_fraction must be in (0, 1]");
+  const RegistrationResult r = try_register(p.target, p.source, s);
+  EXPECT_EQ(r.failure, "trim_fraction must be in (0, 1]");
+  EXPECT_EQ(r.status, RegistrationStatus::kInvalidInput);
+  EXPECT_STREQ(registration_status_name(r.status), "invalid-input");
 }
 
 }  // namespace
@@ -293,7 +304,7 @@ namespace {
 TEST(RegistrationBaselines, PclMethodsRunOnlyInPclBuilds) {
   const Pair p = make_pair(2);
   RegistrationSettings s;
-  s.method = "pcl-gicp";
+  s.method = RegistrationMethod::kPclGicp;
   s.max_correspondence_distance = 3.0;
   const auto methods = registration_methods();
   const bool built = std::find(methods.begin(), methods.end(), "pcl-gicp") != methods.end();

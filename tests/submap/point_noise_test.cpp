@@ -7,6 +7,7 @@
 #include <iostream>
 #include <random>
 
+#include "config/config_yaml.hpp"
 #include "core/error.hpp"
 #include "core/pose.hpp"
 #include "pipeline/pipeline_config.hpp"
@@ -73,15 +74,14 @@ TEST(DeadReckoningCovariance, GrowsWithTrackAndLeverArm) {
 }
 
 TEST(PointNoiseConfig, RejectsBadValuesNamingTheKey) {
-  PointNoiseConfig c;
-  c.attach = "sometimes";
   try {
-    validate(c);
+    load_pipeline_config("", {"point_noise.attach=sometimes"});
     FAIL();
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("point_noise.attach"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("allowed: auto, always, never"), std::string::npos);
   }
-  c = PointNoiseConfig();
+  PointNoiseConfig c;
   c.yaw_per_sqrt_m = -1;
   EXPECT_THROW(validate(c), ConfigError);
   c = PointNoiseConfig();
@@ -94,15 +94,15 @@ TEST(PointNoise, AttachedOnlyWhenTheMethodUsesThem) {
   sc.scene = "pipeline", sc.seed = 4;
   const SimulatedSurvey sim = simulate(sc);
   PipelineConfig cfg;
-  cfg.registration.method = "gicp";
+  cfg.registration.method = RegistrationMethod::kGicp;
   EXPECT_FALSE(wants_point_covariances(cfg));
   EXPECT_FALSE(build_submaps(sim.survey, cfg).submaps[0].cloud.has_sensor_covariances());
-  cfg.registration.method = "semi-picp";
+  cfg.registration.method = RegistrationMethod::kSemiPicp;
   EXPECT_TRUE(wants_point_covariances(cfg));
   const SubmapSet set = build_submaps(sim.survey, cfg);
   for (const Submap& m : set.submaps) EXPECT_TRUE(m.cloud.has_sensor_covariances());
   EXPECT_FALSE(set.truth_submaps[0].cloud.has_sensor_covariances());
-  cfg.point_noise.attach = "never";
+  cfg.point_noise.attach = CovarianceAttach::kNever;
   EXPECT_FALSE(wants_point_covariances(cfg));
 }
 
