@@ -40,3 +40,8 @@ if(Python3_Interpreter_FOUND)
 else()
   message(WARNING "python3 not found: the report_in_chromium test is not registered")
 endif()
+
+# test_refine checks the refinement's Ceres cost functions directly.
+if(TARGET test_refine)
+  target_link_libraries(test_refine PRIVATE Ceres::ceres)
+endif()

@@ -1,0 +1,216 @@
+// Trajectory refinement (libslam/refine/): residual Jacobians against numeric
+// differentiation, recovery of a known DVL scale error and compass bias on a synthetic
+// survey, determinism over thread counts.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "core/pose.hpp"
+#include "eval/trajectory_error.hpp"
+#include "refine/refine_factors.hpp"
+#include "refine/trajectory_refinement.hpp"
+#include "sim/dead_reckoning.hpp"
+#include "sim/simulator.hpp"
+
+namespace slam {
+namespace {
+
+using namespace refine_detail;
+
+// Jacobians of `cost` at `params` against central differences of its residuals.
+void expect_jacobians_match(const ceres::CostFunction& cost, std::vector<std::vector<double>> params) {
+  const int m = cost.num_residuals();
+  const std::vector<int32_t>& sizes = cost.parameter_block_sizes();
+  std::vector<double*> ptr;
+  for (auto& p : params) ptr.push_back(p.data());
+  std::vector<std::vector<double>> J(sizes.size());
+  std::vector<double*> jptr;
+  for (std::size_t b = 0; b < sizes.size(); ++b) J[b].resize(m * sizes[b]), jptr.push_back(J[b].data());
+  std::vector<double> r(m), rp(m), rm(m);
+  ASSERT_TRUE(cost.Evaluate(ptr.data(), r.data(), jptr.data()));
+  for (std::size_t b = 0; b < sizes.size(); ++b) {
+    for (int j = 0; j < sizes[b]; ++j) {
+      const double h = 1e-6 * std::max(1.0, std::abs(params[b][j]));
+      const double x = params[b][j];
+      params[b][j] = x + h;
+      cost.Evaluate(ptr.data(), rp.data(), nullptr);
+      params[b][j] = x - h;
+      cost.Evaluate(ptr.data(), rm.data(), nullptr);
+      params[b][j] = x;
+      for (int i = 0; i < m; ++i) {
+        const double numeric = (rp[i] - rm[i]) / (2 * h);
+        EXPECT_NEAR(J[b][i * sizes[b] + j], numeric, 1e-5 * std::max(1.0, std::abs(numeric)))
+            << "block " << b << " parameter " << j << " residual " << i;
+      }
+    }
+  }
+}
+
+KnotInterp random_interp(std::mt19937& rng) {
+  std::uniform_real_distribution<double> U(-1, 1);
+  KnotInterp w;
+  w.k = 0;
+  w.u = 0.5 + 0.4 * U(rng);
+  w.d0 = {6 * U(rng), 6 * U(rng)};
+  w.d1 = {6 * U(rng), 6 * U(rng)};
+  w.yaw_dr = 3 * U(rng);
+  w.z_dr = -40 + U(rng);
+  const double h = 3 * U(rng);
+  w.cos_h = std::cos(h), w.sin_h = std::sin(h);
+  return w;
+}
+
+std::vector<double> random_vec(std::mt19937& rng, int n, double s) {
+  std::uniform_real_distribution<double> U(-s, s);
+  std::vector<double> v(n);
+  for (double& x : v) x = U(rng);
+  return v;
+}
+
+TEST(RefineFactors, SurfaceResidualJacobiansMatchNumeric) {
+  std::mt19937 rng(7);
+  for (int trial = 0; trial < 5; ++trial) {
+    SurfaceResidual s;
+    s.wa = random_interp(rng);
+    s.wb = random_interp(rng);
+    s.qa = {1, -20, -25};
+    s.qb = {-0.5, 15, -24};
+    s.n = Eigen::Vector3d(0.2, -0.1, 1).normalized();
+    s.inv_sigma = 20;
+    std::unique_ptr<ceres::CostFunction> cost(SurfaceResidual::Create(s));
+    expect_jacobians_match(*cost, {random_vec(rng, 4, 50), random_vec(rng, 4, 50), random_vec(rng, 4, 50),
+                                   random_vec(rng, 4, 50), random_vec(rng, 2, 0.01)});
+  }
+}
+
+TEST(RefineFactors, DeadReckoningAndFixJacobiansMatchNumeric) {
+  std::mt19937 rng(8);
+  KnotInterval iv;
+  iv.dt = 10;
+  iv.dp = {12, 8};
+  iv.a_cos = {5, 3};
+  iv.a_sin = {-4, 7};
+  iv.M << 6, -7, 7, 6;
+  std::unique_ptr<ceres::CostFunction> dr(DeadReckoningResidual::Create(iv, 0.05));
+  expect_jacobians_match(*dr, {random_vec(rng, 4, 20), random_vec(rng, 4, 20), random_vec(rng, 2, 0.01),
+                               random_vec(rng, 2, 0.01), {1.002}, random_vec(rng, 2, 0.01)});
+  FixResidual f;
+  f.w = random_interp(rng);
+  f.fix = {3, 4, -40};
+  f.inv_sigma_h = 2, f.inv_sigma_v = 5;
+  std::unique_ptr<ceres::CostFunction> fix(FixResidual::Create(f));
+  expect_jacobians_match(*fix, {random_vec(rng, 4, 20), random_vec(rng, 4, 20), random_vec(rng, 2, 0.01)});
+}
+
+TEST(TrajectoryModel, ReproducesDeadReckoningAtItsStates) {
+  SimulationConfig sc;
+  sc.seed = 11;
+  const SimulatedSurvey sim = simulate(sc);
+  TrajectoryModel model(sim.survey.nav, 10.0);
+  model.initialise(sim.survey.nav);
+  double worst = 0, worst_h = 0;
+  for (std::size_t i = 0; i < sim.survey.nav.size(); i += 7) {
+    const NavSample& n = sim.survey.nav[i];
+    const NavSample m = model.nav_at(n.time);
+    worst = std::max(worst, std::hypot(m.x - n.x, m.y - n.y) + std::abs(m.depth - n.depth));
+    worst_h = std::max(worst_h, std::abs(wrap_angle(deg2rad(m.heading_deg - n.heading_deg))));
+  }
+  EXPECT_LT(worst, 1e-9);
+  EXPECT_LT(worst_h, 1e-9);
+}
+
+// A small pockmarks survey whose dead reckoning has a known DVL scale error and compass bias
+// (no random walks), cut into submaps at dead reckoning.
+struct Synthetic {
+  SimulatedSurvey sim;
+  std::vector<Submap> submaps;
+  std::vector<std::pair<int, int>> overlaps;
+};
+
+Synthetic synthetic(double scale_error, double heading_bias_deg) {
+  Synthetic s;
+  SimulationConfig sc;
+  sc.seed = 12;
+  s.sim = simulate(sc);
+  DeadReckoningConfig dr;
+  dr.speed_scale_error = scale_error;
+  dr.heading_bias = heading_bias_deg;
+  dr.heading_bias_walk = 0;
+  dr.deviation_cos = dr.deviation_sin = 0;
+  dr.velocity_noise = 0.01;
+  dr.heading_noise = 0.005;
+  s.sim.survey.nav = dead_reckon(*s.sim.survey.nav_truth, dr, 3);
+  SubmapConfig smc;
+  for (const SubmapSpan& sp : split_into_submaps(s.sim.survey, s.sim.survey.nav, smc))
+    s.submaps.push_back(make_submap(s.sim.survey, sp, s.sim.survey.nav));
+  for (int i = 0; i < static_cast<int>(s.submaps.size()); ++i)
+    for (int j = i + 1; j < static_cast<int>(s.submaps.size()); ++j) s.overlaps.emplace_back(i, j);
+  return s;
+}
+
+double nav_ate(const std::vector<NavSample>& nav, const std::vector<NavSample>& truth) {
+  std::vector<Eigen::Vector3d> a, b;
+  for (std::size_t i = 0; i < nav.size(); ++i) {
+    a.emplace_back(nav[i].x, nav[i].y, -nav[i].depth);
+    b.emplace_back(truth[i].x, truth[i].y, -truth[i].depth);
+  }
+  return trajectory_error(a, b).ate_rms;
+}
+
+TEST(TrajectoryRefinement, RecoversDvlScaleErrorFromOverlapsAlone) {
+  const Synthetic s = synthetic(0.004, 0.0);
+  RefinementConfig cfg;  // the synthetic DVL has no velocity-bias walk: tell the model so
+  cfg.outer_iterations = 5;
+  cfg.velocity_random_walk = 1e-5;
+  const RefinementResult r = refine_trajectory(s.sim.survey, s.submaps, s.overlaps, s.sim.survey.nav, {},
+                                               cfg, PointNoiseConfig{}, 2);
+  ASSERT_TRUE(r.ran);
+  EXPECT_GT(r.surface_residuals, 1000u);
+  EXPECT_NEAR(r.estimate.dvl_scale_error, 0.004, 0.0004) << r.message;
+  EXPECT_LT(r.surface_rms_after, r.surface_rms_before);
+  const double before = nav_ate(s.sim.survey.nav, *s.sim.survey.nav_truth);
+  const double after = nav_ate(r.nav, *s.sim.survey.nav_truth);
+  EXPECT_LT(after, 0.25 * before) << "DR " << before << " m, refined " << after << " m";
+}
+
+TEST(TrajectoryRefinement, RecoversScaleAndHeadingBiasWithFixes) {
+  const Synthetic s = synthetic(0.003, 0.4);
+  // Fixes every 60 s from the truth with 0.5 m noise: they make the constant bias observable.
+  std::vector<AbsoluteFix> fixes;
+  std::mt19937 rng(5);
+  std::normal_distribution<double> N(0, 0.5);
+  const std::vector<NavSample>& truth = *s.sim.survey.nav_truth;
+  for (double t = truth.front().time; t <= truth.back().time; t += 60) {
+    const NavSample n = interpolate_nav(truth, t);
+    fixes.push_back({t, n.x + N(rng), n.y + N(rng), std::nan(""), 0.5, 1.0});
+  }
+  RefinementConfig cfg;  // the synthetic DVL has no velocity-bias walk: tell the model so
+  cfg.outer_iterations = 5;
+  cfg.velocity_random_walk = 1e-5;
+  const RefinementResult r = refine_trajectory(s.sim.survey, s.submaps, s.overlaps, s.sim.survey.nav, fixes,
+                                               cfg, PointNoiseConfig{}, 2);
+  ASSERT_TRUE(r.ran);
+  EXPECT_NEAR(r.estimate.dvl_scale_error, 0.003, 0.0004) << r.message;
+  EXPECT_NEAR(r.estimate.heading_bias_deg, 0.4, 0.05);
+  EXPECT_LE(r.fix_outliers, 3);  // of 55 fixes with Gaussian noise (3 sigma in 2-D: ~1 %)
+}
+
+TEST(TrajectoryRefinement, SameAnswerForAnyThreadCount) {
+  const Synthetic s = synthetic(0.003, 0.0);
+  RefinementConfig cfg;
+  cfg.outer_iterations = 2;
+  cfg.max_iterations = 10;
+  const RefinementResult a = refine_trajectory(s.sim.survey, s.submaps, s.overlaps, s.sim.survey.nav, {}, cfg,
+                                               PointNoiseConfig{}, 1);
+  const RefinementResult b = refine_trajectory(s.sim.survey, s.submaps, s.overlaps, s.sim.survey.nav, {}, cfg,
+                                               PointNoiseConfig{}, 3);
+  ASSERT_EQ(a.nav.size(), b.nav.size());
+  for (std::size_t i = 0; i < a.nav.size(); ++i) {
+    ASSERT_EQ(a.nav[i].x, b.nav[i].x);
+    ASSERT_EQ(a.nav[i].y, b.nav[i].y);
+  }
+  EXPECT_EQ(a.estimate.dvl_scale_error, b.estimate.dvl_scale_error);
+}
+
+}  // namespace
+}  // namespace slam
