@@ -1,10 +1,12 @@
 // bathyslam run --survey DIR --config FILE --out DIR [--set key=value ...]
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 
 #include "command.hpp"
 #include "config/config_yaml.hpp"
 #include "core/output_dir.hpp"
+#include "core/pose.hpp"
 #include "core/progress.hpp"
 #include "io/load_survey.hpp"
 #include "pipeline/run_outputs.hpp"
@@ -14,6 +16,31 @@
 
 namespace bathyslam_app {
 namespace {
+
+// The simulated dead-reckoning errors of a simulated survey (metrics.json, beside the
+// refinement's estimates); empty for other surveys. heading_bias_mean_deg is the mean of the
+// DR heading minus the true heading minus the deviation terms: the compass bias the
+// refinement's heading_bias_deg estimates (up to its gauge, see refine/).
+std::vector<std::pair<std::string, double>> dead_reckoning_truth(const std::string& dir,
+                                                                 const slam::Survey& survey) {
+  slam::DeadReckoningConfig d;
+  if (!slam::simulated_dead_reckoning(dir, d)) return {};
+  std::vector<std::pair<std::string, double>> t{
+      {"dvl_scale_error", d.speed_scale_error}, {"heading_bias_start_deg", d.heading_bias},
+      {"heading_bias_walk_deg_sqrt_s", d.heading_bias_walk}, {"deviation_cos_deg", d.deviation_cos},
+      {"deviation_sin_deg", d.deviation_sin}, {"velocity_random_walk_m_s_sqrt_s", d.velocity_random_walk},
+      {"depth_offset", 0.0}};
+  if (survey.nav_truth && survey.nav_truth->size() == survey.nav.size() && !survey.nav.empty()) {
+    double sum = 0;
+    for (std::size_t i = 0; i < survey.nav.size(); ++i) {
+      const double h = (*survey.nav_truth)[i].heading_deg;
+      const double e = slam::rad2deg(slam::wrap_angle(slam::deg2rad(survey.nav[i].heading_deg - h)));
+      sum += e - d.deviation_cos * std::cos(slam::deg2rad(h)) - d.deviation_sin * std::sin(slam::deg2rad(h));
+    }
+    t.emplace_back("heading_bias_mean_deg", sum / static_cast<double>(survey.nav.size()));
+  }
+  return t;
+}
 
 struct RunArgs {
   std::string survey, config, out;
@@ -74,8 +101,9 @@ RegisterCommand reg("run", "Run the whole pipeline on a survey and export the co
     }
     const std::function<double(double, double)> seabed = slam::simulated_seabed(a->survey);
     const bool quiet = a->quiet;
-    const slam::PipelineResult r = slam::run_pipeline(
+    slam::PipelineResult r = slam::run_pipeline(
         survey, cfg, [quiet](const std::string& s) { if (!quiet) slam::progress_message(s); }, seabed);
+    r.dead_reckoning_truth = dead_reckoning_truth(a->survey, survey);
     const std::vector<std::string> output_warnings =
         slam::write_run_outputs(out.staging(), survey, cfg, r, config_comment);
     const slam::ReportSummary report = slam::write_run_report(out.staging(), survey, cfg, r, run_info(*a));

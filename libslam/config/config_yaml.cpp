@@ -110,6 +110,18 @@ template <class V> void fields(V& v, PoseGraphOptions& c) {
   v("dof", c.dof), v("loss", c.loss), v("loss_scale", c.loss_scale);
   v("max_iterations", c.max_iterations), v("function_tolerance", c.function_tolerance);
 }
+template <class V> void fields(V& v, RefinementConfig& c) {
+  v("enabled", c.enabled), v("knot_spacing", c.knot_spacing);
+  v("outer_iterations", c.outer_iterations), v("max_iterations", c.max_iterations);
+  v("points_per_pair", c.points_per_pair), v("max_correspondence", c.max_correspondence);
+  v("min_correspondence", c.min_correspondence), v("normal_neighbors", c.normal_neighbors);
+  v("loss", c.loss), v("loss_scale", c.loss_scale), v("surface_sigma", c.surface_sigma);
+  v("velocity_noise", c.velocity_noise), v("velocity_random_walk", c.velocity_random_walk);
+  v("heading_bias_walk", c.heading_bias_walk), v("depth_sigma", c.depth_sigma);
+  v("depth_walk", c.depth_walk), v("scale_prior", c.scale_prior);
+  v("depth_offset_prior", c.depth_offset_prior), v("deviation_prior", c.deviation_prior);
+  v("fix_loss_scale", c.fix_loss_scale);
+}
 template <class V> void fields(V& v, ExportConfig& c) {
   v("dem_cell_size", c.dem_cell_size), v("write_map", c.write_map);
 }
@@ -123,7 +135,8 @@ template <class V> void fields(V& v, PipelineConfig& c) {
   v.section("overlap", c.overlap), v.section("registration", c.registration);
   v.section("coarse", c.coarse), v.section("point_noise", c.point_noise);
   v.section("validation", c.validation), v.section("odometry", c.odometry);
-  v.section("graph", c.graph), v.section("output", c.output);
+  v.section("graph", c.graph), v.section("refinement", c.refinement);
+  v.section("output", c.output);
   v.section("evaluation", c.evaluation);
 }
 
@@ -155,6 +168,15 @@ class Reader {
       throw ConfigError(prefix_ + key, "bad value '" + echo(YAML::Dump(node_[key])) + "'");
     }
     check_number(prefix_ + key, value);
+  }
+  // An enum-like key, parsed into its enum here with the allowed values in the error.
+  void operator()(const char* key, RefineLoss& value) {
+    known_.insert(key);
+    if (!node_ || !node_[key]) return;
+    const std::string s = node_[key].IsScalar() ? node_[key].as<std::string>() : YAML::Dump(node_[key]);
+    if (s == "huber") value = RefineLoss::kHuber;
+    else if (s == "cauchy") value = RefineLoss::kCauchy;
+    else throw ConfigError(prefix_ + key, "unknown value '" + echo(s) + "' (allowed: huber, cauchy)");
   }
   template <class S> void section(const char* key, S& s) {
     known_.insert(key);
@@ -213,6 +235,9 @@ class Writer {
   }
   void operator()(const char* key, PoseGraphOptions::Dof& d) {
     out_ << YAML::Key << key << YAML::Value << (d == PoseGraphOptions::Dof::kFour ? 4 : 6);
+  }
+  void operator()(const char* key, RefineLoss& l) {
+    out_ << YAML::Key << key << YAML::Value << (l == RefineLoss::kHuber ? "huber" : "cauchy");
   }
   template <class S> void section(const char* key, S& s) {
     out_ << YAML::Key << key << YAML::Value << YAML::BeginMap;
@@ -276,6 +301,27 @@ void validate_ranges(const PipelineConfig& c) {
   positive("graph.loss_scale", c.graph.loss_scale);
   positive("graph.function_tolerance", c.graph.function_tolerance);
   positive("validation.covariance_scale", c.validation.covariance_scale);
+  const RefinementConfig& f = c.refinement;
+  positive("refinement.knot_spacing", f.knot_spacing);
+  at_least("refinement.outer_iterations", f.outer_iterations, 1);
+  at_least("refinement.max_iterations", f.max_iterations, 1);
+  at_least("refinement.points_per_pair", f.points_per_pair, 1);
+  positive("refinement.max_correspondence", f.max_correspondence);
+  positive("refinement.min_correspondence", f.min_correspondence);
+  if (f.min_correspondence > f.max_correspondence)
+    throw ConfigError("refinement.min_correspondence", "must not exceed refinement.max_correspondence");
+  at_least("refinement.normal_neighbors", f.normal_neighbors, 5);
+  positive("refinement.loss_scale", f.loss_scale);
+  positive("refinement.surface_sigma", f.surface_sigma);
+  positive("refinement.velocity_noise", f.velocity_noise);
+  positive("refinement.velocity_random_walk", f.velocity_random_walk);
+  positive("refinement.heading_bias_walk", f.heading_bias_walk);
+  positive("refinement.depth_sigma", f.depth_sigma);
+  positive("refinement.depth_walk", f.depth_walk);
+  positive("refinement.scale_prior", f.scale_prior);
+  positive("refinement.depth_offset_prior", f.depth_offset_prior);
+  positive("refinement.deviation_prior", f.deviation_prior);
+  positive("refinement.fix_loss_scale", f.fix_loss_scale);
   if (c.validation.inject_wrong_loops > 1)
     throw ConfigError("validation.inject_wrong_loops", "must be a fraction 0 to 1");
 }

@@ -304,11 +304,27 @@ void IncrementalMapper::correct_navigation() {
   say("pose graph: " + out_.graph.message);
 }
 
+void IncrementalMapper::refine_trajectory() {
+  if (!cfg_.refinement.enabled || !out_.solution_check.passed) return;
+  std::vector<std::pair<int, int>> overlaps;  // (target, source) of the accepted pairs
+  for (const PairReport& p : out_.pairs)
+    if (p.accepted) overlaps.emplace_back(p.pair.target, p.pair.source);
+  out_.refinement = slam::refine_trajectory(survey_, set_.submaps, overlaps, out_.nav_corrected,
+                                            survey_.fixes, cfg_.refinement, cfg_.point_noise,
+                                            cfg_.num_threads);
+  out_.nav_corrected = out_.refinement.nav;
+  out_.T_world_submap_opt = out_.refinement.T_world_submap;
+  say("trajectory refinement: " + std::to_string(out_.refinement.knots) + " knots, " +
+      std::to_string(out_.refinement.surface_residuals) + " sounding residuals, " +
+      std::to_string(out_.refinement.time_s) + " s");
+}
+
 void IncrementalMapper::evaluate(const std::function<double(double, double)>& seabed) {
   std::vector<Eigen::Isometry3d> T_truth;
   for (const Submap& t : set_.truth_submaps) T_truth.push_back(t.T_world_submap);
   const MapPlacement dr = place(set_.submaps, T_dr_, survey_.nav);
-  const MapPlacement opt = place(set_.submaps, out_.T_world_submap_opt, out_.nav_corrected);
+  MapPlacement opt = place(set_.submaps, out_.T_world_submap_opt, out_.nav_corrected);
+  if (out_.refinement.ran) opt.points = out_.refinement.world_points;  // every sounding by its ping
   MapPlacement truth;
   if (survey_.nav_truth) truth = place(set_.truth_submaps, T_truth, *survey_.nav_truth);
   const SurveyMapMetrics m =

@@ -39,6 +39,10 @@ class IncrementalMapper {
   void solve_and_check();
   /// Corrected navigation from the solved submap poses (mapping/nav_correction.hpp).
   void correct_navigation();
+  /// 4c. With refinement.enabled (and the solution check passed): the survey-wide trajectory
+  /// refinement at ping resolution (refine/), from the corrected navigation; the navigation,
+  /// the submap poses at their anchors and the evaluated map then come from it.
+  void refine_trajectory();
   /// 5. Dead-reckoning, optimised and (simulated surveys) true maps scored side by side.
   void evaluate(const std::function<double(double, double)>& seabed);
 

@@ -35,6 +35,7 @@ PipelineResult run_pipeline(const Survey& survey, const PipelineConfig& cfg, con
   mapper.solve_and_check();
   mapper.correct_navigation();
   times.graph = since(t0);
+  mapper.refine_trajectory();  // refinement.enabled: the trajectory at ping resolution (refine/)
 
   t0 = Clock::now();
   mapper.evaluate(seabed);

@@ -14,6 +14,7 @@
 #include "pipeline/pipeline_config.hpp"
 #include "pipeline/solution_check.hpp"
 #include "posegraph/loop_injection.hpp"
+#include "refine/trajectory_refinement.hpp"
 
 namespace slam {
 
@@ -32,6 +33,13 @@ struct PipelineResult {
   std::vector<NavSample> nav_corrected;             ///< one per survey nav sample
   std::size_t spikes_removed = 0;
   FilterReport filters;                             ///< what each filter stage removed
+  /// refinement.enabled: the trajectory refined at ping resolution; nav_corrected,
+  /// T_world_submap_opt, the map and metrics_optimized then come from it.
+  RefinementResult refinement;
+  /// Simulated surveys: the true dead-reckoning error parameters (name, value), reported in
+  /// metrics.json beside the refinement's estimates. Filled by the caller (it knows the survey
+  /// directory); empty otherwise.
+  std::vector<std::pair<std::string, double>> dead_reckoning_truth;
   MapMetrics metrics_dr, metrics_optimized, metrics_truth;  ///< truth: simulated surveys only
   StageTimes times;
   std::vector<std::string> warnings;                 ///< e.g. "no overlapping pairs found"

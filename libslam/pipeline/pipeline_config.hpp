@@ -9,6 +9,7 @@
 #include "filters/spike_filter.hpp"
 #include "overlap/footprint.hpp"
 #include "posegraph/pose_graph.hpp"
+#include "refine/refinement_config.hpp"
 #include "registration/registration.hpp"
 #include "submap/point_noise.hpp"
 #include "submap/submap.hpp"
@@ -99,6 +100,7 @@ struct PipelineConfig {
   ValidationConfig validation;
   OdometryConfig odometry;
   PoseGraphOptions graph;
+  RefinementConfig refinement;  ///< survey-wide trajectory refinement after the graph (refine/)
   ExportConfig output;
   ConsistencyConfig evaluation;
   int num_threads = 2;  ///< for every parallel stage, 1..kMaxThreads; answers do not depend on it

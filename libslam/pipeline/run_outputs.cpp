@@ -126,6 +126,29 @@ MetricsJson metrics_json_document(const PipelineResult& r) {
   j.begin_object("graph").value("converged", r.graph.converged);
   j.value("iterations", r.graph.iterations).value("initial_cost", r.graph.initial_cost);
   j.value("final_cost", r.graph.final_cost).end_object();
+  const RefinementResult& f = r.refinement;
+  j.begin_object("refinement").value("ran", f.ran);
+  if (f.ran) {
+    j.value("knots", f.knots).value("outer_iterations", f.outer_iterations);
+    j.value("solver_iterations", f.solver_iterations).value("converged", f.converged);
+    j.value("surface_residuals", static_cast<long long>(f.surface_residuals));
+    j.value("surface_rms_before", f.surface_rms_before).value("surface_rms_after", f.surface_rms_after);
+    j.value("fixes", f.fixes_used).value("fix_outliers", f.fix_outliers).value("time_s", f.time_s, 3);
+    const DeadReckoningEstimate& e = f.estimate;
+    j.begin_object("estimate").value("dvl_scale_error", e.dvl_scale_error, 6);
+    j.value("heading_bias_deg", e.heading_bias_deg, 4);
+    j.value("heading_bias_start_deg", e.heading_bias_start_deg, 4);
+    j.value("heading_bias_end_deg", e.heading_bias_end_deg, 4);
+    j.value("deviation_cos_deg", e.deviation_cos_deg, 4).value("deviation_sin_deg", e.deviation_sin_deg, 4);
+    j.value("depth_offset", e.depth_offset, 4).value("velocity_bias_rms", e.velocity_bias_rms, 6);
+    j.end_object();
+  }
+  if (!r.dead_reckoning_truth.empty()) {
+    j.begin_object("truth");
+    for (const auto& [key, v] : r.dead_reckoning_truth) j.value(key.c_str(), v, 6);
+    j.end_object();
+  }
+  j.end_object();
   j.begin_object("time_s").value("submaps", r.times.submaps, 3).value("pairs", r.times.pairs, 3);
   j.value("registration", r.times.registration, 3).value("graph", r.times.graph, 3);
   j.value("evaluation", r.times.evaluation, 3).value("total", r.times.total, 3).end_object();
@@ -216,8 +239,8 @@ std::vector<std::string> write_run_outputs(const fs::path& dir, const Survey& su
     }
     f.commit();
   }
-  std::vector<std::vector<Eigen::Vector3d>> maps;
-  for (std::size_t i = 0; i < r.submaps.size(); ++i)
+  std::vector<std::vector<Eigen::Vector3d>> maps = r.refinement.world_points;  // per ping, if refined
+  for (std::size_t i = 0; i < r.submaps.size() && !r.refinement.ran; ++i)
     maps.push_back(world_points(r.submaps[i], r.T_world_submap_opt[i]));
   if (cfg.output.write_map) write_map_ply(dir / "map.ply", maps);
   if (!maps.empty()) write_dem_geotiff(dir / "dem.tif", maps, cfg.output.dem_cell_size, survey.geo);

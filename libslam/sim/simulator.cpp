@@ -28,6 +28,30 @@ std::vector<SurveyLine> lawn_mower(int n, double x0, double x1, double y0, doubl
   return lines;
 }
 
+// A ship's gyrocompass drifts less than an AUV's compass but has a speed error
+// (~cos heading, 0.4 deg at 8 kn); its log is noisier.
+DeadReckoningConfig ship_dead_reckoning() {
+  DeadReckoningConfig dr;
+  dr.heading_bias_walk = 0.005;
+  dr.deviation_cos = 0.4;
+  dr.deviation_sin = 0.0;
+  dr.velocity_noise = 0.05;
+  return dr;
+}
+
+// --drift and --bias applied to a scene's dead-reckoning errors.
+void scale_dead_reckoning(DeadReckoningConfig& dr, const SimulationConfig& c) {
+  if (!(c.drift_factor >= 0) || !(c.bias_factor >= 0))
+    throw InputError("drift and bias factors must be >= 0");
+  dr.heading_bias *= c.drift_factor * c.bias_factor;
+  dr.heading_bias_walk *= c.drift_factor;
+  dr.speed_scale_error *= c.drift_factor;
+  dr.velocity_noise *= c.drift_factor;
+  dr.deviation_cos *= c.drift_factor * c.bias_factor;
+  dr.deviation_sin *= c.drift_factor * c.bias_factor;
+  dr.velocity_random_walk *= c.drift_factor;
+}
+
 }  // namespace
 
 SimulatedSurvey simulate(const SimulationConfig& c) {
@@ -64,12 +88,7 @@ SimulatedSurvey simulate(const SimulationConfig& c) {
     sim.trajectory.turn_rate = 3;
     sim.ping_rate = full ? 4.0 : 3.0;
     sim.mbes.beams = full ? 256 : 128;
-    // A ship's gyrocompass drifts less than an AUV's compass but has a speed error
-    // (~cos heading, 0.4 deg at 8 kn); its log is noisier.
-    sim.dead_reckoning.heading_bias_walk = 0.005;
-    sim.dead_reckoning.deviation_cos = 0.4;
-    sim.dead_reckoning.deviation_sin = 0.0;
-    sim.dead_reckoning.velocity_noise = 0.05;
+    sim.dead_reckoning = ship_dead_reckoning();
   } else {
     throw InputError("unknown scene '" + c.scene + "' (expected pockmarks, pipeline, random or dem:FILE)");
   }
@@ -79,22 +98,13 @@ SimulatedSurvey simulate(const SimulationConfig& c) {
   } else if (c.noise != "default") {
     throw InputError("unknown noise '" + c.noise + "' (expected default or noisy)");
   }
-  DeadReckoningConfig& dr = sim.dead_reckoning;
-  if (!(c.drift_factor >= 0) || !(c.bias_factor >= 0))
-    throw InputError("drift and bias factors must be >= 0");
-  dr.heading_bias *= c.drift_factor * c.bias_factor;
-  dr.heading_bias_walk *= c.drift_factor;
-  dr.speed_scale_error *= c.drift_factor;
-  dr.velocity_noise *= c.drift_factor;
-  dr.deviation_cos *= c.drift_factor * c.bias_factor;
-  dr.deviation_sin *= c.drift_factor * c.bias_factor;
-  dr.velocity_random_walk *= c.drift_factor;
+  scale_dead_reckoning(sim.dead_reckoning, c);
 
   const TrueTrajectory truth = make_trajectory(sim.trajectory);
   Survey& s = sim.survey;
   s.name = c.scene + "-" + c.scale + "-seed" + std::to_string(c.seed);
   s.nav_truth = truth.nav;
-  s.nav = dead_reckon(truth.nav, dr, c.seed);
+  s.nav = dead_reckon(truth.nav, sim.dead_reckoning, c.seed);
 
   // Pings on survey lines only (the sonar is off in transits), at ping_rate.
   std::mt19937_64 rng(c.seed * 31337 + 11);
@@ -161,6 +171,16 @@ std::function<double(double, double)> simulated_seabed(const std::filesystem::pa
   if (!std::filesystem::is_directory(dir) || !read_simulation_config(dir, c)) return nullptr;
   auto terrain = std::make_shared<Terrain>(Terrain::scene(c.scene, c.seed));
   return [terrain](double x, double y) { return terrain->height(x, y); };
+}
+
+bool simulated_dead_reckoning(const std::filesystem::path& dir, DeadReckoningConfig& dr) {
+  SimulationConfig c;
+  if (!std::filesystem::is_directory(dir) || !read_simulation_config(dir, c)) return false;
+  if (c.scene == "random" || is_dem_scene(c.scene)) dr = draw_scene(c.scene, c.seed).dead_reckoning;
+  else if (c.scene == "pipeline") dr = ship_dead_reckoning();
+  else dr = DeadReckoningConfig{};
+  scale_dead_reckoning(dr, c);
+  return true;
 }
 
 }  // namespace slam

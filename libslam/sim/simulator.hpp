@@ -52,6 +52,10 @@ void write_simulation(const SimulatedSurvey& sim, const SimulationConfig& config
 /// Reads sim.yaml of a simulated survey directory; false if the file is absent.
 bool read_simulation_config(const std::filesystem::path& dir, SimulationConfig& config);
 
+/// The dead-reckoning error model a simulated survey directory was made with (rebuilt from
+/// its sim.yaml); false for any other survey.
+bool simulated_dead_reckoning(const std::filesystem::path& dir, DeadReckoningConfig& config);
+
 /// The true seabed height h(x, y) of a simulated survey directory (rebuilt from its
 /// sim.yaml), or an empty function for any other survey.
 std::function<double(double, double)> simulated_seabed(const std::filesystem::path& dir);
