@@ -1,0 +1,66 @@
+// The refinement inside the pipeline: on a small pockmarks survey the refined navigation
+// is closer to the truth than the submap graph's; its configuration block is checked at load.
+#include <gtest/gtest.h>
+
+#include "config/config_yaml.hpp"
+#include "core/error.hpp"
+#include "eval/trajectory_error.hpp"
+#include "pipeline/pipeline.hpp"
+#include "sim/simulator.hpp"
+
+namespace slam {
+namespace {
+
+double nav_ate(const std::vector<NavSample>& nav, const std::vector<NavSample>& truth) {
+  std::vector<Eigen::Vector3d> a, b;
+  for (std::size_t i = 0; i < nav.size(); ++i) {
+    a.emplace_back(nav[i].x, nav[i].y, -nav[i].depth);
+    b.emplace_back(truth[i].x, truth[i].y, -truth[i].depth);
+  }
+  return trajectory_error(a, b).ate_rms;
+}
+
+TEST(PipelineRefinement, RefinedNavigationBeatsTheSubmapGraph) {
+  SimulationConfig sc;
+  sc.seed = 13;
+  const SimulatedSurvey sim = simulate(sc);
+  PipelineConfig cfg;
+  cfg.refinement.enabled = true;
+  const PipelineResult r = run_pipeline(sim.survey, cfg, nullptr);
+  ASSERT_TRUE(r.refinement.ran) << "solution check: " << r.solution_check.reason;
+  // The same survey through the submap graph alone.
+  PipelineConfig off = cfg;
+  off.refinement.enabled = false;
+  const PipelineResult g = run_pipeline(sim.survey, off, nullptr);
+  const double dr = nav_ate(sim.survey.nav, *sim.survey.nav_truth);
+  const double graph = nav_ate(g.nav_corrected, *sim.survey.nav_truth);
+  const double refined = nav_ate(r.nav_corrected, *sim.survey.nav_truth);
+  EXPECT_LT(refined, 0.75 * graph) << "DR " << dr << " m, graph " << graph << " m, refined " << refined << " m";
+  EXPECT_NEAR(r.metrics_optimized.nav_ate.ate_rms, refined, 1e-9);  // the metrics use it
+  // Every submap point placed by its own ping: the refined map has as many points.
+  ASSERT_EQ(r.refinement.world_points.size(), r.submaps.size());
+  for (std::size_t i = 0; i < r.submaps.size(); ++i)
+    EXPECT_EQ(r.refinement.world_points[i].size(), r.submaps[i].cloud.size());
+}
+
+TEST(RefinementConfig, LossIsParsedIntoItsEnumWithTheAllowedValuesInTheError) {
+  EXPECT_EQ(load_pipeline_config("", {"refinement.loss=huber"}).refinement.loss, RefineLoss::kHuber);
+  try {
+    load_pipeline_config("", {"refinement.loss=tukey"});
+    FAIL() << "accepted an unknown loss";
+  } catch (const ConfigError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("refinement.loss"), std::string::npos) << m;
+    EXPECT_NE(m.find("allowed: huber, cauchy"), std::string::npos) << m;
+  }
+  EXPECT_THROW(load_pipeline_config("", {"refinement.knot_spacing=0"}), ConfigError);
+  EXPECT_THROW(load_pipeline_config("", {"refinement.min_correspondence=5"}), ConfigError);
+  EXPECT_THROW(load_pipeline_config("", {"refinement.knots=3"}), ConfigError);
+  // Written back as it was read.
+  const PipelineConfig c = load_pipeline_config("", {"refinement.enabled=true", "refinement.loss=huber"});
+  const std::string yaml = pipeline_config_yaml(c);
+  EXPECT_NE(yaml.find("loss: huber"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace slam
