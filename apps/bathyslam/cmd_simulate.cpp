@@ -1,5 +1,5 @@
 // bathyslam simulate --scene pockmarks|pipeline|random|dem:FILE --out DIR [--seed N] [--scale small|full]
-//                    [--drift F] [--bias F] [--noise default|noisy]
+//                    [--drift F] [--bias F] [--noise default|noisy] [--fixes none|usbl]
 #include <chrono>
 #include <filesystem>
 #include <iostream>
@@ -33,6 +33,9 @@ RegisterCommand reg("simulate", "Simulate a survey with known truth (interchange
                  "multiply only the systematic heading errors (compass bias, deviation) by this");
   sub.add_option("--noise", cfg->noise, "default | noisy (3 % spikes, 2 % water-column clutter)")
       ->check(CLI::IsMember({"default", "noisy"}));
+  sub.add_option("--fixes", cfg->fixes,
+                 "none | usbl (fixes.csv: USBL fixes every 5 s, 1 % of slant range, 5 % outliers, gaps)")
+      ->check(CLI::IsMember({"none", "usbl"}));
   return [cfg, out]() {
     const auto t0 = std::chrono::steady_clock::now();
     // A DEM is named by its absolute path: sim.yaml must rebuild the seabed from anywhere.

@@ -3,6 +3,7 @@
 // GSF) and the simulator produce this; the pipeline consumes it.
 // Semantics follow docs/formats.md.
 #include <Eigen/Geometry>
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
@@ -36,6 +37,14 @@ struct Ping {
   std::vector<Beam> beams;
 };
 
+/// An absolute position fix of the vehicle reference point (USBL, LBL, GNSS): fixes.csv.
+struct PositionFix {
+  double time = 0;                  ///< [s]
+  double x = 0, y = 0;              ///< [m] local east, north
+  double depth = std::nan("");      ///< [m] below the surface; NaN: horizontal only
+  double sigma_h = 1, sigma_v = 1;  ///< [m] per horizontal axis; vertical
+};
+
 /// Georeference of the local x, y frame. Local x, y are UTM easting/northing minus
 /// the UTM coordinates of (origin_lat, origin_lon) in the given zone.
 struct GeoReference {
@@ -54,6 +63,7 @@ struct Survey {
   GeoReference geo;
   bool nav_latlon = false;           ///< nav.csv was given in lat/lon (export it so too)
   std::optional<std::vector<NavSample>> nav_truth;  ///< simulated surveys only
+  std::vector<PositionFix> fixes;    ///< absolute fixes (fixes.csv), often none
 
   std::size_t sounding_count(bool valid_only = true) const;
 };

@@ -12,6 +12,7 @@
 #include "core/progress.hpp"
 #include "core/text_format.hpp"
 #include "io/csv_reader.hpp"
+#include "io/fixes_csv.hpp"
 #include "io/plausibility.hpp"
 
 namespace slam {
@@ -192,6 +193,7 @@ Survey read_survey_dir(const fs::path& dir, std::ostream* log) {
                               " rows), not the nav.csv time span [" + fixed(t0, 3) + ", " +
                               fixed(t1, 3) + "]: a truncated or stale ground truth");
   }
+  if (fs::exists(dir / "fixes.csv")) s.fixes = read_fixes_csv(dir / "fixes.csv");
   if (log)
     for (const GateReport* g : {&nav_gates, &ping_gates, &truth_gates})
       if (g->total() > 0) *log << "warning: " << g->summary() << "\n";
@@ -232,7 +234,8 @@ void write_nav_csv(const fs::path& file, const std::vector<NavSample>& nav, bool
 
 const std::vector<std::string>& survey_dir_files() {
   static const std::vector<std::string> files = {"survey.yaml",   "nav.csv",  "pings.csv",
-                                                  "nav_truth.csv", "sim.yaml", "spikes.csv"};
+                                                  "nav_truth.csv", "sim.yaml", "spikes.csv",
+                                                  "fixes.csv"};
   return files;
 }
 
@@ -250,6 +253,7 @@ void write_survey_dir(const Survey& survey, const fs::path& dir) {
   }
   write_nav_csv(dir / "nav.csv", survey.nav, survey.nav_latlon, survey.geo);
   if (survey.nav_truth) write_nav_csv(dir / "nav_truth.csv", *survey.nav_truth, false, survey.geo);
+  if (!survey.fixes.empty()) write_fixes_csv(dir / "fixes.csv", survey.fixes);
   AtomicFile out(dir / "pings.csv");
   auto& os = out.stream();
   os << "ping,time,beam,along,across,depth,flag\n";

@@ -11,14 +11,18 @@
 namespace slam::refine_detail {
 
 /// Sounding to surface: a sounding of swath b, placed by its own ping's pose, against the
-/// local plane of swath a at a sounding of a placed by its ping's pose:
-///   r = n . (P_b - P_a) / sigma
-/// n is the plane normal of a's neighbourhood at the last outer iteration (held fixed
-/// during the solve), sigma^2 = n^T (S_a + S_b) n + surface_sigma^2 from the sonar noise.
+/// local plane of swath a, carried by the pose of the ping of a's sounding nearest to it:
+///   r = n . (P_b - P_a - o) / sigma
+/// n and the centroid c of a's neighbourhood come from the last outer iteration and are held
+/// during the solve; o = c - P_a then, so the plane passes through the neighbourhood's
+/// centroid, not through one noisy sounding (whose noise would otherwise pull the swaths
+/// towards sounding-on-sounding alignment of their ping patterns), and moves with a's ping.
+/// sigma^2 = n^T (S_a / k + S_b) n + surface_sigma^2 from the sonar noise (k neighbours).
 /// Parameter blocks: a's knots k, k+1; b's knots k, k+1 (distinct from a's); deviation.
 struct SurfaceResidual {
   KnotInterp wa, wb;
   Eigen::Vector3d qa, qb, n;
+  Eigen::Vector3d offset = Eigen::Vector3d::Zero();  ///< o [m], world frame
   double inv_sigma = 1;
 
   template <class T>
@@ -26,7 +30,8 @@ struct SurfaceResidual {
     T pa[3], pb[3];
     place_point(wa, a0, a1, dev, qa, pa);
     place_point(wb, b0, b1, dev, qb, pb);
-    r[0] = (T(n.x()) * (pb[0] - pa[0]) + T(n.y()) * (pb[1] - pa[1]) + T(n.z()) * (pb[2] - pa[2])) *
+    r[0] = (T(n.x()) * (pb[0] - pa[0] - offset.x()) + T(n.y()) * (pb[1] - pa[1] - offset.y()) +
+            T(n.z()) * (pb[2] - pa[2] - offset.z())) *
            T(inv_sigma);
     return true;
   }

@@ -22,7 +22,7 @@ struct RefinementConfig {
   /// matches soundings to the wrong side of a slope and biases the scale).
   double max_correspondence = 1.5;
   double min_correspondence = 0.5;
-  int normal_neighbors = 10;       ///< [-] neighbours of the surface point for its normal
+  int normal_neighbors = 30;       ///< [-] neighbours of the surface point for its plane
   RefineLoss loss = RefineLoss::kCauchy;
   double loss_scale = 3.0;         ///< [sigma] residuals are whitened, so in standard deviations
   double surface_sigma = 0.02;     ///< [m] added in quadrature to the sonar noise (plane model)

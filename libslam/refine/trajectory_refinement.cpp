@@ -41,10 +41,17 @@ std::vector<Eigen::Vector3d> vehicle_points(const Submap& m, const Survey& surve
   return q;
 }
 
-// Unit normal (z up) of the k neighbours of `centre` in `tree`, or zero if they do not form
-// a surface (fewer than 5 found, or no dominant plane).
-Eigen::Vector3d surface_normal(const KdTree& tree, const std::vector<Eigen::Vector3d>& pts,
-                               const Eigen::Vector3d& centre, int k, double max_radius) {
+struct LocalPlane {
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero();  ///< unit, z up; zero: no surface
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  int neighbours = 0;
+};
+
+// Plane of the k neighbours of `centre` in `tree`; no normal if they do not form a surface
+// (fewer than 5 found, or no dominant plane).
+LocalPlane local_plane(const KdTree& tree, const std::vector<Eigen::Vector3d>& pts,
+                       const Eigen::Vector3d& centre, int k, double max_radius) {
+  LocalPlane out;
   std::vector<int> idx(k);
   std::vector<double> d2(k);
   const int found = tree.knn(centre, k, idx.data(), d2.data());
@@ -52,16 +59,19 @@ Eigen::Vector3d surface_normal(const KdTree& tree, const std::vector<Eigen::Vect
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   for (int i = 0; i < found; ++i)
     if (d2[i] <= max_radius * max_radius) mean += pts[idx[i]], ++used;
-  if (used < 5) return Eigen::Vector3d::Zero();
+  if (used < 5) return out;
   mean /= used;
   Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
   for (int i = 0; i < found; ++i)
     if (d2[i] <= max_radius * max_radius) C += (pts[idx[i]] - mean) * (pts[idx[i]] - mean).transpose();
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(C);
   const Eigen::Vector3d ev = es.eigenvalues();  // ascending
-  if (!(ev[1] > 0) || ev[0] > 0.3 * ev[1]) return Eigen::Vector3d::Zero();
-  Eigen::Vector3d n = es.eigenvectors().col(0);
-  return n.z() < 0 ? -n : n;
+  if (!(ev[1] > 0) || ev[0] > 0.3 * ev[1]) return out;
+  const Eigen::Vector3d n = es.eigenvectors().col(0);
+  out.normal = n.z() < 0 ? -n : n;
+  out.centroid = mean;
+  out.neighbours = used;
+  return out;
 }
 
 Eigen::Matrix3d world_covariance(const Eigen::Vector3d& q, double yaw, const PointNoiseConfig& noise) {
@@ -134,12 +144,13 @@ RefinementResult refine_trajectory(const Survey& survey, const std::vector<Subma
         c.ping_b = submaps[b].ping_of_point[ib];
         const KnotInterp &wa = ping_w[c.ping_a], &wb = ping_w[c.ping_b];
         if (std::abs(wa.k - wb.k) <= 1) continue;  // would share a knot block (same stretch)
-        const Eigen::Vector3d nrm = surface_normal(*tree[a], world[a], world[a][ia],
-                                                   cfg.normal_neighbors, 4 * cfg.max_correspondence);
-        if (nrm.isZero()) continue;
-        const Eigen::Matrix3d S = world_covariance(q[a][ia], wa.yaw_dr, noise) +
+        const LocalPlane plane = local_plane(*tree[a], world[a], world[a][ia], cfg.normal_neighbors,
+                                             4 * cfg.max_correspondence);
+        if (plane.neighbours == 0) continue;
+        const Eigen::Vector3d& nrm = plane.normal;
+        const Eigen::Matrix3d S = world_covariance(q[a][ia], wa.yaw_dr, noise) / plane.neighbours +
                                   world_covariance(q[b][ib], wb.yaw_dr, noise);
-        c.residual = {wa, wb, q[a][ia], q[b][ib], nrm,
+        c.residual = {wa, wb, q[a][ia], q[b][ib], nrm, plane.centroid - world[a][ia],
                       1.0 / std::sqrt(nrm.dot(S * nrm) + cfg.surface_sigma * cfg.surface_sigma)};
         per_job[j].push_back(c);
       }
@@ -211,6 +222,7 @@ RefinementResult refine_trajectory(const Survey& survey, const std::vector<Subma
       problem.AddResidualBlock(refine_detail::DepthResidual::Create(cfg.depth_sigma), nullptr,
                                model.knot[k].data(), &model.depth_offset);
     for (const AbsoluteFix& f : fixes) {
+      if (f.time < survey.nav.front().time || f.time > survey.nav.back().time) continue;
       refine_detail::FixResidual r;
       r.w = model.at(f.time);
       r.fix = {f.x, f.y, std::isnan(f.depth) ? 0.0 : -f.depth};

@@ -22,13 +22,8 @@
 
 namespace slam {
 
-/// An absolute position fix of the vehicle reference point.
-struct AbsoluteFix {
-  double time = 0;                     ///< [s]
-  double x = 0, y = 0;                 ///< [m] local east, north
-  double depth = std::nan("");         ///< [m] below the surface; NaN: horizontal only
-  double sigma_h = 1, sigma_v = 1;     ///< [m] per horizontal axis; vertical
-};
+/// Absolute fixes are the survey's (core/survey.hpp, fixes.csv).
+using AbsoluteFix = PositionFix;
 
 /// Estimated dead-reckoning error parameters (in the conventions of sim/dead_reckoning.hpp).
 struct DeadReckoningEstimate {

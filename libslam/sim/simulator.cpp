@@ -10,6 +10,7 @@
 #include "core/error.hpp"
 #include "io/survey_csv.hpp"
 #include "sim/random_scene.hpp"
+#include "sim/usbl_fixes.hpp"
 
 namespace slam {
 namespace {
@@ -105,6 +106,14 @@ SimulatedSurvey simulate(const SimulationConfig& c) {
   s.name = c.scene + "-" + c.scale + "-seed" + std::to_string(c.seed);
   s.nav_truth = truth.nav;
   s.nav = dead_reckon(truth.nav, sim.dead_reckoning, c.seed);
+  if (c.fixes == "usbl") {
+    UsblConfig u;
+    const UsblFixes f = simulate_usbl_fixes(truth.nav, u, c.seed);
+    s.fixes = f.fixes;
+    sim.fix_outliers = f.outliers;
+  } else if (c.fixes != "none") {
+    throw InputError("unknown fixes '" + c.fixes + "' (expected none or usbl)");
+  }
 
   // Pings on survey lines only (the sonar is off in transits), at ping_rate.
   std::mt19937_64 rng(c.seed * 31337 + 11);
@@ -136,6 +145,8 @@ void write_simulation(const SimulatedSurvey& sim, const SimulationConfig& c,
              << "scene: " << c.scene << "\nscale: " << c.scale << "\nseed: " << c.seed
              << "\ndrift_factor: " << c.drift_factor << "\nbias_factor: " << c.bias_factor << "\n";
   if (c.noise != "default") y.stream() << "noise: " << c.noise << "\n";
+  if (c.fixes != "none")
+    y.stream() << "fixes: " << c.fixes << "\nfix_outliers: " << sim.fix_outliers << "\n";
   if (!sim.drawn.empty()) {
     y.stream() << "# what the scene drew (docs/simulator.md); the seabed is rebuilt from scene + seed\ndrawn:\n";
     for (const auto& [key, value] : sim.drawn) y.stream() << "  " << key << ": " << value << "\n";
@@ -160,6 +171,7 @@ bool read_simulation_config(const std::filesystem::path& dir, SimulationConfig& 
     if (n["drift_factor"]) c.drift_factor = n["drift_factor"].as<double>();
     if (n["bias_factor"]) c.bias_factor = n["bias_factor"].as<double>();
     if (n["noise"]) c.noise = n["noise"].as<std::string>();
+    if (n["fixes"]) c.fixes = n["fixes"].as<std::string>();
   } catch (const YAML::Exception& e) {
     throw InputError::at_line(file.string(), e.mark.line + 1, e.msg);
   }

@@ -28,6 +28,9 @@ struct SimulationConfig {
   double bias_factor = 1.0;
   /// default | noisy: 10x the spikes (3 % of beams) plus 2 % water-column clutter
   std::string noise = "default";
+  /// none | usbl: absolute fixes in fixes.csv (sim/usbl_fixes.hpp): every 5 s, 1 % of the
+  /// slant range from a ship near the AUV, 5 % outliers, three gaps
+  std::string fixes = "none";
 };
 
 struct SimulatedSurvey {
@@ -40,6 +43,7 @@ struct SimulatedSurvey {
   double ping_rate = 1;             ///< [Hz]
   /// What a random or dem scene drew (written to sim.yaml under `drawn:`); empty otherwise.
   std::vector<std::pair<std::string, std::string>> drawn;
+  std::size_t fix_outliers = 0;     ///< fixes.csv rows made outliers (--fixes usbl)
 };
 
 SimulatedSurvey simulate(const SimulationConfig& config);

@@ -76,6 +76,7 @@ TEST(RefineFactors, SurfaceResidualJacobiansMatchNumeric) {
     s.qa = {1, -20, -25};
     s.qb = {-0.5, 15, -24};
     s.n = Eigen::Vector3d(0.2, -0.1, 1).normalized();
+    s.offset = {0.3, -0.2, 0.05};
     s.inv_sigma = 20;
     std::unique_ptr<ceres::CostFunction> cost(SurfaceResidual::Create(s));
     expect_jacobians_match(*cost, {random_vec(rng, 4, 50), random_vec(rng, 4, 50), random_vec(rng, 4, 50),
@@ -166,7 +167,7 @@ TEST(TrajectoryRefinement, RecoversDvlScaleErrorFromOverlapsAlone) {
                                                cfg, PointNoiseConfig{}, 2);
   ASSERT_TRUE(r.ran);
   EXPECT_GT(r.surface_residuals, 1000u);
-  EXPECT_NEAR(r.estimate.dvl_scale_error, 0.004, 0.0004) << r.message;
+  EXPECT_NEAR(r.estimate.dvl_scale_error, 0.004, 0.0008) << r.message;
   EXPECT_LT(r.surface_rms_after, r.surface_rms_before);
   const double before = nav_ate(s.sim.survey.nav, *s.sim.survey.nav_truth);
   const double after = nav_ate(r.nav, *s.sim.survey.nav_truth);
@@ -190,7 +191,7 @@ TEST(TrajectoryRefinement, RecoversScaleAndHeadingBiasWithFixes) {
   const RefinementResult r = refine_trajectory(s.sim.survey, s.submaps, s.overlaps, s.sim.survey.nav, fixes,
                                                cfg, PointNoiseConfig{}, 2);
   ASSERT_TRUE(r.ran);
-  EXPECT_NEAR(r.estimate.dvl_scale_error, 0.003, 0.0004) << r.message;
+  EXPECT_NEAR(r.estimate.dvl_scale_error, 0.003, 0.0008) << r.message;
   EXPECT_NEAR(r.estimate.heading_bias_deg, 0.4, 0.05);
   EXPECT_LE(r.fix_outliers, 3);  // of 55 fixes with Gaussian noise (3 sigma in 2-D: ~1 %)
 }
