@@ -25,6 +25,7 @@ void json_metrics(JsonWriter& j, const char* name, const MapMetrics& m) {
   if (m.has_truth) {
     j.value("submap_ate_rms", m.submap_ate.ate_rms).value("submap_ate_max", m.submap_ate.ate_max);
     j.value("nav_ate_rms", m.nav_ate.ate_rms).value("nav_ate_max", m.nav_ate.ate_max);
+    j.value("nav_ate_rms_unaligned", m.nav_ate.ate_rms_unaligned);
   }
   if (m.has_height) j.value("height_rms", m.height.rms).value("height_mean", m.height.mean);
   j.end_object();
