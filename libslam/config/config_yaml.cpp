@@ -123,6 +123,15 @@ template <class V> void fields(V& v, ExportConfig& c) {
 template <class V> void fields(V& v, ConsistencyConfig& c) {
   v("cell_size", c.cell_size), v("mode", c.mode);
 }
+template <class V> void fields(V& v, UncertaintyConfig& c) {
+  v("enabled", c.enabled), v("platform", c.platform), v("sound_speed", c.sound_speed);
+  v("sound_speed_sigma", c.sound_speed_sigma);
+  v("surface_sound_speed_sigma", c.surface_sound_speed_sigma);
+  v("heave_sigma", c.heave_sigma), v("vertical_reference_sigma", c.vertical_reference_sigma);
+  v("water_level_sigma", c.water_level_sigma);
+  v("grid_outlier_gate", c.grid_outlier_gate), v("write_soundings", c.write_soundings);
+  v("write_bag", c.write_bag);
+}
 template <class V> void fields(V& v, PipelineConfig& c) {
   v("num_threads", c.num_threads), v("refine_passes", c.refine_passes);
   v.section("submaps", c.submaps), v.section("spike_filter", c.spike_filter);
@@ -131,7 +140,7 @@ template <class V> void fields(V& v, PipelineConfig& c) {
   v.section("coarse", c.coarse), v.section("point_noise", c.point_noise);
   v.section("validation", c.validation), v.section("odometry", c.odometry);
   v.section("graph", c.graph), v.section("output", c.output);
-  v.section("evaluation", c.evaluation);
+  v.section("evaluation", c.evaluation), v.section("uncertainty", c.uncertainty);
 }
 
 // ---- Reading. ---------------------------------------------------------------------
@@ -357,6 +366,7 @@ PipelineConfig load_pipeline_config(const std::filesystem::path& file,
   if (config.output.dem_cell_size <= 0) throw ConfigError("output.dem_cell_size", "must be positive");
   validate(config.filters);
   validate(config.point_noise);
+  validate(config.uncertainty);
   if (config.coarse.cell_size <= 0) throw ConfigError("coarse.cell_size", "must be positive");
   if (config.validation.vote_distance <= 0)
     throw ConfigError("validation.vote_distance", "must be positive");

@@ -319,6 +319,16 @@ void IncrementalMapper::evaluate(const std::function<double(double, double)>& se
   out_.metrics_truth = m.truth;
 }
 
+void IncrementalMapper::estimate_uncertainty(const std::function<double(double, double)>& seabed) {
+  if (!cfg_.uncertainty.enabled) return;
+  const UncertaintyInputs in{cfg_.graph, cfg_.point_noise, cfg_.uncertainty,
+                             cfg_.output.dem_cell_size, cfg_.num_threads};
+  out_.uncertainty = slam::estimate_uncertainty(survey_, set_.submaps, graph_, T_dr_,
+                                                out_.T_world_submap_opt,
+                                                out_.solution_check.passed, in, seabed);
+  if (!out_.uncertainty.computed) out_.warnings.push_back("uncertainty: " + out_.uncertainty.message);
+}
+
 PipelineResult IncrementalMapper::take_result() {
   out_.submaps = std::move(set_.submaps);
   return std::move(out_);

@@ -41,6 +41,9 @@ class IncrementalMapper {
   void correct_navigation();
   /// 5. Dead-reckoning, optimised and (simulated surveys) true maps scored side by side.
   void evaluate(const std::function<double(double, double)>& seabed);
+  /// 6. With uncertainty.enabled: pose marginals of the final graph and of dead reckoning,
+  ///    THU/TVU per sounding, the grid with uncertainty, S-44 (uncertainty/survey_uncertainty).
+  void estimate_uncertainty(const std::function<double(double, double)>& seabed);
 
   /// The result so far (moves the submaps out: call last).
   PipelineResult take_result();

@@ -39,6 +39,10 @@ PipelineResult run_pipeline(const Survey& survey, const PipelineConfig& cfg, con
   t0 = Clock::now();
   mapper.evaluate(seabed);
   times.evaluation = since(t0);
+
+  t0 = Clock::now();
+  mapper.estimate_uncertainty(seabed);  // 6. THU/TVU, grid, S-44 (uncertainty.enabled)
+  times.uncertainty = since(t0);
   times.total = since(t_start);
   return mapper.take_result();
 }

@@ -14,11 +14,13 @@
 #include "pipeline/pipeline_config.hpp"
 #include "pipeline/solution_check.hpp"
 #include "posegraph/loop_injection.hpp"
+#include "uncertainty/survey_uncertainty.hpp"
 
 namespace slam {
 
 struct StageTimes {
   double submaps = 0, pairs = 0, registration = 0, graph = 0, evaluation = 0, total = 0;  ///< [s]
+  double uncertainty = 0;  ///< [s]
 };
 
 struct PipelineResult {
@@ -33,6 +35,7 @@ struct PipelineResult {
   std::size_t spikes_removed = 0;
   FilterReport filters;                             ///< what each filter stage removed
   MapMetrics metrics_dr, metrics_optimized, metrics_truth;  ///< truth: simulated surveys only
+  UncertaintyResult uncertainty;                    ///< uncertainty.enabled: THU/TVU, grid, S-44
   StageTimes times;
   std::vector<std::string> warnings;                 ///< e.g. "no overlapping pairs found"
 };

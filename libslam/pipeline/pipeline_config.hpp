@@ -12,6 +12,7 @@
 #include "registration/registration.hpp"
 #include "submap/point_noise.hpp"
 #include "submap/submap.hpp"
+#include "uncertainty/uncertainty_config.hpp"
 
 namespace slam {
 
@@ -101,6 +102,7 @@ struct PipelineConfig {
   PoseGraphOptions graph;
   ExportConfig output;
   ConsistencyConfig evaluation;
+  UncertaintyConfig uncertainty;  ///< THU/TVU per sounding, grid, S-44, dem.bag
   int num_threads = 2;  ///< for every parallel stage, 1..kMaxThreads; answers do not depend on it
   /// After the incremental pass, register every pair again from the solved graph's poses
   /// and re-solve, this many times (large drift: the first predictions were metres off).

@@ -59,40 +59,48 @@ Eigen::Matrix3d dead_reckoning_covariance(double d, const Eigen::Vector3d& lever
   return C;
 }
 
+SubmapPingFrames submap_ping_frames(const Submap& m, const Survey& survey,
+                                    const std::vector<NavSample>& nav) {
+  const std::size_t first = m.span.first_ping, last = m.span.last_ping;
+  SubmapPingFrames f;
+  f.track_from_anchor.assign(last - first + 1, 0.0);
+  f.T_submap_vehicle.resize(last - first + 1);
+  const Eigen::Isometry3d T_submap_world = m.T_world_submap.inverse();
+  Eigen::Vector2d prev(0, 0);
+  for (std::size_t k = first; k <= last; ++k) {
+    const NavSample v = interpolate_nav(nav, survey.pings[k].time);
+    const Eigen::Vector2d xy(v.x, v.y);
+    if (k > first) f.track_from_anchor[k - first] = f.track_from_anchor[k - first - 1] + (xy - prev).norm();
+    prev = xy;
+    f.T_submap_vehicle[k - first] = T_submap_world * vehicle_pose(v);
+  }
+  const double s_anchor = f.track_from_anchor[m.span.anchor_ping - first];
+  for (double& s : f.track_from_anchor) s -= s_anchor;
+  return f;
+}
+
 void attach_point_covariances(Submap& m, const Survey& survey, const std::vector<NavSample>& nav,
                               const PointNoiseConfig& c) {
   const std::size_t n = m.cloud.size();
   if (m.ping_of_point.size() != n)
     throw InputError("submap " + std::to_string(m.span.id) +
                      ": ping of every point is needed for point covariances");
-  // Track distance of every ping of the span from the anchor ping, and T_submap_vehicle.
+  const SubmapPingFrames frames = submap_ping_frames(m, survey, nav);
   const std::size_t first = m.span.first_ping, last = m.span.last_ping;
-  std::vector<double> s(last - first + 1, 0.0);
-  std::vector<Eigen::Isometry3d> T_submap_vehicle(s.size());
-  const Eigen::Isometry3d T_submap_world = m.T_world_submap.inverse();
-  Eigen::Vector2d prev(0, 0);
-  for (std::size_t k = first; k <= last; ++k) {
-    const NavSample v = interpolate_nav(nav, survey.pings[k].time);
-    const Eigen::Vector2d xy(v.x, v.y);
-    if (k > first) s[k - first] = s[k - first - 1] + (xy - prev).norm();
-    prev = xy;
-    T_submap_vehicle[k - first] = T_submap_world * vehicle_pose(v);
-  }
-  const double s_anchor = s[m.span.anchor_ping - first];
   m.cloud.sensor_covariances.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const std::size_t k = m.ping_of_point[i];
     if (k < first || k > last)
       throw InputError("submap " + std::to_string(m.span.id) + ": point " + std::to_string(i) +
                        " names ping " + std::to_string(k) + " outside the submap");
-    const Eigen::Isometry3d& T = T_submap_vehicle[k - first];
+    const Eigen::Isometry3d& T = frames.T_submap_vehicle[k - first];
     const Eigen::Vector3d& p = m.cloud.points[i];
     const Eigen::Matrix3d R = T.linear();
     const Eigen::Vector3d p_vehicle = R.transpose() * (p - T.translation());
     Eigen::Vector3d lever = p - T.translation();
     lever.z() = 0;
     m.cloud.sensor_covariances[i] = R * sonar_covariance(p_vehicle, c) * R.transpose() +
-                                    dead_reckoning_covariance(s[k - first] - s_anchor, lever, c);
+                                    dead_reckoning_covariance(frames.track_from_anchor[k - first], lever, c);
   }
 }
 

@@ -15,7 +15,7 @@
 // A constant heading bias or compass deviation turns the whole submap rigidly and is not
 // part of it: the pose graph estimates that. Defaults match the simulator's DVL/INS
 // (sim/dead_reckoning.hpp at 1.5 m/s, 5 Hz) and sonar (sim/mbes_model.hpp).
-#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <string>
 #include <vector>
 
@@ -66,6 +66,16 @@ Eigen::Matrix3d sonar_covariance(const Eigen::Vector3d& p_vehicle, const PointNo
 /// frame).
 Eigen::Matrix3d dead_reckoning_covariance(double d, const Eigen::Vector3d& lever_submap,
                                           const PointNoiseConfig& config);
+
+/// The vehicle pose of every ping of a submap's span in the submap frame, and its track
+/// distance from the anchor ping [m] (negative before it), from the navigation `nav` the
+/// submap was built with. Index k - span.first_ping.
+struct SubmapPingFrames {
+  std::vector<double> track_from_anchor;            ///< [m]
+  std::vector<Eigen::Isometry3d> T_submap_vehicle;
+};
+SubmapPingFrames submap_ping_frames(const Submap& submap, const Survey& survey,
+                                    const std::vector<NavSample>& nav);
 
 /// Fills submap.cloud.sensor_covariances (one per point: sonar + dead reckoning, submap
 /// frame) from the pings in `submap.ping_of_point` and the navigation `nav` the cloud was

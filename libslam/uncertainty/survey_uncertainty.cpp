@@ -1,0 +1,210 @@
+#include "uncertainty/survey_uncertainty.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "uncertainty/horizontal_95.hpp"
+
+namespace slam {
+namespace {
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(q * static_cast<double>(v.size() - 1));
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+double median(std::vector<double> v) { return quantile(std::move(v), 0.5); }
+
+template <class T> double median_of(const std::vector<T>& v) {
+  return median(std::vector<double>(v.begin(), v.end()));
+}
+
+// The graph of dead reckoning: the same nodes at their DR poses, only the odometry edges.
+PoseGraph dead_reckoning_graph(const PoseGraph& graph, const std::vector<Eigen::Isometry3d>& T_dr) {
+  PoseGraph g = graph;
+  for (std::size_t i = 0; i < g.nodes.size() && i < T_dr.size(); ++i) g.nodes[i].T_world_node = T_dr[i];
+  for (PoseGraphEdge& e : g.edges) e.enabled = e.enabled && !e.is_loop;
+  return g;
+}
+
+// Per-sounding errors against the truth: the same sounding placed with the true navigation
+// (T_world_vehicle_truth * T_world_vehicle_dr^-1 applied to its DR world position), in the
+// gauge of the covariances: the truth moved rigidly so that the fixed first submap is where
+// the solution holds it (its own dead-reckoning error is not part of the stated uncertainty).
+struct TruthErrors {
+  std::vector<std::vector<float>> h, v;  // per submap, per sounding [m]
+};
+
+TruthErrors truth_errors(const Survey& survey, const std::vector<Submap>& submaps,
+                         const std::vector<Eigen::Isometry3d>& T_dr,
+                         const std::vector<Eigen::Isometry3d>& T_est,
+                         const std::function<double(double, double)>& seabed, int threads) {
+  TruthErrors t;
+  const std::size_t n = submaps.size();
+  const double t0 = submaps[0].anchor_time;
+  const Eigen::Isometry3d T_gauge =
+      T_dr[0] * vehicle_pose(interpolate_nav(survey.nav, t0)).inverse() *
+      vehicle_pose(interpolate_nav(*survey.nav_truth, t0)) * T_dr[0].inverse();
+  const Eigen::Isometry3d T_gauge_inv = T_gauge.inverse();
+  t.h.resize(n), t.v.resize(n);
+#pragma omp parallel for num_threads(threads) schedule(dynamic)
+  for (std::size_t s = 0; s < n; ++s) {
+    const Submap& m = submaps[s];
+    std::vector<Eigen::Isometry3d> fix(m.span.last_ping - m.span.first_ping + 1);
+    for (std::size_t k = m.span.first_ping; k <= m.span.last_ping; ++k) {
+      const double time = survey.pings[k].time;
+      fix[k - m.span.first_ping] = vehicle_pose(interpolate_nav(*survey.nav_truth, time)) *
+                                   vehicle_pose(interpolate_nav(survey.nav, time)).inverse();
+    }
+    t.h[s].resize(m.cloud.size()), t.v[s].resize(m.cloud.size());
+    for (std::size_t i = 0; i < m.cloud.size(); ++i) {
+      const Eigen::Vector3d& p = m.cloud.points[i];
+      const Eigen::Vector3d p_true =
+          T_gauge_inv * (fix[m.ping_of_point[i] - m.span.first_ping] * (T_dr[s] * p));
+      const Eigen::Vector3d p_est = T_est[s] * p;
+      t.h[s][i] = static_cast<float>((p_est - p_true).head<2>().norm());
+      const double z_true = seabed ? seabed(p_true.x(), p_true.y()) : p_true.z();
+      t.v[s][i] = static_cast<float>(std::abs(p_est.z() - z_true));
+    }
+  }
+  return t;
+}
+
+Coverage sounding_coverage(const std::vector<SoundingUncertainty>& u, const TruthErrors& e) {
+  Coverage c;
+  std::size_t in_h = 0, in_v = 0;
+  std::vector<double> thu, tvu, eh, ev, rh, rv;
+  for (std::size_t s = 0; s < u.size(); ++s)
+    for (std::size_t i = 0; i < u[s].thu.size(); ++i) {
+      ++c.samples;
+      in_h += e.h[s][i] <= u[s].thu[i];
+      in_v += e.v[s][i] <= u[s].tvu[i];
+      if (i % 16 == 0)  // medians from a fixed sample of the soundings
+        thu.push_back(u[s].thu[i]), tvu.push_back(u[s].tvu[i]), eh.push_back(e.h[s][i]),
+            ev.push_back(e.v[s][i]), rh.push_back(e.h[s][i] / std::max(1e-6f, u[s].thu[i])),
+            rv.push_back(e.v[s][i] / std::max(1e-6f, u[s].tvu[i]));
+    }
+  if (c.samples == 0) return c;
+  c.within_thu = static_cast<double>(in_h) / static_cast<double>(c.samples);
+  c.within_tvu = static_cast<double>(in_v) / static_cast<double>(c.samples);
+  c.median_thu = median(thu), c.median_tvu = median(tvu);
+  c.median_h_error = median(eh), c.median_v_error = median(ev);
+  c.ratio_h_95 = quantile(rh, 0.95), c.ratio_v_95 = quantile(rv, 0.95);
+  return c;
+}
+
+Coverage grid_coverage(const UncertaintyGrid& g, const std::function<double(double, double)>& seabed) {
+  Coverage c;
+  std::size_t in_v = 0;
+  std::vector<double> tvu, ev, rv;
+  for (int r = 0; r < g.height; ++r)
+    for (int col = 0; col < g.width; ++col) {
+      const std::size_t k = static_cast<std::size_t>(r) * g.width + col;
+      if (g.count[k] == 0) continue;
+      const double x = g.x_min + (col + 0.5) * g.cell_size, y = g.y_max - (r + 0.5) * g.cell_size;
+      const double err = std::abs(g.depth[k] + seabed(x, y));  // depth is positive down
+      ++c.samples;
+      in_v += err <= g.uncertainty[k];
+      tvu.push_back(g.uncertainty[k]), ev.push_back(err);
+      rv.push_back(err / std::max(1e-6f, g.uncertainty[k]));
+    }
+  if (c.samples == 0) return c;
+  c.within_tvu = static_cast<double>(in_v) / static_cast<double>(c.samples);
+  c.median_tvu = median(tvu), c.median_v_error = median(ev);
+  c.ratio_v_95 = quantile(rv, 0.95);
+  return c;
+}
+
+void compute_map(MapUncertainty& out, const Survey& survey, const std::vector<Submap>& submaps,
+                 const std::vector<Eigen::Isometry3d>& T, const UncertaintyInputs& in) {
+  const std::size_t n = submaps.size();
+  out.soundings.resize(n);
+#pragma omp parallel for num_threads(in.num_threads) schedule(dynamic)
+  for (std::size_t s = 0; s < n; ++s)
+    out.soundings[s] = sounding_uncertainty(submaps[s], survey, T[s], out.marginals.covariance[s],
+                                            in.sonar, in.config);
+  std::vector<std::vector<Eigen::Vector3d>> world(n);
+  for (std::size_t s = 0; s < n; ++s) world[s] = world_points(submaps[s], T[s]);
+  out.grid = grid_with_uncertainty(world, out.soundings, in.cell_size, in.config.grid_outlier_gate);
+  // The depth of a sounding is that of the seabed where it really is: its own horizontal
+  // error (sonar) moves it along the local slope, a vertical error of slope * that error.
+  for (std::size_t s = 0; s < n; ++s) {
+    SoundingUncertainty& u = out.soundings[s];
+    for (std::size_t i = 0; i < u.tvu.size(); ++i) {
+      const long k = out.grid.cell_of(world[s][i].x(), world[s][i].y());
+      if (k < 0 || out.grid.count[k] == 0) continue;
+      const double g = out.grid.slope[k];
+      u.var_z_own[i] += static_cast<float>(g * g * u.var_h_own[i]);
+      u.tvu[i] = static_cast<float>(kVertical95 * std::sqrt(u.var_z_own[i] + u.var_z_shared[i]));
+    }
+  }
+  std::vector<S44Order> graded;
+  for (std::size_t k = 0; k < out.grid.order.size(); ++k)
+    if (out.grid.count[k] > 0) graded.push_back(out.grid.order[k]);
+  out.s44 = s44_shares(graded);
+}
+
+}  // namespace
+
+UncertaintyResult estimate_uncertainty(const Survey& survey, const std::vector<Submap>& submaps,
+                                       const PoseGraph& graph,
+                                       const std::vector<Eigen::Isometry3d>& T_dr,
+                                       const std::vector<Eigen::Isometry3d>& T_opt,
+                                       bool solution_used, const UncertaintyInputs& in,
+                                       const std::function<double(double, double)>& seabed) {
+  const auto start = std::chrono::steady_clock::now();
+  UncertaintyResult r;
+  const std::size_t n = submaps.size();
+  if (n == 0 || graph.nodes.size() != n || T_dr.size() != n || T_opt.size() != n) {
+    r.message = "no submaps";
+    return r;
+  }
+  // Pose marginals: dead reckoning is the odometry chain alone; the optimised map the final
+  // graph, unless the solution check replaced it by dead reckoning.
+  const double z_prior = in.config.vertical_reference_sigma;
+  r.dr.marginals = pose_marginals(dead_reckoning_graph(graph, T_dr), in.graph, z_prior);
+  r.optimized.marginals = solution_used ? pose_marginals(graph, in.graph, z_prior) : r.dr.marginals;
+  if (!r.dr.marginals.valid || !r.optimized.marginals.valid) {
+    r.message = (!r.optimized.marginals.valid ? r.optimized.marginals : r.dr.marginals).message;
+    return r;
+  }
+  compute_map(r.dr, survey, submaps, T_dr, in);
+  compute_map(r.optimized, survey, submaps, T_opt, in);
+  r.computed = true;
+  r.message = r.optimized.marginals.message;
+
+  r.has_truth = survey.nav_truth.has_value() && !survey.nav_truth->empty();
+  TruthErrors e_dr, e_opt;
+  if (r.has_truth) {
+    e_dr = truth_errors(survey, submaps, T_dr, T_dr, seabed, in.num_threads);
+    e_opt = truth_errors(survey, submaps, T_dr, T_opt, seabed, in.num_threads);
+    r.dr.coverage = sounding_coverage(r.dr.soundings, e_dr);
+    r.optimized.coverage = sounding_coverage(r.optimized.soundings, e_opt);
+    if (seabed) {
+      r.dr.grid_coverage = grid_coverage(r.dr.grid, seabed);
+      r.optimized.grid_coverage = grid_coverage(r.optimized.grid, seabed);
+    }
+  }
+  // Per submap: track from the start of the survey to its anchor, and its medians.
+  double track = 0;
+  std::size_t nav_i = 1;
+  for (std::size_t s = 0; s < n; ++s) {
+    const double t_anchor = submaps[s].anchor_time;
+    for (; nav_i < survey.nav.size() && survey.nav[nav_i].time <= t_anchor; ++nav_i)
+      track += std::hypot(survey.nav[nav_i].x - survey.nav[nav_i - 1].x,
+                          survey.nav[nav_i].y - survey.nav[nav_i - 1].y);
+    SubmapUncertainty u;
+    u.id = submaps[s].span.id;
+    u.track_from_start = track;
+    u.thu_dr = median_of(r.dr.soundings[s].thu), u.thu_opt = median_of(r.optimized.soundings[s].thu);
+    u.tvu_dr = median_of(r.dr.soundings[s].tvu), u.tvu_opt = median_of(r.optimized.soundings[s].tvu);
+    if (r.has_truth) u.h_error_dr = median_of(e_dr.h[s]), u.h_error_opt = median_of(e_opt.h[s]);
+    r.per_submap.push_back(u);
+  }
+  r.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return r;
+}
+
+}  // namespace slam

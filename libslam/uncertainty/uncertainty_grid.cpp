@@ -1,0 +1,196 @@
+#include "uncertainty/uncertainty_grid.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "core/error.hpp"
+#include "mapping/map_writers.hpp"
+#include "uncertainty/horizontal_95.hpp"
+
+namespace slam {
+namespace {
+
+struct Ref {
+  std::uint32_t submap, index;
+};
+
+// One submap's soundings in a cell: what they share, summed.
+struct Group {
+  double weight = 0;    // sum of w_i
+  double v_shared = 0;  // weighted mean of the shared vertical variance [m^2]
+  double v_h = 0;       // weighted mean horizontal variance per axis [m^2]
+};
+
+double median_of(std::vector<double>& v) {
+  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  double m = *mid;
+  if (v.size() % 2 == 0) m = 0.5 * (m + *std::max_element(v.begin(), mid));
+  return m;
+}
+
+}  // namespace
+
+std::size_t UncertaintyGrid::filled() const {
+  return static_cast<std::size_t>(std::count_if(count.begin(), count.end(), [](int c) { return c > 0; }));
+}
+
+long UncertaintyGrid::cell_of(double x, double y) const {
+  const double c = std::floor((x - x_min) / cell_size), r = std::floor((y_max - y) / cell_size);
+  if (!(c >= 0 && r >= 0 && c <= width && r <= height)) return -1;
+  return static_cast<long>(std::min<double>(r, height - 1)) * width +
+         static_cast<long>(std::min<double>(c, width - 1));
+}
+
+UncertaintyGrid grid_with_uncertainty(const std::vector<std::vector<Eigen::Vector3d>>& maps,
+                                      const std::vector<SoundingUncertainty>& unc, double cell,
+                                      double gate) {
+  UncertaintyGrid g;
+  g.cell_size = cell;
+  double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
+  for (const auto& m : maps)
+    for (const auto& p : m) {
+      xmin = std::min(xmin, p.x()), xmax = std::max(xmax, p.x());
+      ymin = std::min(ymin, p.y()), ymax = std::max(ymax, p.y());
+    }
+  if (xmin > xmax || !(cell > 0)) return g;
+  g.x_min = std::floor(xmin / cell) * cell;
+  g.y_max = std::ceil(ymax / cell) * cell;
+  const double w = std::floor((xmax - g.x_min) / cell) + 1, h = std::floor((g.y_max - ymin) / cell) + 1;
+  if (!(w * h <= kMaxDemCells))
+    throw InputError("uncertainty grid of " + std::to_string(w) + " x " + std::to_string(h) +
+                     " cells exceeds the limit (raise output.dem_cell_size)");
+  g.width = static_cast<int>(w), g.height = static_cast<int>(h);
+  const std::size_t N = static_cast<std::size_t>(g.width) * static_cast<std::size_t>(g.height);
+  g.depth.assign(N, UncertaintyGrid::kNoData), g.uncertainty.assign(N, UncertaintyGrid::kNoData);
+  g.thu.assign(N, UncertaintyGrid::kNoData), g.stddev.assign(N, UncertaintyGrid::kNoData);
+  g.slope.assign(N, UncertaintyGrid::kNoData);
+  g.count.assign(N, 0), g.outliers.assign(N, 0), g.order.assign(N, S44Order::kNone);
+
+  // Soundings sorted by cell (counting sort: stable, so the order within a cell is fixed).
+  std::vector<std::uint32_t> start(N + 1, 0);
+  auto cell_of = [&](const Eigen::Vector3d& p) {
+    const int c = std::min(g.width - 1, static_cast<int>((p.x() - g.x_min) / cell));
+    const int r = std::min(g.height - 1, static_cast<int>((g.y_max - p.y()) / cell));
+    return static_cast<std::size_t>(r) * g.width + c;
+  };
+  for (const auto& m : maps)
+    for (const auto& p : m) ++start[cell_of(p) + 1];
+  std::partial_sum(start.begin(), start.end(), start.begin());
+  std::vector<Ref> refs(start.back());
+  {
+    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+    for (std::uint32_t s = 0; s < maps.size(); ++s)
+      for (std::uint32_t i = 0; i < maps[s].size(); ++i) refs[fill[cell_of(maps[s][i])]++] = {s, i};
+  }
+
+  // Pass 1: gate, weighted mean, and per cell the variance without the slope term plus the
+  // groups that the slope term needs (kept in flat arrays, one run per cell).
+  std::vector<double> var_no_slope(N, 0.0);
+  std::vector<Eigen::Vector2d> centroid_offset(N, Eigen::Vector2d::Zero());  // weighted, from the centre
+  std::vector<std::uint32_t> group_start(N + 1, 0);
+  std::vector<Group> groups;
+  std::vector<double> z, dev;
+  for (std::size_t k = 0; k < N; ++k) {
+    group_start[k] = static_cast<std::uint32_t>(groups.size());
+    const std::uint32_t b = start[k], e = start[k + 1];
+    if (b == e) continue;
+    z.clear();
+    for (std::uint32_t j = b; j < e; ++j) z.push_back(-maps[refs[j].submap][refs[j].index].z());
+    std::vector<double> zs = z;
+    const double med = median_of(zs);
+    dev.clear();
+    for (double v : z) dev.push_back(std::abs(v - med));
+    const double spread = 1.4826 * median_of(dev);
+    double W = 0, Wz = 0, Wthu = 0, own = 0;
+    Eigen::Vector2d Wxy(0, 0);
+    int kept = 0;
+    const std::size_t first_group = groups.size();
+    std::uint32_t current = ~0u;
+    for (std::uint32_t j = b; j < e; ++j) {
+      const Ref& r = refs[j];
+      const SoundingUncertainty& u = unc[r.submap];
+      const double v = u.var_z_shared[r.index] + u.var_z_own[r.index];
+      const double zi = z[j - b];
+      if (std::abs(zi - med) > gate * std::sqrt(v + spread * spread)) {
+        ++g.outliers[k];
+        continue;
+      }
+      const double wi = 1.0 / std::max(v, 1e-8);
+      W += wi, Wz += wi * zi, Wthu += wi * u.thu[r.index], ++kept;
+      Wxy += wi * maps[r.submap][r.index].head<2>();
+      own += wi * wi * u.var_z_own[r.index];
+      if (r.submap != current) groups.push_back({}), current = r.submap;  // refs are by submap within a cell
+      Group& gr = groups.back();
+      gr.weight += wi;
+      gr.v_shared += wi * u.var_z_shared[r.index];
+      gr.v_h += wi * u.var_h[r.index];
+    }
+    if (kept == 0) continue;
+    const double mean = Wz / W;
+    double ss = 0;
+    double shared = 0;
+    for (std::size_t q = first_group; q < groups.size(); ++q) {
+      Group& gr = groups[q];
+      gr.v_shared /= gr.weight, gr.v_h /= gr.weight;
+      shared += gr.weight * gr.weight * gr.v_shared;
+      gr.weight /= W;  // from here on: the group's share of the cell's weight
+    }
+    var_no_slope[k] = (own + shared) / (W * W);
+    // Standard deviation of the kept soundings about the estimate.
+    int n_kept = 0;
+    for (std::uint32_t j = b; j < e; ++j) {
+      const Ref& r = refs[j];
+      const SoundingUncertainty& u = unc[r.submap];
+      const double v = u.var_z_shared[r.index] + u.var_z_own[r.index];
+      if (std::abs(z[j - b] - med) > gate * std::sqrt(v + spread * spread)) continue;
+      ss += (z[j - b] - mean) * (z[j - b] - mean), ++n_kept;
+    }
+    g.depth[k] = static_cast<float>(mean);
+    const double xc = g.x_min + (static_cast<double>(k % g.width) + 0.5) * cell;
+    const double yc = g.y_max - (static_cast<double>(k / g.width) + 0.5) * cell;
+    centroid_offset[k] = Wxy / W - Eigen::Vector2d(xc, yc);
+    g.thu[k] = static_cast<float>(Wthu / W);
+    g.stddev[k] = static_cast<float>(std::sqrt(ss / n_kept));
+    g.count[k] = kept;
+  }
+  group_start[N] = static_cast<std::uint32_t>(groups.size());
+
+  // Pass 2: slope from the neighbouring cells (central differences where both exist); the
+  // mean moved from the soundings' centroid to the cell centre along it, and the horizontal
+  // uncertainty of each group through it.
+  auto at = [&](int r, int c) -> const float* {
+    if (r < 0 || c < 0 || r >= g.height || c >= g.width) return nullptr;
+    const float* d = &g.depth[static_cast<std::size_t>(r) * g.width + c];
+    return *d == UncertaintyGrid::kNoData ? nullptr : d;
+  };
+  auto slope = [&](int r, int c, int dr, int dc) {
+    const float *a = at(r - dr, c - dc), *b = at(r + dr, c + dc), *m = at(r, c);
+    if (a && b) return (*b - *a) / (2 * cell);
+    if (b) return (*b - *m) / cell;
+    if (a) return (*m - *a) / cell;
+    return 0.0;
+  };
+  std::vector<float> corrected = g.depth;
+  for (int r = 0; r < g.height; ++r)
+    for (int c = 0; c < g.width; ++c) {
+      const std::size_t k = static_cast<std::size_t>(r) * g.width + c;
+      if (g.count[k] == 0) continue;
+      const double gx = slope(r, c, 0, 1), gy = slope(r, c, 1, 0);
+      const double g2 = gx * gx + gy * gy;
+      g.slope[k] = static_cast<float>(std::sqrt(g2));
+      // gx = d depth / d east; rows run south, so gy = -d depth / d north.
+      corrected[k] = static_cast<float>(g.depth[k] - gx * centroid_offset[k].x() +
+                                        gy * centroid_offset[k].y());
+      double var = var_no_slope[k];
+      for (std::uint32_t q = group_start[k]; q < group_start[k + 1]; ++q)
+        var += groups[q].weight * groups[q].weight * g2 * groups[q].v_h;
+      g.uncertainty[k] = static_cast<float>(kVertical95 * std::sqrt(var));
+      g.order[k] = best_s44_order(g.depth[k], g.thu[k], g.uncertainty[k]);
+    }
+  g.depth = std::move(corrected);
+  return g;
+}
+
+}  // namespace slam
