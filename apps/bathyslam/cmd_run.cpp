@@ -8,6 +8,7 @@
 #include "core/progress.hpp"
 #include "io/load_survey.hpp"
 #include "pipeline/run_outputs.hpp"
+#include "pipeline/uncertainty_outputs.hpp"
 #include "pipeline/survey_defaults.hpp"
 #include "report/report.hpp"
 #include "sim/simulator.hpp"
@@ -87,9 +88,16 @@ RegisterCommand reg("run", "Run the whole pipeline on a survey and export the co
     std::cout << r.submaps.size() << " submaps, " << r.pairs.size() << " overlapping pairs, "
               << accepted << " registrations accepted, " << r.times.total << " s\n\n"
               << slam::summary_table(r) << "\n"
-              << slam::vertical_offsets_text(r) << "\noutputs in " << a->out
-              << ": nav_corrected.csv submaps.csv pairs.csv"
-              << (cfg.output.write_map ? " map.ply" : "") << " dem.tif metrics.json config.yaml\n"
+              << slam::vertical_offsets_text(r) << "\n"
+              << (r.uncertainty.computed ? slam::s44_table(r.uncertainty) + "\n" : "")
+              << "outputs in " << a->out << ": nav_corrected.csv submaps.csv pairs.csv"
+              << (cfg.output.write_map ? " map.ply" : "") << " dem.tif metrics.json config.yaml"
+              << (r.uncertainty.computed
+                      ? std::string(cfg.uncertainty.write_soundings ? " soundings.csv" : "") +
+                            " dem_uncertainty.tif" +
+                            (cfg.uncertainty.write_bag && survey.geo.valid ? " dem.bag" : "")
+                      : std::string())
+              << "\n"
               << "QC report: " << (std::filesystem::path(a->out) / report.file.filename()).string()
               << " (open it in a web browser; drawn in " << report.seconds << " s)\n";
     return 0;

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <stdexcept>
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
@@ -16,24 +17,33 @@
 namespace slam {
 
 void write_map_ply(const std::filesystem::path& file,
-                   const std::vector<std::vector<Eigen::Vector3d>>& maps) {
+                   const std::vector<std::vector<Eigen::Vector3d>>& maps,
+                   const std::vector<PlyFloatProperty>& extra) {
   std::size_t n = 0;
   for (const auto& m : maps) n += m.size();
+  for (const PlyFloatProperty& p : extra) {
+    bool same = p.values && p.values->size() == maps.size();
+    for (std::size_t s = 0; same && s < maps.size(); ++s) same = (*p.values)[s].size() == maps[s].size();
+    if (!same) throw std::invalid_argument("write_map_ply: property " + p.name + " has the wrong shape");
+  }
   AtomicFile out(file, true);
   auto& os = out.stream();
   os << "ply\nformat binary_little_endian 1.0\ncomment bathyslam corrected soundings, world frame "
         "(local east, north, up) [m]\nelement vertex "
-     << n << "\nproperty double x\nproperty double y\nproperty double z\nproperty int submap\n"
-        "end_header\n";
+     << n << "\nproperty double x\nproperty double y\nproperty double z\nproperty int submap\n";
+  for (const PlyFloatProperty& p : extra) os << "property float " << p.name << "\n";
+  os << "end_header\n";
+  const std::size_t stride = 28 + 4 * extra.size();
   std::vector<char> buf;
   for (std::size_t s = 0; s < maps.size(); ++s) {
-    buf.resize(maps[s].size() * 28);
+    buf.resize(maps[s].size() * stride);
     char* w = buf.data();
     const std::int32_t id = static_cast<std::int32_t>(s);
-    for (const auto& p : maps[s]) {
-      std::memcpy(w, p.data(), 24);
+    for (std::size_t i = 0; i < maps[s].size(); ++i) {
+      std::memcpy(w, maps[s][i].data(), 24);
       std::memcpy(w + 24, &id, 4);
-      w += 28;
+      for (std::size_t e = 0; e < extra.size(); ++e) std::memcpy(w + 28 + 4 * e, &(*extra[e].values)[s][i], 4);
+      w += stride;
     }
     os.write(buf.data(), static_cast<std::streamsize>(buf.size()));
   }

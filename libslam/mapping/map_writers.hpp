@@ -4,15 +4,24 @@
 // written to a temporary name and renamed.
 #include <Eigen/Core>
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include "core/survey.hpp"
 
 namespace slam {
 
-/// Binary little-endian PLY with double x, y, z and an int submap id per vertex.
+/// An extra float vertex property of the PLY: one value per point of every submap.
+struct PlyFloatProperty {
+  std::string name;                                  ///< e.g. "thu"
+  const std::vector<std::vector<float>>* values = nullptr;  ///< same shape as the maps
+};
+
+/// Binary little-endian PLY with double x, y, z, an int submap id and the `extra` float
+/// properties (in order) per vertex.
 void write_map_ply(const std::filesystem::path& file,
-                   const std::vector<std::vector<Eigen::Vector3d>>& maps);
+                   const std::vector<std::vector<Eigen::Vector3d>>& maps,
+                   const std::vector<PlyFloatProperty>& extra = {});
 
 struct DemInfo {
   int width = 0, height = 0;

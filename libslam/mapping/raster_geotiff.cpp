@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <mutex>
+#include <stdexcept>
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
@@ -18,13 +19,26 @@ void register_gdal_drivers() {
 
 void write_raster_geotiff(const std::filesystem::path& file, const GridRaster& grid,
                           const GeoReference& geo, const std::string& description) {
+  write_raster_bands_geotiff(file, {&grid}, geo, {description});
+}
+
+void write_raster_bands_geotiff(const std::filesystem::path& file,
+                                const std::vector<const GridRaster*>& bands, const GeoReference& geo,
+                                const std::vector<std::string>& descriptions) {
+  if (bands.empty() || descriptions.size() != bands.size())
+    throw std::invalid_argument("write_raster_bands_geotiff: one description per band");
+  const GridRaster& grid = *bands.front();
+  for (const GridRaster* b : bands)
+    if (b->width != grid.width || b->height != grid.height)
+      throw std::invalid_argument("write_raster_bands_geotiff: bands of different sizes");
   register_gdal_drivers();
   GDALDriver* drv = GetGDALDriverManager()->GetDriverByName("GTiff");
   if (!drv) throw InputError("GDAL has no GTiff driver");
   const std::filesystem::path tmp = temp_sibling(file);
   char** opts = nullptr;
   opts = CSLSetNameValue(opts, "COMPRESS", "DEFLATE");
-  GDALDataset* ds = drv->Create(tmp.c_str(), grid.width, grid.height, 1, GDT_Float32, opts);
+  GDALDataset* ds = drv->Create(tmp.c_str(), grid.width, grid.height,
+                                static_cast<int>(bands.size()), GDT_Float32, opts);
   CSLDestroy(opts);
   if (!ds) throw InputError::in_file(file.string(), "cannot create GeoTIFF");
   // Geotransform in projected coordinates when georeferenced, else local metres.
@@ -37,12 +51,15 @@ void write_raster_geotiff(const std::filesystem::path& file, const GridRaster& g
     srs.importFromEPSG(geo.epsg());
     ds->SetSpatialRef(&srs);
   }
-  GDALRasterBand* band = ds->GetRasterBand(1);
-  band->SetNoDataValue(grid.nodata);
-  band->SetDescription(description.c_str());
-  const CPLErr err = band->RasterIO(GF_Write, 0, 0, grid.width, grid.height,
-                                    const_cast<float*>(grid.values.data()), grid.width, grid.height,
-                                    GDT_Float32, 0, 0);
+  CPLErr err = CE_None;
+  for (std::size_t k = 0; k < bands.size() && err == CE_None; ++k) {
+    GDALRasterBand* band = ds->GetRasterBand(static_cast<int>(k) + 1);
+    band->SetNoDataValue(bands[k]->nodata);
+    band->SetDescription(descriptions[k].c_str());
+    err = band->RasterIO(GF_Write, 0, 0, grid.width, grid.height,
+                         const_cast<float*>(bands[k]->values.data()), grid.width, grid.height,
+                         GDT_Float32, 0, 0);
+  }
   CPLErrorReset();
   GDALClose(ds);  // writes the rest (GDAL 3.6 reports a failure only through CPLGetLastErrorType)
   if (err != CE_None || CPLGetLastErrorType() == CE_Failure) {

@@ -24,6 +24,12 @@ struct GridRaster {
 void write_raster_geotiff(const std::filesystem::path& file, const GridRaster& grid,
                           const GeoReference& geo, const std::string& description);
 
+/// Several grids of the same size and corner as the bands of one GeoTIFF (band k + 1 is
+/// bands[k], described by descriptions[k]); same errors as above.
+void write_raster_bands_geotiff(const std::filesystem::path& file,
+                                const std::vector<const GridRaster*>& bands, const GeoReference& geo,
+                                const std::vector<std::string>& descriptions);
+
 /// The consistency map: every scored cell's error, the rest nodata; empty (0 x 0) if no
 /// cell was scored.
 GridRaster consistency_raster(const ConsistencyResult& consistency);

@@ -11,6 +11,7 @@
 #include "core/text_format.hpp"
 #include "io/survey_csv.hpp"
 #include "mapping/map_writers.hpp"
+#include "pipeline/uncertainty_outputs.hpp"
 
 namespace slam {
 namespace fs = std::filesystem;
@@ -128,7 +129,8 @@ MetricsJson metrics_json_document(const PipelineResult& r) {
   j.value("final_cost", r.graph.final_cost).end_object();
   j.begin_object("time_s").value("submaps", r.times.submaps, 3).value("pairs", r.times.pairs, 3);
   j.value("registration", r.times.registration, 3).value("graph", r.times.graph, 3);
-  j.value("evaluation", r.times.evaluation, 3).value("total", r.times.total, 3).end_object();
+  j.value("evaluation", r.times.evaluation, 3).value("uncertainty", r.times.uncertainty, 3);
+  j.value("total", r.times.total, 3).end_object();
   j.begin_array("submap_corrections");  // optimised minus dead reckoning, world frame, z up
   for (const SubmapShift& v : submap_shifts(r)) {
     j.begin_object().value("id", static_cast<long long>(v.id)).value("dz", v.dz, 6);
@@ -140,6 +142,7 @@ MetricsJson metrics_json_document(const PipelineResult& r) {
   json_metrics(j, "optimized", r.metrics_optimized);
   if (r.metrics_truth.valid) json_metrics(j, "ground_truth", r.metrics_truth);
   j.end_object();
+  uncertainty_json(j, r.uncertainty);
   j.begin_array("warnings");
   for (const std::string& w : r.warnings) j.element(w);
   j.end_array();
@@ -219,8 +222,15 @@ std::vector<std::string> write_run_outputs(const fs::path& dir, const Survey& su
   std::vector<std::vector<Eigen::Vector3d>> maps;
   for (std::size_t i = 0; i < r.submaps.size(); ++i)
     maps.push_back(world_points(r.submaps[i], r.T_world_submap_opt[i]));
-  if (cfg.output.write_map) write_map_ply(dir / "map.ply", maps);
+  // THU and TVU of every sounding as vertex properties when they were computed.
+  std::vector<std::vector<float>> thu, tvu;
+  for (const SoundingUncertainty& u : r.uncertainty.optimized.soundings)
+    thu.push_back(u.thu), tvu.push_back(u.tvu);
+  std::vector<PlyFloatProperty> props;
+  if (r.uncertainty.computed && thu.size() == maps.size()) props = {{"thu", &thu}, {"tvu", &tvu}};
+  if (cfg.output.write_map) write_map_ply(dir / "map.ply", maps, props);
   if (!maps.empty()) write_dem_geotiff(dir / "dem.tif", maps, cfg.output.dem_cell_size, survey.geo);
+  for (const std::string& w : write_uncertainty_outputs(dir, survey, cfg, r)) warnings.push_back(w);
   {
     const MetricsJson m = metrics_json_document(r);
     for (const std::string& key : m.null_keys)
