@@ -156,10 +156,12 @@ PoseMarginals pose_marginals(const PoseGraph& graph, const PoseGraphOptions& opt
         covariance.GetCovarianceBlockInTangentSpace(blocks[i].t, blocks[i].t, tt.data());
         covariance.GetCovarianceBlockInTangentSpace(blocks[i].t, blocks[i].q, tq.data());
         covariance.GetCovarianceBlockInTangentSpace(blocks[i].q, blocks[i].q, qq.data());
+        // The manifold's tangent is half the rotation vector (q = [cos|d|, sin|d| d/|d|] q_hat
+        // turns by 2|d|): the rotation rows and columns are twice the tangent's.
         C.block<3, 3>(0, 0) = tt;
-        C.block<3, 3>(0, 3) = tq;
-        C.block<3, 3>(3, 0) = tq.transpose();
-        C.block<3, 3>(3, 3) = qq;
+        C.block<3, 3>(0, 3) = 2 * tq;
+        C.block<3, 3>(3, 0) = 2 * tq.transpose();
+        C.block<3, 3>(3, 3) = 4 * qq;
       } else {
         Eigen::Matrix<double, 4, 4, Eigen::RowMajor> P;
         covariance.GetCovarianceBlock(blocks[i].p4, blocks[i].p4, P.data());

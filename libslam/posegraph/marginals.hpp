@@ -8,7 +8,8 @@
 // the first one). Every covariance is therefore relative to the fixed node: it has zero
 // covariance, and the others grow with their distance from it through the graph.
 //
-// Perturbation: left, in the world frame, T = Exp(delta) * T_hat with delta = (x, y, z, rx,
+// Perturbation: left, in the world frame, T = Exp(delta) * T_hat (Ceres' quaternion tangent
+// rescaled to the rotation vector) with delta = (x, y, z, rx,
 // ry, rz): a world point p = T * p_node moves by dt + drot x (p - t). For a 4-DOF graph
 // only x, y, z and rz are estimated; the roll and pitch rows and columns are zero.
 #include <string>

@@ -37,17 +37,22 @@ struct TruthErrors {
   std::vector<std::vector<float>> h, v;  // per submap, per sounding [m]
 };
 
+// The rigid motion from the solution's frame (the first submap held at its dead-reckoning
+// pose) to the true world: the true pose of the first submap times its held pose's inverse.
+Eigen::Isometry3d world_from_gauge(const Survey& survey, const std::vector<Submap>& submaps,
+                                   const std::vector<Eigen::Isometry3d>& T_dr) {
+  const double t0 = submaps[0].anchor_time;
+  return T_dr[0] * vehicle_pose(interpolate_nav(survey.nav, t0)).inverse() *
+         vehicle_pose(interpolate_nav(*survey.nav_truth, t0)) * T_dr[0].inverse();
+}
+
 TruthErrors truth_errors(const Survey& survey, const std::vector<Submap>& submaps,
                          const std::vector<Eigen::Isometry3d>& T_dr,
                          const std::vector<Eigen::Isometry3d>& T_est,
                          const std::function<double(double, double)>& seabed, int threads) {
   TruthErrors t;
   const std::size_t n = submaps.size();
-  const double t0 = submaps[0].anchor_time;
-  const Eigen::Isometry3d T_gauge =
-      T_dr[0] * vehicle_pose(interpolate_nav(survey.nav, t0)).inverse() *
-      vehicle_pose(interpolate_nav(*survey.nav_truth, t0)) * T_dr[0].inverse();
-  const Eigen::Isometry3d T_gauge_inv = T_gauge.inverse();
+  const Eigen::Isometry3d T_gauge_inv = world_from_gauge(survey, submaps, T_dr).inverse();
   t.h.resize(n), t.v.resize(n);
 #pragma omp parallel for num_threads(threads) schedule(dynamic)
   for (std::size_t s = 0; s < n; ++s) {
@@ -61,11 +66,12 @@ TruthErrors truth_errors(const Survey& survey, const std::vector<Submap>& submap
     t.h[s].resize(m.cloud.size()), t.v[s].resize(m.cloud.size());
     for (std::size_t i = 0; i < m.cloud.size(); ++i) {
       const Eigen::Vector3d& p = m.cloud.points[i];
-      const Eigen::Vector3d p_true =
-          T_gauge_inv * (fix[m.ping_of_point[i] - m.span.first_ping] * (T_dr[s] * p));
+      // The seabed is looked up where the sounding really is, before the gauge moves it.
+      const Eigen::Vector3d p_raw = fix[m.ping_of_point[i] - m.span.first_ping] * (T_dr[s] * p);
+      const Eigen::Vector3d p_true = T_gauge_inv * p_raw;
       const Eigen::Vector3d p_est = T_est[s] * p;
       t.h[s][i] = static_cast<float>((p_est - p_true).head<2>().norm());
-      const double z_true = seabed ? seabed(p_true.x(), p_true.y()) : p_true.z();
+      const double z_true = (seabed ? seabed(p_raw.x(), p_raw.y()) : p_raw.z()) + p_true.z() - p_raw.z();
       t.v[s][i] = static_cast<float>(std::abs(p_est.z() - z_true));
     }
   }
@@ -95,7 +101,9 @@ Coverage sounding_coverage(const std::vector<SoundingUncertainty>& u, const Trut
   return c;
 }
 
-Coverage grid_coverage(const UncertaintyGrid& g, const std::function<double(double, double)>& seabed) {
+// Each cell centre (solution frame) against the true seabed where that point really is.
+Coverage grid_coverage(const UncertaintyGrid& g, const std::function<double(double, double)>& seabed,
+                       const Eigen::Isometry3d& T_world_gauge) {
   Coverage c;
   std::size_t in_v = 0;
   std::vector<double> tvu, ev, rv;
@@ -104,7 +112,8 @@ Coverage grid_coverage(const UncertaintyGrid& g, const std::function<double(doub
       const std::size_t k = static_cast<std::size_t>(r) * g.width + col;
       if (g.count[k] == 0) continue;
       const double x = g.x_min + (col + 0.5) * g.cell_size, y = g.y_max - (r + 0.5) * g.cell_size;
-      const double err = std::abs(g.depth[k] + seabed(x, y));  // depth is positive down
+      const Eigen::Vector3d centre(x, y, -g.depth[k]), w = T_world_gauge * centre;
+      const double err = std::abs(w.z() - seabed(w.x(), w.y()));  // vertical offset kept
       ++c.samples;
       in_v += err <= g.uncertainty[k];
       tvu.push_back(g.uncertainty[k]), ev.push_back(err);
@@ -183,8 +192,9 @@ UncertaintyResult estimate_uncertainty(const Survey& survey, const std::vector<S
     r.dr.coverage = sounding_coverage(r.dr.soundings, e_dr);
     r.optimized.coverage = sounding_coverage(r.optimized.soundings, e_opt);
     if (seabed) {
-      r.dr.grid_coverage = grid_coverage(r.dr.grid, seabed);
-      r.optimized.grid_coverage = grid_coverage(r.optimized.grid, seabed);
+      const Eigen::Isometry3d G = world_from_gauge(survey, submaps, T_dr);
+      r.dr.grid_coverage = grid_coverage(r.dr.grid, seabed, G);
+      r.optimized.grid_coverage = grid_coverage(r.optimized.grid, seabed, G);
     }
   }
   // Per submap: track from the start of the survey to its anchor, and its medians.
