@@ -10,6 +10,7 @@
 # Environment:
 #   SCENES  (default "pockmarks pipeline random")   SEEDS (default "1 2 3 4 5")
 #   SCALE   (default small)                          BENCH_DIR (default bench/out/uncertainty)
+#   SET     extra key=value settings for every run, space-separated
 # Develop on other seeds (e.g. SEEDS="101 102 103"), report on the defaults.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -23,9 +24,10 @@ echo -e "scene\tseed\tsubmaps\tTHU_opt\tTVU_opt\tgrid_opt\tTHU_dr\tTVU_dr\tgrid_
 for scene in $SCENES; do
   for seed in $SEEDS; do
     survey="$WORK/$scene-$seed-$SCALE"
-    out="$WORK/run-$scene-$seed-$SCALE"
+    out="$WORK/run-$scene-$seed-$SCALE${LABEL:+-$LABEL}"
     [ -f "$survey/sim.yaml" ] || "$BIN" simulate --scene "$scene" --seed "$seed" --scale "$SCALE" --out "$survey" >/dev/null
     args=()
+    for kv in ${SET:-}; do args+=(--set "$kv"); done
     case $scene in
       pockmarks) args+=(--config configs/pockmarks.yaml) ;;
       pipeline) args+=(--config configs/pipeline.yaml) ;;

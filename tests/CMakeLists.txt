@@ -25,6 +25,10 @@ endforeach()
 if(TARGET test_report)
   target_link_libraries(test_report PRIVATE GDAL::GDAL)
 endif()
+# test_uncertainty opens dem.bag and dem_uncertainty.tif with GDAL (bands, CRS).
+if(TARGET test_uncertainty)
+  target_link_libraries(test_uncertainty PRIVATE GDAL::GDAL)
+endif()
 
 # The QC report in a real browser: a small pockmarks survey simulated and run, its
 # report.html drawn again by `bathyslam report` (byte-identical), then opened in headless

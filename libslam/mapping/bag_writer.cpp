@@ -42,7 +42,9 @@ void write_bag(const std::filesystem::path& file, const GridRaster& depth,
     err = band->RasterIO(GF_Write, 0, 0, depth.width, depth.height, data[b], depth.width,
                          depth.height, GDT_Float32, 0, 0);
   }
-  const std::filesystem::path tmp = temp_sibling(file);
+  // The BAG driver refuses names that do not end in .bag.
+  std::filesystem::path tmp = temp_sibling(file);
+  tmp += ".bag";
   char** opts = nullptr;
   opts = CSLSetNameValue(opts, "VAR_ABSTRACT", abstract.c_str());
   opts = CSLSetNameValue(opts, "COMPRESS", "DEFLATE");
