@@ -4,7 +4,8 @@
 # lies inside their THU / TVU (95 %), and of grid cells inside their uncertainty, for the
 # optimised map and for dead reckoning. pockmarks and pipeline run with their configs,
 # random scenes with the derived settings; every run is told the simulated sonar's noise
-# (what a vessel file states: range, beam angle, pressure depth), nothing else.
+# (what a vessel file states: range, beam angle, pressure depth — random scenes draw them)
+# and that the simulator has no sound-speed error; nothing else.
 #
 # Usage: bench/uncertainty_calibration.sh
 # Environment:
@@ -26,7 +27,7 @@ for scene in $SCENES; do
     survey="$WORK/$scene-$seed-$SCALE"
     out="$WORK/run-$scene-$seed-$SCALE${LABEL:+-$LABEL}"
     [ -f "$survey/sim.yaml" ] || "$BIN" simulate --scene "$scene" --seed "$seed" --scale "$SCALE" --out "$survey" >/dev/null
-    args=()
+    args=(--set uncertainty.sound_speed_sigma=0 --set uncertainty.surface_sound_speed_sigma=0)
     for kv in ${SET:-}; do args+=(--set "$kv"); done
     case $scene in
       pockmarks) args+=(--config configs/pockmarks.yaml) ;;

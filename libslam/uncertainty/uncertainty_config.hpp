@@ -32,7 +32,7 @@ struct UncertaintyConfig {
   /// [m] absolute error of each submap's vertical reference (AUV: the pressure sensor's
   /// offset; ship: tide and draft), a prior on every node's z for the pose covariances: the
   /// odometry factors alone let z walk along the chain, which pressure depth does not.
-  double vertical_reference_sigma = 0.02;
+  double vertical_reference_sigma = 0.01;
   double water_level_sigma = 0.0;          ///< [m] tide / vertical datum, common to the survey
   double grid_outlier_gate = 3.0;          ///< [sigma] grid: soundings farther from the cell median are outliers
   bool write_soundings = true;             ///< soundings.csv (x, y, z, thu, tvu per sounding)
