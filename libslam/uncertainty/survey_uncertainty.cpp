@@ -137,6 +137,7 @@ void compute_map(MapUncertainty& out, const Survey& survey, const std::vector<Su
   std::vector<std::vector<Eigen::Vector3d>> world(n);
   for (std::size_t s = 0; s < n; ++s) world[s] = world_points(submaps[s], T[s]);
   out.grid = grid_with_uncertainty(world, out.soundings, in.cell_size, in.config.grid_outlier_gate);
+  if (out.grid.width == 0) return;  // no grid (out.grid.refused): no slope term, no S-44
   // The depth of a sounding is that of the seabed where it really is: its own horizontal
   // error (sonar) moves it along the local slope, a vertical error of slope * that error.
   for (std::size_t s = 0; s < n; ++s) {
@@ -183,6 +184,7 @@ UncertaintyResult estimate_uncertainty(const Survey& survey, const std::vector<S
   compute_map(r.optimized, survey, submaps, T_opt, in);
   r.computed = true;
   r.message = r.optimized.marginals.message;
+  if (!r.optimized.grid.refused.empty()) r.message += "; no uncertainty grid: " + r.optimized.grid.refused;
 
   r.has_truth = survey.nav_truth.has_value() && !survey.nav_truth->empty();
   TruthErrors e_dr, e_opt;

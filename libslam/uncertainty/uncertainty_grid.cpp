@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numeric>
 
-#include "core/error.hpp"
+#include "core/text_format.hpp"
 #include "mapping/map_writers.hpp"
 #include "uncertainty/horizontal_95.hpp"
 
@@ -58,9 +58,11 @@ UncertaintyGrid grid_with_uncertainty(const std::vector<std::vector<Eigen::Vecto
   g.x_min = std::floor(xmin / cell) * cell;
   g.y_max = std::ceil(ymax / cell) * cell;
   const double w = std::floor((xmax - g.x_min) / cell) + 1, h = std::floor((g.y_max - ymin) / cell) + 1;
-  if (!(w * h <= kMaxDemCells))
-    throw InputError("uncertainty grid of " + std::to_string(w) + " x " + std::to_string(h) +
-                     " cells exceeds the limit (raise output.dem_cell_size)");
+  if (!(w * h <= kMaxDemCells)) {  // dem.tif's writer reports the same grid as the error
+    g.refused = "grid of " + fixed(w, 0) + " x " + fixed(h, 0) + " cells exceeds the limit of " +
+                fixed(kMaxDemCells, 0) + " (raise output.dem_cell_size)";
+    return g;
+  }
   g.width = static_cast<int>(w), g.height = static_cast<int>(h);
   const std::size_t N = static_cast<std::size_t>(g.width) * static_cast<std::size_t>(g.height);
   g.depth.assign(N, UncertaintyGrid::kNoData), g.uncertainty.assign(N, UncertaintyGrid::kNoData);

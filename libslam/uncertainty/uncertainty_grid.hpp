@@ -8,6 +8,7 @@
 // slope (the depth at the cell centre moves by slope * horizontal error).
 #include <Eigen/Core>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "uncertainty/s44.hpp"
@@ -28,6 +29,7 @@ struct UncertaintyGrid {
   std::vector<std::int32_t> count;  ///< kept soundings
   std::vector<std::int32_t> outliers;  ///< soundings rejected by the gate
   std::vector<S44Order> order;      ///< best IHO S-44 order met (kNone where empty)
+  std::string refused;              ///< why there is no grid (0 x 0), e.g. too many cells
   std::size_t filled() const;       ///< cells with a depth
   /// Cell of a world point, or -1 outside the grid.
   long cell_of(double x, double y) const;

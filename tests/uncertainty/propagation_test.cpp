@@ -138,3 +138,18 @@ TEST(UncertaintyGrid, OutlierIsRejectedByTheGate) {
 
 }  // namespace
 }  // namespace slam
+
+namespace slam {
+namespace {
+
+TEST(UncertaintyGrid, TooManyCellsIsRefusedNotThrown) {
+  // dem.tif's writer reports the oversized grid as the run's error; the uncertainty grid
+  // only says why it is empty.
+  const std::vector<std::vector<Eigen::Vector3d>> maps = {{{0, 0, -10}, {500, 500, -10}}};
+  const UncertaintyGrid g = grid_with_uncertainty(maps, {flat(2, 0.01f, 0.01f)}, 0.001, 3.0);
+  EXPECT_EQ(g.width, 0);
+  EXPECT_NE(g.refused.find("exceeds the limit"), std::string::npos) << g.refused;
+}
+
+}  // namespace
+}  // namespace slam
