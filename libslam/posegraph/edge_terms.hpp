@@ -9,6 +9,7 @@
 // Residual r = U e with U = L^T, information = L L^T, so |r|^2 = e^T information e for any
 // (non-diagonal) information; Ceres' example multiplies by L instead, which is wrong there.
 #include <ceres/autodiff_cost_function.h>
+#include <ceres/loss_function.h>
 #include <ceres/rotation.h>
 
 #include <Eigen/Core>
@@ -120,6 +121,9 @@ struct FourDofError {
   Eigen::Quaterniond rp_a, rp_b;
   RotationError mode;
 };
+
+/// The robust loss of loop edges for `options` (nullptr for none); the caller owns it.
+ceres::LossFunction* make_loss(const PoseGraphOptions& options);
 
 /// The solver's cost of one edge for `options` (objective, dof); parameter blocks as above.
 ceres::CostFunction* make_edge_cost(const PoseGraphEdge& edge, const PoseGraphOptions& options,

@@ -39,13 +39,6 @@ Blocks blocks_of(const Eigen::Isometry3d& T) {
   return b;
 }
 
-ceres::LossFunction* make_loss(const PoseGraphOptions& o) {
-  if (o.loss == "none") return nullptr;
-  if (o.loss == "huber") return new ceres::HuberLoss(o.loss_scale);
-  if (o.loss == "cauchy") return new ceres::CauchyLoss(o.loss_scale);
-  throw std::invalid_argument("pose graph: unknown loss '" + o.loss + "' (none|huber|cauchy)");
-}
-
 // Absolute prior on one coordinate: r = (x - x0) / sigma.
 struct CoordinatePrior {
   CoordinatePrior(double x0, double sigma) : x0(x0), sigma(sigma) {}
@@ -88,7 +81,7 @@ PoseMarginals pose_marginals(const PoseGraph& graph, const PoseGraphOptions& opt
       problem.AddParameterBlock(b.p4, 4);
     }
   };
-  std::unique_ptr<ceres::LossFunction> loss_owner(make_loss(options));
+  std::unique_ptr<ceres::LossFunction> loss_owner(posegraph_detail::make_loss(options));
   ceres::LossFunction* robust = loss_owner.get();
   for (const PoseGraphEdge& e : graph.edges) {
     if (!e.enabled) continue;

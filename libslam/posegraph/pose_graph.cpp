@@ -52,6 +52,10 @@ Eigen::Isometry3d pose_of(const NodeBlocks& b, PoseGraphOptions::Dof dof) {
   return T;
 }
 
+
+}  // namespace
+
+namespace posegraph_detail {
 ceres::LossFunction* make_loss(const PoseGraphOptions& o) {
   switch (o.loss) {
     case PoseGraphOptions::Loss::kNone: return nullptr;
@@ -60,8 +64,7 @@ ceres::LossFunction* make_loss(const PoseGraphOptions& o) {
   }
   return nullptr;
 }
-
-}  // namespace
+}  // namespace posegraph_detail
 
 int PoseGraph::index_of(int id) const {
   // Ids are usually positions; fall back to a scan otherwise.
@@ -125,7 +128,7 @@ PoseGraphSummary optimize_pose_graph(PoseGraph& graph, const PoseGraphOptions& o
       problem.AddParameterBlock(b.p4, 4);
     }
   };
-  std::unique_ptr<ceres::LossFunction> loss_owner(make_loss(options));
+  std::unique_ptr<ceres::LossFunction> loss_owner(posegraph_detail::make_loss(options));
   ceres::LossFunction* loss = loss_owner.get();
   for (const PoseGraphEdge& e : graph.edges) {
     if (!e.enabled) continue;

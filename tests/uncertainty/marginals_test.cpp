@@ -48,7 +48,7 @@ class Marginals : public ::testing::TestWithParam<Dof> {
   PoseGraphOptions options() const {
     PoseGraphOptions o;
     o.dof = GetParam();
-    o.loss = "none";
+    o.loss = PoseGraphOptions::Loss::kNone;
     return o;
   }
 };
