@@ -15,11 +15,13 @@
 #include "pipeline/solution_check.hpp"
 #include "posegraph/loop_injection.hpp"
 #include "refine/trajectory_refinement.hpp"
+#include "uncertainty/survey_uncertainty.hpp"
 
 namespace slam {
 
 struct StageTimes {
   double submaps = 0, pairs = 0, registration = 0, graph = 0, evaluation = 0, total = 0;  ///< [s]
+  double uncertainty = 0;  ///< [s]
 };
 
 struct PipelineResult {
@@ -41,6 +43,7 @@ struct PipelineResult {
   /// directory); empty otherwise.
   std::vector<std::pair<std::string, double>> dead_reckoning_truth;
   MapMetrics metrics_dr, metrics_optimized, metrics_truth;  ///< truth: simulated surveys only
+  UncertaintyResult uncertainty;                    ///< uncertainty.enabled: THU/TVU, grid, S-44
   StageTimes times;
   std::vector<std::string> warnings;                 ///< e.g. "no overlapping pairs found"
 };
