@@ -421,6 +421,33 @@ PipelineConfig load_pipeline_config(const std::filesystem::path& file,
   return config;
 }
 
+namespace {
+
+class KeyLister {
+ public:
+  explicit KeyLister(std::vector<std::string>& keys, std::string prefix = {})
+      : keys_(keys), prefix_(std::move(prefix)) {}
+  template <class T> void operator()(const char* key, T&) { keys_.push_back(prefix_ + key); }
+  template <class S> void section(const char* key, S& s) {
+    KeyLister sub(keys_, prefix_ + key + ".");
+    fields(sub, s);
+  }
+
+ private:
+  std::vector<std::string>& keys_;
+  std::string prefix_;
+};
+
+}  // namespace
+
+std::vector<std::string> pipeline_config_keys() {
+  std::vector<std::string> keys;
+  PipelineConfig c;
+  KeyLister lister(keys);
+  fields(lister, c);
+  return keys;
+}
+
 std::string pipeline_config_yaml(const PipelineConfig& config) {
   YAML::Emitter out;
   out << YAML::BeginMap;

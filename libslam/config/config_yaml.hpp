@@ -17,4 +17,8 @@ PipelineConfig load_pipeline_config(const std::filesystem::path& file,
 /// The fully resolved configuration as YAML (every key, defaults included).
 std::string pipeline_config_yaml(const PipelineConfig& config);
 
+/// Every key the loader knows, dotted ("filters.gates.min_range"), in the order read.
+/// docs/configuration.md documents exactly these (tests/config).
+std::vector<std::string> pipeline_config_keys();
+
 }  // namespace slam

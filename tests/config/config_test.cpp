@@ -1,5 +1,10 @@
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <regex>
+#include <set>
+#include <sstream>
+
 #include "config/config_yaml.hpp"
 #include "core/error.hpp"
 #include "test_util.hpp"
@@ -63,6 +68,71 @@ TEST(Config, ResolvedYamlReadsBackIdentically) {
   write_file(d / "r.yaml", pipeline_config_yaml(a));
   const PipelineConfig b = load_pipeline_config(d / "r.yaml");
   EXPECT_EQ(pipeline_config_yaml(a), pipeline_config_yaml(b));
+}
+
+}  // namespace
+}  // namespace slam
+
+namespace slam {
+namespace {
+
+// The keys docs/configuration.md documents: the first cell of every "| key | default | unit |
+// meaning |" table, under the section of its "## name" heading and, inside a section, the
+// block a line opening with a dotted `section.block` introduces. A cell may name several keys
+// (`min_range`, `max_range`) or a key relative to the section (`voxel.size`).
+std::set<std::string> documented_keys(const std::string& text) {
+  std::set<std::string> keys;
+  std::istringstream in(text);
+  std::string line, section, block;
+  bool in_table = false;
+  const std::regex name("`([a-z0-9_.]+)`");
+  while (std::getline(in, line)) {
+    if (line.rfind("## ", 0) == 0) {
+      section = line.substr(3);
+      block.clear();
+      in_table = false;
+      if (section == "top level") section.clear();
+      if (section.find(' ') != std::string::npos) section = "-";  // prose sections
+      continue;
+    }
+    if (line.rfind("| key | default | unit | meaning |", 0) == 0) {
+      in_table = true;
+      continue;
+    }
+    if (line.empty() || line[0] != '|') in_table = false;
+    if (!in_table) {
+      std::smatch m;
+      if (!section.empty() && std::regex_search(line, m, std::regex("^`(" + section + "\\.[a-z0-9_]+)`")))
+        block = m[1];
+      continue;
+    }
+    if (line.rfind("|---", 0) == 0 || section == "-") continue;
+    const std::string first = line.substr(1, line.find('|', 1) - 1);
+    for (std::sregex_iterator it(first.begin(), first.end(), name), end; it != end; ++it) {
+      const std::string k = (*it)[1];
+      const std::string base = k.find('.') != std::string::npos || block.empty() ? section : block;
+      keys.insert(base.empty() ? k : base + "." + k);
+    }
+  }
+  return keys;
+}
+
+TEST(Config, DocumentationListsExactlyTheKeysTheLoaderKnows) {
+  std::ifstream f(std::string(BATHYSLAM_SOURCE_DIR) + "/docs/configuration.md");
+  ASSERT_TRUE(f) << "docs/configuration.md";
+  std::stringstream ss;
+  ss << f.rdbuf();
+  const std::set<std::string> documented = documented_keys(ss.str());
+  const std::vector<std::string> known_list = pipeline_config_keys();
+  const std::set<std::string> known(known_list.begin(), known_list.end());
+  EXPECT_GT(known.size(), 150u);
+  for (const std::string& k : known) EXPECT_TRUE(documented.count(k)) << k << " is not in docs/configuration.md";
+  for (const std::string& k : documented) EXPECT_TRUE(known.count(k)) << k << " is documented but not read";
+  // Every key round-trips through the loader (so the list is the loader's, not a copy).
+  for (const std::string& k : known_list)
+    EXPECT_NE(pipeline_config_yaml(load_pipeline_config("", {})).find(k.substr(k.rfind('.') + 1) + ":"),
+              std::string::npos)
+        << k;
 }
 
 }  // namespace
