@@ -9,10 +9,10 @@
 //   bench_filters [--scene pockmarks|pipeline] [--scale full|small] [--threads N]
 //                 [--noise default|noisy|both] [--pipeline on|off]
 #include <chrono>
-#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <functional>
 #include <string>
 #include <vector>
@@ -27,7 +27,9 @@ namespace {
 
 using namespace slam;
 using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 // Wall time and the process's CPU time (all threads): on a shared, loaded machine the CPU
 // time says more about the work than the wall time does.
@@ -69,7 +71,8 @@ std::vector<Labelled> labelled_submaps(const SimulatedSurvey& sim) {
 
 // The chain on a copy of `base` (gates on its beams, as the submap builder applies
 // them, then the cloud stages); `idx` (optional) loses the same points. Returns seconds.
-double apply(const Survey& s, const Submap& base, const FiltersConfig& cfg, int threads, Submap* idx) {
+double apply(const Survey& s, const Submap& base, const FiltersConfig& cfg, int threads,
+             Submap* idx) {
   Submap m = base;
   const auto t0 = Clock::now();
   FiltersConfig stages = cfg;
@@ -91,15 +94,16 @@ double apply(const Survey& s, const Submap& base, const FiltersConfig& cfg, int 
 struct Score {
   std::size_t removed = 0, true_removed = 0, differ = 0;
   Timing time;
-  void add(const std::vector<char>& label, const std::vector<bool>& keep, const std::vector<bool>& ref) {
+  void add(const std::vector<char>& label, const std::vector<bool>& keep,
+           const std::vector<bool>& ref) {
     for (std::size_t i = 0; i < keep.size(); ++i) {
       if (!keep[i]) ++removed, true_removed += label[i] != 0;
       differ += keep[i] != ref[i];
     }
   }
   void print(const char* filter, const char* impl, std::size_t outliers) const {
-    std::printf("| %s | %s | %.3f | %.3f | %zu | %.4f | %.4f | %zu |\n", filter, impl, time.wall, time.cpu, removed,
-                removed ? static_cast<double>(true_removed) / removed : 1.0,
+    std::printf("| %s | %s | %.3f | %.3f | %zu | %.4f | %.4f | %zu |\n", filter, impl, time.wall,
+                time.cpu, removed, removed ? static_cast<double>(true_removed) / removed : 1.0,
                 static_cast<double>(true_removed) / outliers, differ);
   }
 };
@@ -119,18 +123,20 @@ struct Smoothing {
     }
   }
   void print(const char* impl) const {
-    std::printf("| mls | %s | %.3f | %.3f | %zu of %zu | %.4f | %.4f |\n", impl, time.wall, time.cpu, moved, points,
-                moved ? shift_sum / moved : 0.0, max_diff);
+    std::printf("| mls | %s | %.3f | %.3f | %zu of %zu | %.4f | %.4f |\n", impl, time.wall,
+                time.cpu, moved, points, moved ? shift_sum / moved : 0.0, max_diff);
   }
 };
 
-
-void compare_implementations(const std::vector<Labelled>& submaps, std::size_t outliers, int threads) {
+void compare_implementations(const std::vector<Labelled>& submaps, std::size_t outliers,
+                             int threads) {
   const bool pcl = bench::have_pcl();
-  std::printf("\nsame clouds, each filter alone (\"differ\": points whose verdict differs from ours)%s\n",
-              pcl ? "" : "; built without PCL (BATHYSLAM_BENCH_PCL=OFF): no PCL rows");
-  std::printf("| filter | implementation | time [s] | cpu [s] | removed | precision | recall | differ |\n"
-              "|---|---|---|---|---|---|---|---|\n");
+  std::printf(
+      "\nsame clouds, each filter alone (\"differ\": points whose verdict differs from ours)%s\n",
+      pcl ? "" : "; built without PCL (BATHYSLAM_BENCH_PCL=OFF): no PCL rows");
+  std::printf(
+      "| filter | implementation | time [s] | cpu [s] | removed | precision | recall | differ |\n"
+      "|---|---|---|---|---|---|---|---|\n");
   const StatisticalOutlierConfig sor;
   Score ours, kd, pcl_sor;
   for (const Labelled& l : submaps) {
@@ -150,15 +156,19 @@ void compare_implementations(const std::vector<Labelled>& submaps, std::size_t o
   Score t_ours, t_kd;
   for (const Labelled& l : submaps) {
     std::vector<bool> a, b;
-    timed(t_ours.time, [&] { a = time_filter_mask(l.submap.cloud, l.submap.ping_of_point, tf, threads); });
+    timed(t_ours.time,
+          [&] { a = time_filter_mask(l.submap.cloud, l.submap.ping_of_point, tf, threads); });
     timed(t_kd.time, [&] {
-      b = time_filter_mask(l.submap.cloud, l.submap.ping_of_point, tf, threads, NeighbourSearch::kdtree);
+      b = time_filter_mask(l.submap.cloud, l.submap.ping_of_point, tf, threads,
+                           NeighbourSearch::kdtree);
     });
     t_ours.add(l.label, a, a), t_kd.add(l.label, b, a);
   }
   t_ours.print("time", "ours (grid, ping-rank order)", outliers);
   t_kd.print("time", "ours, previous (kd-tree radius search)", outliers);
-  std::printf("\n| filter | implementation | time [s] | cpu [s] | moved | mean shift [m] | max distance from ours [m] |\n|---|---|---|---|---|---|---|\n");
+  std::printf(
+      "\n| filter | implementation | time [s] | cpu [s] | moved | mean shift [m] | max distance "
+      "from ours [m] |\n|---|---|---|---|---|---|---|\n");
   const MlsConfig mc;
   Smoothing m_ours, m_kd, m_pcl;
   for (const Labelled& l : submaps) {
@@ -169,7 +179,9 @@ void compare_implementations(const std::vector<Labelled>& submaps, std::size_t o
     m_ours.add(in, a.points, a.points), m_kd.add(in, b.points, a.points);
     if (!pcl) continue;
     std::vector<Eigen::Vector3d> p;
-    timed(m_pcl.time, [&] { p = bench::pcl_mls(in, mc.radius, mc.order, 0.25 * mc.radius * mc.radius, threads); });
+    timed(m_pcl.time, [&] {
+      p = bench::pcl_mls(in, mc.radius, mc.order, 0.25 * mc.radius * mc.radius, threads);
+    });
     m_pcl.add(in, p, a.points);
   }
   m_ours.print("ours (grid, 24 nearest in 2 m, max shift 0.1 m)");
@@ -189,11 +201,18 @@ void run(const std::string& scene, const std::string& scale, const std::string& 
     for (char c : l.label) outliers += c != 0;
   }
   std::printf("\n%s %s, %s noise: %zu submaps, %zu soundings, %zu injected outliers, %d threads\n",
-              scene.c_str(), scale.c_str(), noise.c_str(), submaps.size(), points, outliers, threads);
+              scene.c_str(), scale.c_str(), noise.c_str(), submaps.size(), points, outliers,
+              threads);
   std::printf("| stage | time [s] | removed | precision | recall |\n|---|---|---|---|---|\n");
-  const std::vector<std::vector<std::string>> chains = {
-      {"gates"}, {"spike"}, {"sor"}, {"time"}, {"mls"}, {"voxel"}, {"uniform"},
-      {"gates", "spike", "sor", "time"}, {"gates", "spike", "sor", "time", "mls"}};
+  const std::vector<std::vector<std::string>> chains = {{"gates"},
+                                                        {"spike"},
+                                                        {"sor"},
+                                                        {"time"},
+                                                        {"mls"},
+                                                        {"voxel"},
+                                                        {"uniform"},
+                                                        {"gates", "spike", "sor", "time"},
+                                                        {"gates", "spike", "sor", "time", "mls"}};
   for (const auto& order : chains) {
     FiltersConfig cfg;
     cfg.order = order;
@@ -224,20 +243,24 @@ void run(const std::string& scene, const std::string& scale, const std::string& 
   }
   compare_implementations(submaps, outliers, threads);
   if (!pipeline) return;
-  std::printf("\n| pipeline | total [s] | submaps [s] | filters [s] | filters share | removed | "
-              "consistency [m] | submap ATE [m] |\n|---|---|---|---|---|---|---|---|\n");
+  std::printf(
+      "\n| pipeline | total [s] | submaps [s] | filters [s] | filters share | removed | "
+      "consistency [m] | submap ATE [m] |\n|---|---|---|---|---|---|---|---|\n");
   const std::vector<std::pair<std::string, std::string>> presets = {
-      {"pockmarks.yaml", ""}, {"noisy.yaml", ""}, {"noisy.yaml", "filters.order=[gates, spike, sor, time]"}};
+      {"pockmarks.yaml", ""},
+      {"noisy.yaml", ""},
+      {"noisy.yaml", "filters.order=[gates, spike, sor, time]"}};
   for (const auto& [preset, extra] : presets) {
     std::vector<std::string> sets = {"num_threads=" + std::to_string(threads)};
     if (!extra.empty()) sets.push_back(extra);
-    PipelineConfig cfg = load_pipeline_config(std::string(BATHYSLAM_SOURCE_DIR) + "/configs/" + preset, sets);
+    PipelineConfig cfg =
+        load_pipeline_config(std::string(BATHYSLAM_SOURCE_DIR) + "/configs/" + preset, sets);
     const PipelineResult r = run_pipeline(sim.survey, cfg, nullptr);
     double filter_s = 0;
     for (const FilterStageReport& f : r.filters.stages) filter_s += f.seconds;
-    std::printf("| configs/%s%s | %.2f | %.2f | %.2f | %.1f %% | %zu | %.4f | %.3f |\n", preset.c_str(),
-                extra.empty() ? "" : " without mls", r.times.total, r.times.submaps, filter_s,
-                100 * filter_s / r.times.total, r.filters.total_removed(),
+    std::printf("| configs/%s%s | %.2f | %.2f | %.2f | %.1f %% | %zu | %.4f | %.3f |\n",
+                preset.c_str(), extra.empty() ? "" : " without mls", r.times.total, r.times.submaps,
+                filter_s, 100 * filter_s / r.times.total, r.filters.total_removed(),
                 r.metrics_optimized.consistency.rms, r.metrics_optimized.submap_ate.ate_rms);
   }
 }
@@ -249,14 +272,20 @@ int main(int argc, char** argv) {
   int threads = 2;
   bool pipeline = true;
   for (int i = 1; i + 1 < argc; i += 2) {
-    if (!std::strcmp(argv[i], "--scene")) scene = argv[i + 1];
-    else if (!std::strcmp(argv[i], "--scale")) scale = argv[i + 1];
-    else if (!std::strcmp(argv[i], "--threads")) threads = std::atoi(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--noise")) noise = argv[i + 1];
-    else if (!std::strcmp(argv[i], "--pipeline")) pipeline = !std::strcmp(argv[i + 1], "on");
+    if (!std::strcmp(argv[i], "--scene"))
+      scene = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--scale"))
+      scale = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--threads"))
+      threads = std::atoi(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--noise"))
+      noise = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--pipeline"))
+      pipeline = !std::strcmp(argv[i + 1], "on");
     else {
-      std::fprintf(stderr, "usage: bench_filters [--scene S] [--scale full|small] [--threads N] "
-                           "[--noise default|noisy|both] [--pipeline on|off]\n");
+      std::fprintf(stderr,
+                   "usage: bench_filters [--scene S] [--scale full|small] [--threads N] "
+                   "[--noise default|noisy|both] [--pipeline on|off]\n");
       return 2;
     }
   }

@@ -52,7 +52,8 @@ PointCloud swath(const Terrain& t, double cx, double cy, double yaw, double leng
     for (double b = -width / 2; b <= width / 2; b += spacing) {
       const double u = a + j(rng), v = b + j(rng);
       const double x = cx + cyaw * u - syaw * v, y = cy + syaw * u + cyaw * v;
-      c.points.push_back(T_frame_world * Eigen::Vector3d(x + n(rng), y + n(rng), t.z(x, y) + n(rng)));
+      c.points.push_back(T_frame_world *
+                         Eigen::Vector3d(x + n(rng), y + n(rng), t.z(x, y) + n(rng)));
     }
   return c;
 }
@@ -83,8 +84,8 @@ Scene make_scene(const std::string& kind, double scale, unsigned seed) {
   }
   s.target = swath(terrain, 150, 150, 0, len, wid, sp, 0.05, T_wt, rng);
   const Eigen::Vector3d c = T_ws.translation();
-  s.source = swath(terrain, c.x(), c.y(), kind == "crossing" ? kPi / 2 : 0, len, wid, sp, 0.05,
-                   T_ws, rng);
+  s.source =
+      swath(terrain, c.x(), c.y(), kind == "crossing" ? kPi / 2 : 0, len, wid, sp, 0.05, T_ws, rng);
   s.T_true = T_wt.inverse() * T_ws;
   // DR-like initial error: 2.5 m horizontal, 0.3 m vertical, 1 degree of yaw.
   s.T_init = make_pose(1.8, -1.7, 0.3, 0, 0, deg2rad(1.0)) * s.T_true;
@@ -118,10 +119,14 @@ int main(int argc, char** argv) {
     if (m.rfind("pcl-gicp", 0) == 0) methods.push_back(m);
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
-    if (a == "--threads") threads = std::atoi(argv[i + 1]);
-    else if (a == "--methods") methods = split(argv[i + 1]);
-    else if (a == "--points-scale") scale = std::atof(argv[i + 1]);
-    else if (a == "--repeats") repeats = std::atoi(argv[i + 1]);
+    if (a == "--threads")
+      threads = std::atoi(argv[i + 1]);
+    else if (a == "--methods")
+      methods = split(argv[i + 1]);
+    else if (a == "--points-scale")
+      scale = std::atof(argv[i + 1]);
+    else if (a == "--repeats")
+      repeats = std::atoi(argv[i + 1]);
   }
   std::printf("%-9s %-15s %8s %8s %7s %9s %9s %6s %5s %s\n", "scene", "method", "target", "source",
               "time_s", "err_t_m", "err_r_deg", "inlier", "conv", "degenerate");
@@ -143,8 +148,8 @@ int main(int argc, char** argv) {
         if (res.time_s < best_time) best_time = res.time_s, best = res;
       }
       const Vector6d e = pose_error(sc.T_true, best.T_target_source);
-      std::printf("%-9s %-15s %8zu %8zu %7.3f %9.4f %9.4f %6.3f %5d %zu %s\n", kind.c_str(), m.c_str(),
-                  sc.target.size(), sc.source.size(), best_time, e.head<3>().norm(),
+      std::printf("%-9s %-15s %8zu %8zu %7.3f %9.4f %9.4f %6.3f %5d %zu %s\n", kind.c_str(),
+                  m.c_str(), sc.target.size(), sc.source.size(), best_time, e.head<3>().norm(),
                   rad2deg(e.tail<3>().norm()), best.inlier_ratio, best.converged ? 1 : 0,
                   best.degenerate_directions.size(), best.failure.c_str());
     }

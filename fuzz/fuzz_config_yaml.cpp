@@ -19,7 +19,7 @@ namespace {
 std::filesystem::path scratch() {
   std::error_code ec;
   return std::filesystem::is_directory("/dev/shm", ec) ? std::filesystem::path("/dev/shm")
-                                                      : std::filesystem::temp_directory_path();
+                                                       : std::filesystem::temp_directory_path();
 }
 void check(bool ok) {
   if (!ok) std::abort();
@@ -29,16 +29,16 @@ void check_config(const slam::PipelineConfig& c) {
   check(c.registration.max_iterations >= 1 && std::isfinite(c.registration.voxel_size));
   check(c.output.dem_cell_size > 0 && std::isfinite(c.output.dem_cell_size));
   // The resolved configuration reads back.
-  const std::filesystem::path again = scratch() /
-                                      ("bathyslam-fuzz-yaml-again-" + std::to_string(::getpid()));
+  const std::filesystem::path again =
+      scratch() / ("bathyslam-fuzz-yaml-again-" + std::to_string(::getpid()));
   std::ofstream(again) << slam::pipeline_config_yaml(c);
   (void)slam::load_pipeline_config(again);
 }
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  static const std::filesystem::path file = scratch() /
-                                            ("bathyslam-fuzz-yaml-" + std::to_string(::getpid()));
+  static const std::filesystem::path file =
+      scratch() / ("bathyslam-fuzz-yaml-" + std::to_string(::getpid()));
   const std::string text(reinterpret_cast<const char*>(data), size);
   {
     std::ofstream out(file, std::ios::binary | std::ios::trunc);

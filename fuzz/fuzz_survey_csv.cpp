@@ -20,7 +20,7 @@ namespace {
 std::filesystem::path scratch() {
   std::error_code ec;
   return std::filesystem::is_directory("/dev/shm", ec) ? std::filesystem::path("/dev/shm")
-                                                      : std::filesystem::temp_directory_path();
+                                                       : std::filesystem::temp_directory_path();
 }
 void check(bool ok) {
   if (!ok) std::abort();

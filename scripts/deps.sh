@@ -10,9 +10,10 @@ PACKAGES=(
   libnanoflann-dev libtbb-dev libcli11-dev libgtest-dev
 )
 # With --tests also what only the test suite needs: the report_in_chromium test opens
-# report.html in headless Chromium (scripts/test.sh asks for these; the demo does not).
+# report.html in headless Chromium, and the format check needs clang-format
+# (scripts/test.sh asks for these; the demo does not).
 if [ "${1:-}" = "--tests" ]; then
-  PACKAGES+=(chromium python3)
+  PACKAGES+=(chromium python3 clang-format)
 fi
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# Installs missing packages, builds, runs the whole test suite with ctest.
+# Installs missing packages, checks the formatting, builds, runs the whole test suite with ctest.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/deps.sh --tests
+scripts/format.sh --check  # unformatted code fails the build (.clang-format)
 scripts/build.sh
 cd "${BUILD_DIR:-build}"
 ctest --output-on-failure -j "${JOBS:-$(nproc)}" "$@"

@@ -30,6 +30,10 @@ if(TARGET test_uncertainty)
   target_link_libraries(test_uncertainty PRIVATE GDAL::GDAL)
 endif()
 
+# Include direction in libslam/ (scripts/check_layers.sh, docs/architecture.md "Layers"):
+# an upward or sideways include fails the suite.
+add_test(NAME include_layers COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_layers.sh)
+
 # The QC report in a real browser: a small pockmarks survey simulated and run, its
 # report.html drawn again by `bathyslam report` (byte-identical), then opened in headless
 # Chromium (tests/browser/check_report.py). Skipped, loudly, where Chromium is missing.

@@ -1,13 +1,14 @@
 #pragma once
 // Helpers shared by the test binaries: temporary directories, running the CLI,
 // locating the real sample data.
+#include <sys/wait.h>
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <random>
 #include <sstream>
 #include <string>
-#include <sys/wait.h>
 
 namespace slam_test {
 
@@ -49,8 +50,8 @@ struct CommandResult {
 /// Runs the bathyslam binary with `args` (a shell-quoted string).
 inline CommandResult run_bathyslam(const std::string& args) {
   TempDir tmp;
-  const std::string cmd = std::string(BATHYSLAM_BIN) + " " + args + " > " +
-                          (tmp / "out.txt").string() + " 2>&1";
+  const std::string cmd =
+      std::string(BATHYSLAM_BIN) + " " + args + " > " + (tmp / "out.txt").string() + " 2>&1";
   const int rc = std::system(cmd.c_str());
   CommandResult r;
   r.exit_code = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;

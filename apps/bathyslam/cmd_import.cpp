@@ -37,10 +37,9 @@ void refuse_non_empty(const fs::path& out, bool force) {
   int n = 0;
   for (const auto& e : fs::directory_iterator(out, ec))
     if (n++ < 5) names += (names.empty() ? "" : ", ") + e.path().filename().string();
-  throw slam::InputError::in_file(out.string(),
-                                  "output directory is not empty (holds " + names +
-                                      (n > 5 ? ", ..." : "") +
-                                      "): use --force to replace the survey it holds");
+  throw slam::InputError::in_file(
+      out.string(), "output directory is not empty (holds " + names + (n > 5 ? ", ..." : "") +
+                        "): use --force to replace the survey it holds");
 }
 
 RegisterCommand reg_import(

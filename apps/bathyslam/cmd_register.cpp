@@ -9,7 +9,7 @@
 #include "command.hpp"
 #include "config/config_yaml.hpp"
 #include "core/error.hpp"
-#include "registration/cloud_io.hpp"
+#include "io/cloud_io.hpp"
 #include "registration/registration.hpp"
 #include "submap/point_noise.hpp"
 
@@ -58,18 +58,19 @@ int run_register(const RegisterArgs& a) {
               target.size(), source.size(), r.target_points, r.source_points);
   std::printf("point covariances %s\n",
               target.has_sensor_covariances() && source.has_sensor_covariances()
-                  ? (slam::method_uses_point_covariances(s.method) ? "read from both files, used"
-                                                                   : "read from both files, not used by this method")
+                  ? (slam::method_uses_point_covariances(s.method)
+                         ? "read from both files, used"
+                         : "read from both files, not used by this method")
                   : "none (picp / semi-picp then take the noise from the data)");
   std::printf("converged         %s%s%s\n", r.converged ? "yes" : "no",
               r.failure.empty() ? "" : ": ", r.failure.c_str());
   std::printf("iterations        %d\n", r.iterations);
-  std::printf("T_target_source   x %.4f y %.4f z %.4f m, roll %.4f pitch %.4f yaw %.4f deg\n",
-              v[0], v[1], v[2], slam::rad2deg(v[3]), slam::rad2deg(v[4]), slam::rad2deg(v[5]));
+  std::printf("T_target_source   x %.4f y %.4f z %.4f m, roll %.4f pitch %.4f yaw %.4f deg\n", v[0],
+              v[1], v[2], slam::rad2deg(v[3]), slam::rad2deg(v[4]), slam::rad2deg(v[5]));
   std::printf("matrix\n");
   for (int i = 0; i < 4; ++i)
-    std::printf("  %12.8f %12.8f %12.8f %14.6f\n", r.T_target_source(i, 0),
-                r.T_target_source(i, 1), r.T_target_source(i, 2), r.T_target_source(i, 3));
+    std::printf("  %12.8f %12.8f %12.8f %14.6f\n", r.T_target_source(i, 0), r.T_target_source(i, 1),
+                r.T_target_source(i, 2), r.T_target_source(i, 3));
   std::printf("inliers           %zu (ratio %.3f), rms distance %.4f m, final error %.4f\n",
               r.num_inliers, r.inlier_ratio, r.rms_distance, r.final_error);
   std::printf("sigma             x %.4f y %.4f z %.4f m, roll %.4f pitch %.4f yaw %.4f deg\n",
@@ -77,7 +78,9 @@ int run_register(const RegisterArgs& a) {
               std::sqrt(r.covariance(2, 2)), slam::rad2deg(std::sqrt(r.covariance(3, 3))),
               slam::rad2deg(std::sqrt(r.covariance(4, 4))),
               slam::rad2deg(std::sqrt(r.covariance(5, 5))));
-  std::printf("covariance        (x, y, z [m], rx, ry, rz [rad]; left perturbation at the target origin)\n");
+  std::printf(
+      "covariance        (x, y, z [m], rx, ry, rz [rad]; left perturbation at the target "
+      "origin)\n");
   for (int i = 0; i < 6; ++i) {
     std::printf(" ");
     for (int j = 0; j < 6; ++j) std::printf(" %12.4e", r.covariance(i, j));
@@ -90,20 +93,23 @@ int run_register(const RegisterArgs& a) {
   return r.converged ? 0 : 3;
 }
 
-RegisterCommand reg("register", "Register two point clouds (PLY, PCD, CSV) and print T_target_source",
-                    [](CLI::App& sub) {
-  auto a = std::make_shared<RegisterArgs>();
-  sub.add_option("--target", a->target, "target cloud (ply, pcd, csv)")->required();
-  sub.add_option("--source", a->source, "source cloud (ply, pcd, csv)")->required();
-  std::string methods;
-  for (const auto& m : slam::registration_methods()) methods += (methods.empty() ? "" : ", ") + m;
-  sub.add_option("--method", a->method, "registration method: " + methods);
-  sub.add_option("--init", a->init, "initial T_target_source: x,y,z,roll,pitch,yaw [m, deg]");
-  sub.add_option("--config", a->config, "pipeline YAML; its registration: section is used");
-  sub.add_option("--set", a->overrides, "override a config key, e.g. registration.trim_fraction=0.9");
-  sub.add_option("--threads", a->threads, "threads (default: config)");
-  return [a] { return run_register(*a); };
-});
+RegisterCommand reg(
+    "register", "Register two point clouds (PLY, PCD, CSV) and print T_target_source",
+    [](CLI::App& sub) {
+      auto a = std::make_shared<RegisterArgs>();
+      sub.add_option("--target", a->target, "target cloud (ply, pcd, csv)")->required();
+      sub.add_option("--source", a->source, "source cloud (ply, pcd, csv)")->required();
+      std::string methods;
+      for (const auto& m : slam::registration_methods())
+        methods += (methods.empty() ? "" : ", ") + m;
+      sub.add_option("--method", a->method, "registration method: " + methods);
+      sub.add_option("--init", a->init, "initial T_target_source: x,y,z,roll,pitch,yaw [m, deg]");
+      sub.add_option("--config", a->config, "pipeline YAML; its registration: section is used");
+      sub.add_option("--set", a->overrides,
+                     "override a config key, e.g. registration.trim_fraction=0.9");
+      sub.add_option("--threads", a->threads, "threads (default: config)");
+      return [a] { return run_register(*a); };
+    });
 
 }  // namespace
 }  // namespace bathyslam_app

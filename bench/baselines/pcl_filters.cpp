@@ -39,7 +39,8 @@ std::vector<Eigen::Vector3d> pcl_mls(const std::vector<Eigen::Vector3d>& points,
                                      int order, double gauss_sq, int threads) {
   pcl::MovingLeastSquares<pcl::PointXYZ, pcl::PointXYZ> mls;
   mls.setInputCloud(to_pcl(points));
-  mls.setSearchMethod(pcl::search::KdTree<pcl::PointXYZ>::Ptr(new pcl::search::KdTree<pcl::PointXYZ>));
+  mls.setSearchMethod(
+      pcl::search::KdTree<pcl::PointXYZ>::Ptr(new pcl::search::KdTree<pcl::PointXYZ>));
   mls.setSearchRadius(radius);
   mls.setSqrGaussParam(gauss_sq);
   mls.setPolynomialOrder(order);

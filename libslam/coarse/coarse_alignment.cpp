@@ -16,7 +16,8 @@ CoarseResult finish_coarse(CoarseResult r, const std::string& why, const Eigen::
 
 CoarseResult coarse_align(const PointCloud& target, const PointCloud& source,
                           const Eigen::Isometry3d& T_init, const CoarseConfig& cfg) {
-  if (cfg.method == CoarseMethod::kHeightfield) return heightfield_align(target, source, T_init, cfg);
+  if (cfg.method == CoarseMethod::kHeightfield)
+    return heightfield_align(target, source, T_init, cfg);
   if (cfg.method == CoarseMethod::kLandmark) return landmark_align(target, source, T_init, cfg);
   if (cfg.method == CoarseMethod::kAuto) {
     // The height-field search is the more reliable on our data (docs/results.md); the

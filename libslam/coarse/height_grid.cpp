@@ -24,7 +24,8 @@ HeightGrid make_height_grid(const std::vector<Eigen::Vector3d>& points, double c
     ymin = std::min(ymin, p.y()), ymax = std::max(ymax, p.y());
   }
   if (!(xmax >= xmin)) return g;
-  const double nxd = std::floor((xmax - xmin) / cell) + 1, nyd = std::floor((ymax - ymin) / cell) + 1;
+  const double nxd = std::floor((xmax - xmin) / cell) + 1,
+               nyd = std::floor((ymax - ymin) / cell) + 1;
   if (nxd * nyd > 4e7) return g;  // absurd extent (bad input): no grid
   g.x0 = xmin, g.y0 = ymin;
   g.nx = static_cast<int>(nxd), g.ny = static_cast<int>(nyd);
@@ -99,11 +100,13 @@ std::vector<double> local_ground(const HeightGrid& g, double window) {
     for (int ix = 0; ix < g.nx; ++ix) {
       if (!g.valid(ix, iy)) continue;
       const double fx = static_cast<double>(ix) / bs, fy = static_cast<double>(iy) / bs;
-      const int jx = std::min(bx - 2, static_cast<int>(fx)), jy = std::min(by - 2, static_cast<int>(fy));
+      const int jx = std::min(bx - 2, static_cast<int>(fx)),
+                jy = std::min(by - 2, static_cast<int>(fy));
       const double u = fx - jx, v = fy - jy;
       double s = 0, w = 0;
       const double wts[4] = {(1 - u) * (1 - v), u * (1 - v), (1 - u) * v, u * v};
-      const int idx[4] = {jy * bx + jx, jy * bx + jx + 1, (jy + 1) * bx + jx, (jy + 1) * bx + jx + 1};
+      const int idx[4] = {jy * bx + jx, jy * bx + jx + 1, (jy + 1) * bx + jx,
+                          (jy + 1) * bx + jx + 1};
       for (int k = 0; k < 4; ++k)
         if (med[idx[k]] == med[idx[k]] && wts[k] > 0) s += wts[k] * med[idx[k]], w += wts[k];
       if (w > 0) out[iy * g.nx + ix] = s / w;

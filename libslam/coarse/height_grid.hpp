@@ -7,10 +7,10 @@
 namespace slam {
 
 struct HeightGrid {
-  double cell = 1;       ///< [m]
-  double x0 = 0, y0 = 0; ///< [m] corner of cell (0, 0)
+  double cell = 1;        ///< [m]
+  double x0 = 0, y0 = 0;  ///< [m] corner of cell (0, 0)
   int nx = 0, ny = 0;
-  std::vector<double> h; ///< [m] mean height per cell, NaN = empty (row-major, ix fastest)
+  std::vector<double> h;  ///< [m] mean height per cell, NaN = empty (row-major, ix fastest)
 
   bool valid(int ix, int iy) const {
     return ix >= 0 && iy >= 0 && ix < nx && iy < ny && h[iy * nx + ix] == h[iy * nx + ix];

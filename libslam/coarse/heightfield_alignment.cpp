@@ -6,8 +6,8 @@
 #include <sstream>
 
 #include "coarse/height_grid.hpp"
+#include "core/parallel.hpp"
 #include "core/pose.hpp"
-#include "registration/parallel.hpp"
 
 namespace slam {
 namespace {
@@ -126,12 +126,12 @@ double parabola_peak(double a, double b, double c) {
 
 // One hypothesis: a peak of the coarsest level, refined level by level to the finest.
 struct Hypothesis {
-  double yaw = 0;             // [rad] about the pivot
-  double dx = 0, dy = 0;      // [m] shift after the rotation
-  double ncc = -2;            // at the finest level
-  double coarse_ncc = -2;     // at the coarsest level
+  double yaw = 0;                                          // [rad] about the pivot
+  double dx = 0, dy = 0;                                   // [m] shift after the rotation
+  double ncc = -2;                                         // at the finest level
+  double coarse_ncc = -2;                                  // at the coarsest level
   Eigen::Vector2d coarse_shift = Eigen::Vector2d::Zero();  // [m] of the coarse peak
-  double overlap = 0;         // [-] finest overlapping cells / source cells
+  double overlap = 0;  // [-] finest overlapping cells / source cells
 };
 
 struct Level {
@@ -144,8 +144,9 @@ struct Level {
 // (a neighbour outside the window or overlapping too little does not disqualify, so a
 // score still rising at the window's edge is a peak too), best first, at least
 // `exclusion` [cells] apart, at most `count`.
-std::vector<std::size_t> peaks(const std::vector<double>& map, const std::vector<Eigen::Vector2i>& shifts,
-                               int rs, double exclusion, int count) {
+std::vector<std::size_t> peaks(const std::vector<double>& map,
+                               const std::vector<Eigen::Vector2i>& shifts, int rs, double exclusion,
+                               int count) {
   const int w = 2 * rs + 1;
   std::vector<int> at(static_cast<std::size_t>(w) * w, -1);
   for (std::size_t i = 0; i < shifts.size(); ++i)
@@ -161,11 +162,15 @@ std::vector<std::size_t> peaks(const std::vector<double>& map, const std::vector
         const int j = x < 0 || y < 0 || x >= w || y >= w ? -1 : at[y * w + x];
         if (j < 0) continue;
         if (map[j] <= -2) continue;
-        if (map[j] > map[i]) { is_max = false; break; }
+        if (map[j] > map[i]) {
+          is_max = false;
+          break;
+        }
       }
     if (is_max) maxima.push_back(i);
   }
-  std::sort(maxima.begin(), maxima.end(), [&](std::size_t a, std::size_t b) { return map[a] > map[b]; });
+  std::sort(maxima.begin(), maxima.end(),
+            [&](std::size_t a, std::size_t b) { return map[a] > map[b]; });
   std::vector<std::size_t> kept;
   for (std::size_t i : maxima) {
     bool far = true;
@@ -186,15 +191,20 @@ void refine(Hypothesis& h, const std::vector<Level>& levels, int first,
     const Level& L = levels[level];
     std::vector<double> yaws;
     for (int k = -2; k <= 2; ++k)
-      if (std::abs(h.yaw + k * L.yaw_step) <= yaw_range + 1e-12) yaws.push_back(h.yaw + k * L.yaw_step);
-    const int cx = static_cast<int>(std::lround(h.dx / L.cell)), cy = static_cast<int>(std::lround(h.dy / L.cell));
+      if (std::abs(h.yaw + k * L.yaw_step) <= yaw_range + 1e-12)
+        yaws.push_back(h.yaw + k * L.yaw_step);
+    const int cx = static_cast<int>(std::lround(h.dx / L.cell)),
+              cy = static_cast<int>(std::lround(h.dy / L.cell));
     std::vector<Eigen::Vector2i> shifts;
     for (int sy = cy - 3; sy <= cy + 3; ++sy)
       for (int sx = cx - 3; sx <= cx + 3; ++sx) shifts.emplace_back(sx, sy);
     std::vector<Candidate> per_yaw;
     const Candidate c = search(L.target, sp, pivot, yaws, shifts, cfg.min_overlap, cfg.num_threads,
                                nullptr, nullptr, level == 0 ? &per_yaw : nullptr);
-    if (c.score.ncc <= -2) { h.ncc = -2; return; }
+    if (c.score.ncc <= -2) {
+      h.ncc = -2;
+      return;
+    }
     h.yaw = c.yaw, h.dx = c.sx * L.cell, h.dy = c.sy * L.cell;
     if (level > 0) continue;
     h.ncc = c.score.ncc;
@@ -205,7 +215,8 @@ void refine(Hypothesis& h, const std::vector<Level>& levels, int first,
     h.dy = (c.sy + parabola_peak(at(c.sx, c.sy - 1), h.ncc, at(c.sx, c.sy + 1))) * L.cell;
     for (std::size_t k = 1; k + 1 < per_yaw.size(); ++k)
       if (per_yaw[k].yaw == c.yaw)
-        h.yaw = c.yaw + L.yaw_step * parabola_peak(per_yaw[k - 1].score.ncc, h.ncc, per_yaw[k + 1].score.ncc);
+        h.yaw = c.yaw + L.yaw_step * parabola_peak(per_yaw[k - 1].score.ncc, h.ncc,
+                                                   per_yaw[k + 1].score.ncc);
     h.overlap = static_cast<double>(c.score.n) / std::max<std::size_t>(1, cells.size());
   }
 }
@@ -221,8 +232,9 @@ CoarseResult heightfield_align(const PointCloud& target, const PointCloud& sourc
   auto done = [&](const std::string& why) { return finish_coarse(r, why, T_init, t0); };
   if (!(cfg.cell_size > 0) || cfg.levels < 1 || cfg.levels > 8 || !(cfg.search_radius >= 0) ||
       !(cfg.yaw_range >= 0) || cfg.hypotheses < 1)
-    return done("bad settings (cell_size > 0, 1 <= levels <= 8, search_radius, yaw_range >= 0, "
-                "hypotheses >= 1)");
+    return done(
+        "bad settings (cell_size > 0, 1 <= levels <= 8, search_radius, yaw_range >= 0, "
+        "hypotheses >= 1)");
   if (!T_init.matrix().allFinite()) return done("non-finite initial pose");
   std::vector<Eigen::Vector3d> src;
   src.reserve(source.size());
@@ -250,7 +262,8 @@ CoarseResult heightfield_align(const PointCloud& target, const PointCloud& sourc
   std::vector<Level> levels;
   for (int level = 0; level < cfg.levels; ++level) {
     const double cell = cfg.cell_size * std::pow(2.0, level);
-    levels.push_back({cell, std::atan2(cell, radius), level == 0 ? tf : make_height_grid(tp, cell)});
+    levels.push_back(
+        {cell, std::atan2(cell, radius), level == 0 ? tf : make_height_grid(tp, cell)});
   }
 
   // Coarsest level: every yaw step x every shift within the window.
@@ -283,7 +296,8 @@ CoarseResult heightfield_align(const PointCloud& target, const PointCloud& sourc
     if (h.ncc > -2) hyps.push_back(h);
   }
   if (hyps.empty()) return done("no candidate overlaps enough (min_overlap)");
-  std::sort(hyps.begin(), hyps.end(), [](const Hypothesis& a, const Hypothesis& b) { return a.ncc > b.ncc; });
+  std::sort(hyps.begin(), hyps.end(),
+            [](const Hypothesis& a, const Hypothesis& b) { return a.ncc > b.ncc; });
   const Hypothesis& best = hyps.front();
   double second = 0;
   for (std::size_t k = 1; k < hyps.size(); ++k)
@@ -294,7 +308,8 @@ CoarseResult heightfield_align(const PointCloud& target, const PointCloud& sourc
   // (twice: the shoulders of a broad but unique peak do not count).
   double plateau = 0;
   for (std::size_t i = 0; i < shifts.size(); ++i)
-    if ((shifts[i].cast<double>() * top.cell - best.coarse_shift).norm() >= 2 * cfg.exclusion_radius)
+    if ((shifts[i].cast<double>() * top.cell - best.coarse_shift).norm() >=
+        2 * cfg.exclusion_radius)
       plateau = std::max(plateau, map[i]);
   r.score = best.ncc;
   r.second_score = second;

@@ -7,8 +7,8 @@
 // peaks of the coarsest level are each refined to the finest; the best refined one is the
 // answer. Ambiguity: the larger of (best other refined peak at least exclusion_radius
 // away) / best, and (best coarsest score that far from the winner's coarse peak, peak or
-// not: ridges, plateaus; twice that far) / the winner's coarse score. An answer within one coarsest cell
-// of the window's edge is a failure (the true peak may lie outside).
+// not: ridges, plateaus; twice that far) / the winner's coarse score. An answer within one coarsest
+// cell of the window's edge is a failure (the true peak may lie outside).
 #include "coarse/coarse_alignment.hpp"
 
 namespace slam {

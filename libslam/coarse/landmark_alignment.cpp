@@ -14,9 +14,7 @@ namespace {
 struct Rigid2 {
   double yaw = 0;
   Eigen::Vector2d t = Eigen::Vector2d::Zero();
-  Eigen::Vector2d apply(const Eigen::Vector2d& p) const {
-    return Eigen::Rotation2Dd(yaw) * p + t;
-  }
+  Eigen::Vector2d apply(const Eigen::Vector2d& p) const { return Eigen::Rotation2Dd(yaw) * p + t; }
 };
 
 // Least-squares 2-D rigid fit of dst ~ R src + t.
@@ -44,8 +42,9 @@ bool similar(const Landmark& a, const Landmark& b) {
 }
 
 // Inlier matches (source index -> target index) of hypothesis h, each target used once.
-std::vector<std::pair<int, int>> inliers(const std::vector<Landmark>& t, const std::vector<Landmark>& s,
-                                         const Rigid2& h, double tol) {
+std::vector<std::pair<int, int>> inliers(const std::vector<Landmark>& t,
+                                         const std::vector<Landmark>& s, const Rigid2& h,
+                                         double tol) {
   std::vector<std::pair<int, int>> m;
   std::vector<char> used(t.size(), 0);
   for (std::size_t j = 0; j < s.size(); ++j) {
@@ -81,16 +80,20 @@ CoarseResult landmark_align(const PointCloud& target, const PointCloud& source,
   r.T_target_source = T_init;
   auto done = [&](const std::string& why) { return finish_coarse(r, why, T_init, t0); };
   if (!(cfg.cell_size > 0) || !(cfg.ground_window > cfg.cell_size) || cfg.min_landmark_matches < 2)
-    return done("bad settings (cell_size > 0, ground_window > cell_size, min_landmark_matches >= 2)");
+    return done(
+        "bad settings (cell_size > 0, ground_window > cell_size, min_landmark_matches >= 2)");
   if (!T_init.matrix().allFinite()) return done("non-finite initial pose");
   std::vector<Eigen::Vector3d> src;
   src.reserve(source.size());
   for (const auto& p : source.points) src.push_back(T_init * p);
   const HeightGrid tg = make_height_grid(target.points, cfg.cell_size);
   const HeightGrid sg = make_height_grid(src, cfg.cell_size);
-  if (tg.count_valid() < 50 || sg.count_valid() < 50) return done("too few finite points for a height grid");
-  const std::vector<Landmark> lt = usable(segment_landmarks(tg, cfg.ground_window, cfg.landmark_min_height, cfg.landmark_min_area));
-  const std::vector<Landmark> ls = usable(segment_landmarks(sg, cfg.ground_window, cfg.landmark_min_height, cfg.landmark_min_area));
+  if (tg.count_valid() < 50 || sg.count_valid() < 50)
+    return done("too few finite points for a height grid");
+  const std::vector<Landmark> lt = usable(
+      segment_landmarks(tg, cfg.ground_window, cfg.landmark_min_height, cfg.landmark_min_area));
+  const std::vector<Landmark> ls = usable(
+      segment_landmarks(sg, cfg.ground_window, cfg.landmark_min_height, cfg.landmark_min_area));
   r.landmarks_target = static_cast<int>(lt.size());
   r.landmarks_source = static_cast<int>(ls.size());
   const int need = cfg.min_landmark_matches;
@@ -105,20 +108,26 @@ CoarseResult landmark_align(const PointCloud& target, const PointCloud& source,
   std::vector<std::pair<int, int>> cand;
   for (std::size_t j = 0; j < ls.size(); ++j)
     for (std::size_t i = 0; i < lt.size(); ++i)
-      if (similar(lt[i], ls[j]) && (lt[i].centroid - ls[j].centroid).norm() <= cfg.search_radius + tol)
+      if (similar(lt[i], ls[j]) &&
+          (lt[i].centroid - ls[j].centroid).norm() <= cfg.search_radius + tol)
         cand.emplace_back(static_cast<int>(i), static_cast<int>(j));
   const double yaw_range = deg2rad(cfg.yaw_range);
   Eigen::Vector2d pivot = Eigen::Vector2d::Zero();
   for (const auto& l : ls) pivot += l.centroid;
   pivot /= static_cast<double>(ls.size());
-  struct Hyp { Rigid2 h; int n = 0; double rss = 0; };
+  struct Hyp {
+    Rigid2 h;
+    int n = 0;
+    double rss = 0;
+  };
   std::vector<Hyp> hyps;
   for (std::size_t a = 0; a < cand.size(); ++a)
     for (std::size_t b = a + 1; b < cand.size(); ++b) {
       const auto [ta, sa] = cand[a];
       const auto [tb, sb] = cand[b];
       if (ta == tb || sa == sb) continue;
-      const Eigen::Vector2d dt = lt[tb].centroid - lt[ta].centroid, ds = ls[sb].centroid - ls[sa].centroid;
+      const Eigen::Vector2d dt = lt[tb].centroid - lt[ta].centroid,
+                            ds = ls[sb].centroid - ls[sa].centroid;
       if (ds.norm() < 4 * tol || std::abs(dt.norm() - ds.norm()) > 2 * tol) continue;
       const Rigid2 h = fit({ls[sa].centroid, ls[sb].centroid}, {lt[ta].centroid, lt[tb].centroid});
       if (std::abs(wrap_angle(h.yaw)) > yaw_range) continue;
@@ -128,15 +137,19 @@ CoarseResult landmark_align(const PointCloud& target, const PointCloud& source,
       Hyp y;
       y.h = h;
       y.n = static_cast<int>(m.size());
-      for (const auto& [j, i] : m) y.rss += (lt[i].centroid - h.apply(ls[j].centroid)).squaredNorm();
+      for (const auto& [j, i] : m)
+        y.rss += (lt[i].centroid - h.apply(ls[j].centroid)).squaredNorm();
       hyps.push_back(y);
     }
   if (hyps.empty()) return done("no consistent landmark hypothesis");
-  const auto better = [](const Hyp& x, const Hyp& y) { return x.n > y.n || (x.n == y.n && x.rss < y.rss); };
+  const auto better = [](const Hyp& x, const Hyp& y) {
+    return x.n > y.n || (x.n == y.n && x.rss < y.rss);
+  };
   const Hyp best = *std::min_element(hyps.begin(), hyps.end(), better);
   int second = 0;
   for (const Hyp& y : hyps)
-    if ((y.h.apply(pivot) - best.h.apply(pivot)).norm() >= cfg.exclusion_radius) second = std::max(second, y.n);
+    if ((y.h.apply(pivot) - best.h.apply(pivot)).norm() >= cfg.exclusion_radius)
+      second = std::max(second, y.n);
   // Refine on the inliers (twice: the refined fit may gather more).
   Rigid2 h = best.h;
   std::vector<std::pair<int, int>> m;

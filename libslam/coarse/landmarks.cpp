@@ -63,9 +63,15 @@ std::vector<Landmark> segment_landmarks(const HeightGrid& g, double window, doub
       const int nb[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
       for (const auto& d : nb) {
         const int x = ix + d[0], y = iy + d[1];
-        if (x < 0 || y < 0 || x >= g.nx || y >= g.ny) { lm.truncated = true; continue; }
+        if (x < 0 || y < 0 || x >= g.nx || y >= g.ny) {
+          lm.truncated = true;
+          continue;
+        }
         const int j = y * g.nx + x;
-        if (!covered[j]) { lm.truncated = true; continue; }
+        if (!covered[j]) {
+          lm.truncated = true;
+          continue;
+        }
         if (label[j] == sign && !seen[j]) seen[j] = 1, stack.push_back(j);
       }
     }

@@ -13,12 +13,12 @@ namespace slam {
 
 struct Landmark {
   Eigen::Vector2d centroid = Eigen::Vector2d::Zero();  ///< [m] in the grid's frame
-  double area = 0;          ///< [m^2]
-  double peak = 0;          ///< [m] largest |height - ground|
-  int sign = 1;             ///< +1 protruding, -1 depression
-  double elongation = 1;    ///< [-] sqrt of the ratio of the principal variances (>= 1)
-  double axis_yaw = 0;      ///< [rad] direction of the major principal axis
-  bool truncated = false;   ///< touches the grid edge or an empty cell
+  double area = 0;                                     ///< [m^2]
+  double peak = 0;                                     ///< [m] largest |height - ground|
+  int sign = 1;                                        ///< +1 protruding, -1 depression
+  double elongation = 1;   ///< [-] sqrt of the ratio of the principal variances (>= 1)
+  double axis_yaw = 0;     ///< [rad] direction of the major principal axis
+  bool truncated = false;  ///< touches the grid edge or an empty cell
 };
 
 /// Landmarks of a height grid (heights as measured, not detrended).

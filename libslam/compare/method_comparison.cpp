@@ -76,7 +76,8 @@ MethodSummary summarise(const std::string& method, const std::vector<PairMethodR
     s.median_nees = median(nees);
     s.median_nees_factor = median(nees_factor);
     s.mean_nees = std::accumulate(nees.begin(), nees.end(), 0.0) / nees.size();
-    s.mean_nees_factor = std::accumulate(nees_factor.begin(), nees_factor.end(), 0.0) / nees_factor.size();
+    s.mean_nees_factor =
+        std::accumulate(nees_factor.begin(), nees_factor.end(), 0.0) / nees_factor.size();
     s.nees_dof = nees_dof;
   }
   return s;
@@ -97,7 +98,8 @@ std::vector<RegistrationMethod> parse_method_names(const std::vector<std::string
     if (!parse_enum(m, &parsed) || !registration_method_available(parsed)) {
       std::string list;
       for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
-      throw ConfigError("--methods", "unknown registration method '" + m + "' (known: " + list + ")");
+      throw ConfigError("--methods",
+                        "unknown registration method '" + m + "' (known: " + list + ")");
     }
     out.push_back(parsed);
   }
@@ -170,7 +172,8 @@ ComparisonResult compare_methods(const Survey& survey, const PipelineConfig& cfg
       const bool has_covariance = !is_pcl_method(parsed[mi]);
       if (out.has_truth && r.accepted && has_covariance) {
         r.nees = relative_pose_nees(T_true, T, rep.registration.covariance, four_dof);
-        r.nees_factor = relative_pose_nees(T_true, T, factor_covariance(rep.registration, cfg.validation), four_dof);
+        r.nees_factor = relative_pose_nees(
+            T_true, T, factor_covariance(rep.registration, cfg.validation), four_dof);
       }
       r.iterations = rep.registration.iterations;
       r.inlier_ratio = rep.registration.inlier_ratio;
@@ -178,10 +181,11 @@ ComparisonResult compare_methods(const Survey& survey, const PipelineConfig& cfg
       out.rows.push_back(r);
       if (log) {
         std::ostringstream m;
-        m << "  pair " << pair.target << "-" << pair.source << " " << method << ": "
-          << rep.verdict << ", consistency " << fmt(r.consistency_rms, 4) << " m (DR "
+        m << "  pair " << pair.target << "-" << pair.source << " " << method << ": " << rep.verdict
+          << ", consistency " << fmt(r.consistency_rms, 4) << " m (DR "
           << fmt(dr.consistency_rms, 4) << ")";
-        if (r.translation_error >= 0) m << ", error vs truth " << fmt(r.translation_error, 3) << " m";
+        if (r.translation_error >= 0)
+          m << ", error vs truth " << fmt(r.translation_error, 3) << " m";
         m << ", " << fmt(r.time_s, 3) << " s";
         log(m.str());
       }
@@ -203,7 +207,8 @@ ComparisonResult compare_methods(const Survey& survey, const PipelineConfig& cfg
 
   const int dof = four_dof ? 4 : 6;
   out.table.push_back(summarise(kInitial, out.rows, out.has_truth, dof, tol));
-  for (const std::string& m : methods) out.table.push_back(summarise(m, out.rows, out.has_truth, dof, tol));
+  for (const std::string& m : methods)
+    out.table.push_back(summarise(m, out.rows, out.has_truth, dof, tol));
   if (out.has_truth) out.table.push_back(summarise(kTruth, out.rows, true, dof, tol));
   return out;
 }
@@ -214,7 +219,8 @@ std::string comparison_markdown(const ComparisonResult& r) {
   for (const MethodSummary& s : r.table) dof = std::max(dof, s.nees_dof);
   o << r.submaps << " submaps, " << r.pairs.size() << " overlapping pairs, every method started "
     << "from dead reckoning."
-    << (dof ? " NEES over " + std::to_string(dof) + " DOF (ideal: " + std::to_string(dof) + ")." : "")
+    << (dof ? " NEES over " + std::to_string(dof) + " DOF (ideal: " + std::to_string(dof) + ")."
+            : "")
     << "\n\n"
     << "| method | consistency RMS, worst pair removed [m] | consistency RMS, all pairs [m] | "
        "accepted | converged |"
@@ -222,8 +228,8 @@ std::string comparison_markdown(const ComparisonResult& r) {
                       "median rotation error [deg] | NEES mean (median), registration covariance | "
                       "NEES mean (median), factor covariance |"
                     : "")
-    << " median time per pair [s] |\n|---|---|---|---|---|" << (r.has_truth ? "---|---|---|---|---|" : "")
-    << "---|\n";
+    << " median time per pair [s] |\n|---|---|---|---|---|"
+    << (r.has_truth ? "---|---|---|---|---|" : "") << "---|\n";
   for (const MethodSummary& s : r.table) {
     const bool reg = s.median_time_s >= 0;
     o << "| " << s.method << " | " << fmt(s.consistency_rms_without_worst, 4) << " | "
@@ -236,7 +242,9 @@ std::string comparison_markdown(const ComparisonResult& r) {
         << " | "
         << (s.median_nees >= 0 ? fmt(s.mean_nees, 1) + " (" + fmt(s.median_nees, 1) + ")" : "—")
         << " | "
-        << (s.median_nees >= 0 ? fmt(s.mean_nees_factor, 2) + " (" + fmt(s.median_nees_factor, 2) + ")" : "—")
+        << (s.median_nees >= 0
+                ? fmt(s.mean_nees_factor, 2) + " (" + fmt(s.median_nees_factor, 2) + ")"
+                : "—")
         << " |";
     o << " " << fmt(s.median_time_s, 3) << " |\n";
   }
@@ -251,12 +259,12 @@ std::string comparison_csv(const ComparisonResult& r) {
        "nees_dof,median_time_s\n";
   for (const MethodSummary& s : r.table)
     o << s.method << "," << s.pairs << "," << s.converged << "," << s.accepted << "," << s.correct
-      << "," << csv_num(s.consistency_rms_without_worst, 6) << "," << csv_num(s.consistency_rms_all, 6)
-      << "," << csv_num(s.median_translation_error, 4) << "," << csv_num(s.rms_translation_error, 4)
-      << "," << csv_num(s.median_rotation_error, 4) << "," << csv_num(s.median_nees, 3) << ","
-      << csv_num(s.median_nees_factor, 3) << "," << csv_num(s.mean_nees, 3) << ","
-      << csv_num(s.mean_nees_factor, 3) << ","
-      << s.nees_dof << "," << csv_num(s.median_time_s, 4) << "\n";
+      << "," << csv_num(s.consistency_rms_without_worst, 6) << ","
+      << csv_num(s.consistency_rms_all, 6) << "," << csv_num(s.median_translation_error, 4) << ","
+      << csv_num(s.rms_translation_error, 4) << "," << csv_num(s.median_rotation_error, 4) << ","
+      << csv_num(s.median_nees, 3) << "," << csv_num(s.median_nees_factor, 3) << ","
+      << csv_num(s.mean_nees, 3) << "," << csv_num(s.mean_nees_factor, 3) << "," << s.nees_dof
+      << "," << csv_num(s.median_time_s, 4) << "\n";
   return o.str();
 }
 
@@ -266,13 +274,14 @@ std::string comparison_pairs_csv(const ComparisonResult& r) {
        "translation_error,rotation_error_deg,nees,nees_factor,iterations,inlier_ratio,time_s\n";
   for (const PairMethodResult& p : r.rows) {
     std::string verdict = p.verdict;
-    for (char& ch : verdict) if (ch == ',') ch = ';';
+    for (char& ch : verdict)
+      if (ch == ',') ch = ';';
     o << p.pair.target << "," << p.pair.source << "," << csv_num(p.pair.overlap, 3) << ","
       << p.method << "," << p.converged << "," << p.accepted << "," << verdict << ","
       << csv_num(p.consistency_rms, 6) << "," << csv_num(p.translation_error, 4) << ","
       << csv_num(p.rotation_error, 4) << "," << csv_num(p.nees, 3) << ","
-      << csv_num(p.nees_factor, 3) << "," << p.iterations << ","
-      << csv_num(p.inlier_ratio, 3) << "," << csv_num(p.time_s, 4) << "\n";
+      << csv_num(p.nees_factor, 3) << "," << p.iterations << "," << csv_num(p.inlier_ratio, 3)
+      << "," << csv_num(p.time_s, 4) << "\n";
   }
   return o.str();
 }

@@ -8,20 +8,20 @@
 #include <string>
 #include <vector>
 
+#include "config/pipeline_config.hpp"
 #include "core/survey.hpp"
 #include "overlap/footprint.hpp"
-#include "pipeline/pipeline_config.hpp"
 
 namespace slam {
 
 /// One method on one pair.
 struct PairMethodResult {
   SubmapPair pair;
-  std::string method;          ///< registration method, or "initial (DR)" / "ground truth"
+  std::string method;  ///< registration method, or "initial (DR)" / "ground truth"
   bool converged = false;
-  bool accepted = false;       ///< passed the pipeline's checks (validation.*)
+  bool accepted = false;  ///< passed the pipeline's checks (validation.*)
   std::string verdict;
-  double consistency_rms = 0;  ///< [m] consistency error of the two submaps with this result
+  double consistency_rms = 0;     ///< [m] consistency error of the two submaps with this result
   double translation_error = -1;  ///< [m] vs the true relative pose; -1 unknown
   double rotation_error = -1;     ///< [deg]
   /// e^T C^-1 e over the estimated DOF (accepted pairs with known truth, else -1): with the
@@ -29,7 +29,7 @@ struct PairMethodResult {
   double nees = -1, nees_factor = -1;
   int iterations = 0;
   double inlier_ratio = 0;
-  double time_s = 0;           ///< [s] one registration (the basin test's restarts excluded)
+  double time_s = 0;  ///< [s] one registration (the basin test's restarts excluded)
 };
 
 /// One row of the table.
@@ -41,11 +41,11 @@ struct MethodSummary {
   double consistency_rms_all = 0;  ///< [m] RMS over pairs of the per-pair consistency RMS
   double consistency_rms_without_worst = 0;  ///< [m] the same with this method's worst pair removed
   double median_translation_error = -1, median_rotation_error = -1;  ///< [m], [deg]
-  double rms_translation_error = -1;  ///< [m]
-  double median_time_s = -1;          ///< [s]; -1 for the DR and truth rows
+  double rms_translation_error = -1;                                 ///< [m]
+  double median_time_s = -1;                         ///< [s]; -1 for the DR and truth rows
   double median_nees = -1, median_nees_factor = -1;  ///< over accepted pairs; -1 unknown
   double mean_nees = -1, mean_nees_factor = -1;      ///< over accepted pairs; -1 unknown
-  int nees_dof = 0;                   ///< 4 (x, y, z, yaw) or 6
+  int nees_dof = 0;                                  ///< 4 (x, y, z, yaw) or 6
 };
 
 struct ComparisonResult {

@@ -23,43 +23,58 @@ template <class T>
 struct named_enum<T, std::void_t<decltype(EnumNames<T>::list())>> : std::true_type {};
 
 // ---- One function per struct: the list of its keys. -------------------------------
-template <class V> void fields(V& v, SubmapConfig& c) {
+template <class V>
+void fields(V& v, SubmapConfig& c) {
   v("split", c.split), v("max_pings", c.max_pings), v("max_length", c.max_length);
   v("turn_threshold", c.turn_threshold), v("max_time_gap", c.max_time_gap);
   v("min_length", c.min_length), v("min_points", c.min_points);
 }
-template <class V> void fields(V& v, SpikeFilterConfig& c) {
+template <class V>
+void fields(V& v, SpikeFilterConfig& c) {
   v("enabled", c.enabled), v("cell_size", c.cell_size), v("k_mad", c.k_mad);
   v("min_deviation", c.min_deviation), v("min_cell_points", c.min_cell_points);
 }
-template <class V> void fields(V& v, BeamGateConfig& c) {
+template <class V>
+void fields(V& v, BeamGateConfig& c) {
   v("sonar_flags", c.sonar_flags), v("min_range", c.min_range), v("max_range", c.max_range);
   v("max_beam_angle", c.max_beam_angle), v("min_depth", c.min_depth), v("max_depth", c.max_depth);
 }
-template <class V> void fields(V& v, StatisticalOutlierConfig& c) {
+template <class V>
+void fields(V& v, StatisticalOutlierConfig& c) {
   v("k", c.k), v("n_sigma", c.n_sigma), v("min_ratio", c.min_ratio);
 }
-template <class V> void fields(V& v, TimeFilterConfig& c) {
+template <class V>
+void fields(V& v, TimeFilterConfig& c) {
   v("pings", c.pings), v("radius", c.radius), v("min_support", c.min_support);
 }
-template <class V> void fields(V& v, MlsConfig& c) {
+template <class V>
+void fields(V& v, MlsConfig& c) {
   v("radius", c.radius), v("order", c.order), v("min_neighbors", c.min_neighbors);
   v("max_neighbors", c.max_neighbors), v("max_shift", c.max_shift);
 }
-template <class V> void fields(V& v, VoxelSubsampleConfig& c) { v("size", c.size); }
-template <class V> void fields(V& v, UniformSubsampleConfig& c) { v("step", c.step); }
-template <class V> void fields(V& v, FiltersConfig& c) {
+template <class V>
+void fields(V& v, VoxelSubsampleConfig& c) {
+  v("size", c.size);
+}
+template <class V>
+void fields(V& v, UniformSubsampleConfig& c) {
+  v("step", c.step);
+}
+template <class V>
+void fields(V& v, FiltersConfig& c) {
   v("order", c.order), v.section("gates", c.gates), v.section("sor", c.sor);
   v.section("time", c.time), v.section("mls", c.mls), v.section("voxel", c.voxel);
   v.section("uniform", c.uniform);
 }
-template <class V> void fields(V& v, OverlapConfig& c) {
+template <class V>
+void fields(V& v, OverlapConfig& c) {
   v("cell_size", c.cell_size), v("min_points_per_cell", c.min_points_per_cell);
   v("min_overlap", c.min_overlap), v("min_shared_cells", c.min_shared_cells);
   v("uncertainty_sigmas", c.uncertainty_sigmas), v("max_dilation", c.max_dilation);
   v("predicted_poses", c.predicted_poses);
 }
-template <class V> void fields(V& v, CoarseConfig& c) {
+template <class V>
+void fields(V& v, CoarseConfig& c) {
   v("method", c.method), v("search_radius", c.search_radius), v("yaw_range", c.yaw_range);
   v("cell_size", c.cell_size), v("levels", c.levels), v("min_score", c.min_score);
   v("max_ambiguity", c.max_ambiguity), v("exclusion_radius", c.exclusion_radius);
@@ -71,7 +86,8 @@ template <class V> void fields(V& v, CoarseConfig& c) {
   v("min_landmark_matches", c.min_landmark_matches);
   v("landmark_max_ambiguity", c.landmark_max_ambiguity);
 }
-template <class V> void fields(V& v, RegistrationSettings& c) {
+template <class V>
+void fields(V& v, RegistrationSettings& c) {
   v("method", c.method), v("max_correspondence_distance", c.max_correspondence_distance);
   v("max_iterations", c.max_iterations), v("translation_tolerance", c.translation_tolerance);
   v("rotation_tolerance", c.rotation_tolerance), v("num_neighbors", c.num_neighbors);
@@ -87,14 +103,16 @@ template <class V> void fields(V& v, RegistrationSettings& c) {
   v("ndt_resolution", c.ndt_resolution);
   v("chi2_gate", c.chi2_gate);
 }
-template <class V> void fields(V& v, PointNoiseConfig& c) {
+template <class V>
+void fields(V& v, PointNoiseConfig& c) {
   v("attach", c.attach), v("range_sigma", c.range_sigma), v("range_sigma_rel", c.range_sigma_rel);
   v("beam_angle_sigma", c.beam_angle_sigma), v("along_sigma", c.along_sigma);
   v("attitude_sigma", c.attitude_sigma), v("xy_per_m", c.xy_per_m);
   v("xy_per_sqrt_m", c.xy_per_sqrt_m), v("yaw_sigma", c.yaw_sigma);
   v("yaw_per_sqrt_m", c.yaw_per_sqrt_m), v("depth_sigma", c.depth_sigma);
 }
-template <class V> void fields(V& v, ValidationConfig& c) {
+template <class V>
+void fields(V& v, ValidationConfig& c) {
   v("min_inlier_ratio", c.min_inlier_ratio), v("max_rms_distance", c.max_rms_distance);
   v("max_translation_jump", c.max_translation_jump), v("max_rotation_jump", c.max_rotation_jump);
   v("covariance_scale", c.covariance_scale), v("min_sigma_xy", c.min_sigma_xy);
@@ -107,17 +125,20 @@ template <class V> void fields(V& v, ValidationConfig& c) {
   v("check_min_gain", c.check_min_gain);
   v("inject_wrong_loops", c.inject_wrong_loops), v("inject_seed", c.inject_seed);
 }
-template <class V> void fields(V& v, OdometryConfig& c) {
+template <class V>
+void fields(V& v, OdometryConfig& c) {
   v("sigma_xy_per_m", c.sigma_xy_per_m), v("sigma_xy_min", c.sigma_xy_min);
   v("sigma_z", c.sigma_z), v("sigma_z_per_hour", c.sigma_z_per_hour);
   v("sigma_yaw_per_sqrt_m", c.sigma_yaw_per_sqrt_m);
   v("sigma_roll_pitch", c.sigma_roll_pitch);
 }
-template <class V> void fields(V& v, PoseGraphOptions& c) {
+template <class V>
+void fields(V& v, PoseGraphOptions& c) {
   v("dof", c.dof), v("loss", c.loss), v("loss_scale", c.loss_scale);
   v("max_iterations", c.max_iterations), v("function_tolerance", c.function_tolerance);
 }
-template <class V> void fields(V& v, RefinementConfig& c) {
+template <class V>
+void fields(V& v, RefinementConfig& c) {
   v("enabled", c.enabled), v("knot_spacing", c.knot_spacing);
   v("outer_iterations", c.outer_iterations), v("max_iterations", c.max_iterations);
   v("points_per_pair", c.points_per_pair), v("max_correspondence", c.max_correspondence);
@@ -129,13 +150,16 @@ template <class V> void fields(V& v, RefinementConfig& c) {
   v("depth_offset_prior", c.depth_offset_prior), v("deviation_prior", c.deviation_prior);
   v("fix_loss_scale", c.fix_loss_scale);
 }
-template <class V> void fields(V& v, ExportConfig& c) {
+template <class V>
+void fields(V& v, ExportConfig& c) {
   v("dem_cell_size", c.dem_cell_size), v("write_map", c.write_map);
 }
-template <class V> void fields(V& v, ConsistencyConfig& c) {
+template <class V>
+void fields(V& v, ConsistencyConfig& c) {
   v("cell_size", c.cell_size), v("mode", c.mode);
 }
-template <class V> void fields(V& v, UncertaintyConfig& c) {
+template <class V>
+void fields(V& v, UncertaintyConfig& c) {
   v("enabled", c.enabled), v("platform", c.platform), v("sound_speed", c.sound_speed);
   v("sound_speed_sigma", c.sound_speed_sigma);
   v("surface_sound_speed_sigma", c.surface_sound_speed_sigma);
@@ -144,7 +168,8 @@ template <class V> void fields(V& v, UncertaintyConfig& c) {
   v("grid_outlier_gate", c.grid_outlier_gate), v("write_soundings", c.write_soundings);
   v("write_bag", c.write_bag);
 }
-template <class V> void fields(V& v, PipelineConfig& c) {
+template <class V>
+void fields(V& v, PipelineConfig& c) {
   v("num_threads", c.num_threads), v("refine_passes", c.refine_passes);
   v.section("submaps", c.submaps), v.section("spike_filter", c.spike_filter);
   v.section("filters", c.filters);
@@ -175,7 +200,8 @@ class Reader {
                                            " and " + std::to_string(line) + ")");
     }
   }
-  template <class T> void operator()(const char* key, T& value) {
+  template <class T>
+  void operator()(const char* key, T& value) {
     known_.insert(key);
     if (!node_ || !node_[key]) return;
     if constexpr (named_enum<T>::value) {
@@ -183,8 +209,8 @@ class Reader {
       const YAML::Node& n = node_[key];
       const std::string name = n.IsScalar() ? n.as<std::string>() : YAML::Dump(n);
       if (!n.IsScalar() || !parse_enum(name, &value))
-        throw ConfigError(prefix_ + key, "unknown value '" + echo(name) + "' (allowed: " +
-                                             enum_choices<T>() + ")");
+        throw ConfigError(prefix_ + key, "unknown value '" + echo(name) +
+                                             "' (allowed: " + enum_choices<T>() + ")");
     } else {
       try {
         convert(node_[key], value);
@@ -194,7 +220,8 @@ class Reader {
       check_number(prefix_ + key, value);
     }
   }
-  template <class S> void section(const char* key, S& s) {
+  template <class S>
+  void section(const char* key, S& s) {
     known_.insert(key);
     Reader sub(node_ ? node_[key] : YAML::Node(), prefix_ + key + ".");
     fields(sub, s);
@@ -216,8 +243,10 @@ class Reader {
   static void check_number(const std::string& key, int v) {
     if (v < 0) throw ConfigError(key, "must not be negative");
   }
-  template <class T> static void check_number(const std::string&, const T&) {}
-  template <class T> static void convert(const YAML::Node& n, T& v) {
+  template <class T>
+  static void check_number(const std::string&, const T&) {}
+  template <class T>
+  static void convert(const YAML::Node& n, T& v) {
     if (!n.IsScalar()) throw YAML::Exception(YAML::Mark(), "not a scalar");
     v = n.as<T>();
   }
@@ -243,7 +272,8 @@ class Reader {
 class Writer {
  public:
   explicit Writer(YAML::Emitter& out) : out_(out) {}
-  template <class T> void operator()(const char* key, T& value) {
+  template <class T>
+  void operator()(const char* key, T& value) {
     if constexpr (named_enum<T>::value)
       out_ << YAML::Key << key << YAML::Value << enum_name(value);
     else
@@ -255,7 +285,8 @@ class Writer {
   void operator()(const char* key, PoseGraphOptions::Dof& d) {
     out_ << YAML::Key << key << YAML::Value << (d == PoseGraphOptions::Dof::kFour ? 4 : 6);
   }
-  template <class S> void section(const char* key, S& s) {
+  template <class S>
+  void section(const char* key, S& s) {
     out_ << YAML::Key << key << YAML::Value << YAML::BeginMap;
     fields(*this, s);
     out_ << YAML::EndMap;
@@ -272,11 +303,13 @@ void validate_choices(const PipelineConfig& c) {
   for (const std::string& a : registration_methods()) list += (list.empty() ? "" : ", ") + a;
   throw ConfigError("registration.method", std::string("'") + enum_name(c.registration.method) +
                                                "' needs a build with BATHYSLAM_WITH_PCL=ON "
-                                               "(allowed in this build: " + list + ")");
+                                               "(allowed in this build: " +
+                                               list + ")");
 }
 
 void at_least(const char* key, double v, double min) {
-  if (!(v >= min)) throw ConfigError(key, "must be at least " + fixed(min, min == std::floor(min) ? 0 : 3));
+  if (!(v >= min))
+    throw ConfigError(key, "must be at least " + fixed(min, min == std::floor(min) ? 0 : 3));
 }
 void positive(const char* key, double v) {
   if (!(v > 0)) throw ConfigError(key, "must be positive");
@@ -313,7 +346,8 @@ void validate_ranges(const PipelineConfig& c) {
   positive("refinement.max_correspondence", f.max_correspondence);
   positive("refinement.min_correspondence", f.min_correspondence);
   if (f.min_correspondence > f.max_correspondence)
-    throw ConfigError("refinement.min_correspondence", "must not exceed refinement.max_correspondence");
+    throw ConfigError("refinement.min_correspondence",
+                      "must not exceed refinement.max_correspondence");
   at_least("refinement.normal_neighbors", f.normal_neighbors, 5);
   positive("refinement.loss_scale", f.loss_scale);
   positive("refinement.surface_sigma", f.surface_sigma);
@@ -348,8 +382,8 @@ PipelineConfig load_pipeline_config(const std::filesystem::path& file,
     } catch (const YAML::Exception& e) {
       throw InputError::at_line(file.string(), e.mark.line + 1, e.msg);
     } catch (const std::exception& e) {  // e.g. basic_filebuf::underflow on an unreadable file
-      throw InputError::in_file(file.string(), std::string("cannot read configuration file: ") +
-                                                   e.what());
+      throw InputError::in_file(file.string(),
+                                std::string("cannot read configuration file: ") + e.what());
     }
   }
   if (!root || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
@@ -397,7 +431,8 @@ PipelineConfig load_pipeline_config(const std::filesystem::path& file,
     throw ConfigError("registration.max_correspondence_distance", "must be positive");
   if (config.overlap.cell_size <= 0) throw ConfigError("overlap.cell_size", "must be positive");
   validate(config.evaluation, "evaluation.");
-  if (config.output.dem_cell_size <= 0) throw ConfigError("output.dem_cell_size", "must be positive");
+  if (config.output.dem_cell_size <= 0)
+    throw ConfigError("output.dem_cell_size", "must be positive");
   validate(config.filters);
   validate(config.point_noise);
   validate(config.uncertainty);
@@ -427,8 +462,12 @@ class KeyLister {
  public:
   explicit KeyLister(std::vector<std::string>& keys, std::string prefix = {})
       : keys_(keys), prefix_(std::move(prefix)) {}
-  template <class T> void operator()(const char* key, T&) { keys_.push_back(prefix_ + key); }
-  template <class S> void section(const char* key, S& s) {
+  template <class T>
+  void operator()(const char* key, T&) {
+    keys_.push_back(prefix_ + key);
+  }
+  template <class S>
+  void section(const char* key, S& s) {
     KeyLister sub(keys_, prefix_ + key + ".");
     fields(sub, s);
   }

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "pipeline/pipeline_config.hpp"
+#include "config/pipeline_config.hpp"
 
 namespace slam {
 

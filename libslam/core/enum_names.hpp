@@ -34,7 +34,8 @@ bool parse_enum(const std::string& name, E* out) {
 template <class E>
 std::string enum_choices(const char* separator = ", ") {
   std::string s;
-  for (const auto& [e, n] : EnumNames<E>::list()) s += (s.empty() ? "" : separator) + std::string(n);
+  for (const auto& [e, n] : EnumNames<E>::list())
+    s += (s.empty() ? "" : separator) + std::string(n);
   return s;
 }
 

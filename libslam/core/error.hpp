@@ -15,7 +15,8 @@ class InputError : public std::runtime_error {
   static InputError at_line(const std::string& file, long line, const std::string& what) {
     return InputError(file + ":" + std::to_string(line) + ": " + what);
   }
-  static InputError at_byte(const std::string& file, std::uint64_t offset, const std::string& what) {
+  static InputError at_byte(const std::string& file, std::uint64_t offset,
+                            const std::string& what) {
     return InputError(file + ": byte " + std::to_string(offset) + ": " + what);
   }
   static InputError in_file(const std::string& file, const std::string& what) {

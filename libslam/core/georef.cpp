@@ -7,7 +7,8 @@
 namespace slam {
 
 GeoReference make_georeference(double origin_lat, double origin_lon, int zone) {
-  if (!(origin_lat >= -80.0 && origin_lat <= 84.0) || !(origin_lon >= -180.0 && origin_lon <= 180.0))
+  if (!(origin_lat >= -80.0 && origin_lat <= 84.0) ||
+      !(origin_lon >= -180.0 && origin_lon <= 180.0))
     throw InputError("origin latitude/longitude outside the UTM domain: " +
                      std::to_string(origin_lat) + ", " + std::to_string(origin_lon));
   GeoReference g;

@@ -52,17 +52,18 @@ OutputDir::OutputDir(fs::path dir) : dir_(std::move(dir)), lock_(lock_path(dir_)
     std::getline(in, pid);
     ::close(lock_fd_);
     lock_fd_ = -1;
-    throw InputError::in_file(dir_.string(),
-                              "another bathyslam command" + (pid.empty() ? "" : " (pid " + pid + ")") +
-                                  " is writing to this output directory (lock " + lock_.string() +
-                                  "); wait for it to finish or choose another --out");
+    throw InputError::in_file(
+        dir_.string(), "another bathyslam command" + (pid.empty() ? "" : " (pid " + pid + ")") +
+                           " is writing to this output directory (lock " + lock_.string() +
+                           "); wait for it to finish or choose another --out");
   }
   const std::string pid = std::to_string(::getpid()) + "\n";
   if (::ftruncate(lock_fd_, 0) == 0 && ::write(lock_fd_, pid.data(), pid.size()) < 0) {
   }  // the pid is only for the message
   const fs::path abs = absolute_dir(dir_);
   const fs::path parent = existing_ancestor(abs.parent_path());
-  staging_ = parent / ("." + abs.filename().string() + ".bathyslam-tmp-" + std::to_string(::getpid()));
+  staging_ =
+      parent / ("." + abs.filename().string() + ".bathyslam-tmp-" + std::to_string(::getpid()));
   std::string why;
   if (!fs::is_directory(parent, ec)) {
     why = parent.string() + " is not a directory";

@@ -24,7 +24,9 @@ inline double wrap_angle(double a) {
   if (a <= 0) a += 2.0 * kPi;
   return a - kPi;
 }
-inline double heading_to_yaw(double heading_deg) { return wrap_angle(kPi / 2 - deg2rad(heading_deg)); }
+inline double heading_to_yaw(double heading_deg) {
+  return wrap_angle(kPi / 2 - deg2rad(heading_deg));
+}
 inline double yaw_to_heading(double yaw) {
   double h = rad2deg(kPi / 2 - yaw);
   h = std::fmod(h, 360.0);

@@ -24,16 +24,16 @@ struct NavSample {
 /// One beam of one ping, in the level, heading-aligned vehicle frame
 /// (Kongsberg XYZ88 semantics: attitude already compensated).
 struct Beam {
-  int beam = 0;        ///< beam number
-  float along = 0;     ///< [m] forward
-  float across = 0;    ///< [m] to starboard
-  float depth = 0;     ///< [m] below the vehicle reference point
-  int flag = 0;        ///< 0 valid, anything else rejected by the sonar / an earlier stage
+  int beam = 0;      ///< beam number
+  float along = 0;   ///< [m] forward
+  float across = 0;  ///< [m] to starboard
+  float depth = 0;   ///< [m] below the vehicle reference point
+  int flag = 0;      ///< 0 valid, anything else rejected by the sonar / an earlier stage
 };
 
 struct Ping {
-  long id = 0;         ///< ping number, non-decreasing
-  double time = 0;     ///< [s]
+  long id = 0;      ///< ping number, non-decreasing
+  double time = 0;  ///< [s]
   std::vector<Beam> beams;
 };
 
@@ -49,21 +49,21 @@ struct PositionFix {
 /// the UTM coordinates of (origin_lat, origin_lon) in the given zone.
 struct GeoReference {
   bool valid = false;
-  double origin_lat = 0, origin_lon = 0;  ///< [deg] WGS84
-  int utm_zone = 0;                       ///< 1..60
-  bool north = true;                      ///< northern hemisphere
+  double origin_lat = 0, origin_lon = 0;           ///< [deg] WGS84
+  int utm_zone = 0;                                ///< 1..60
+  bool north = true;                               ///< northern hemisphere
   double origin_easting = 0, origin_northing = 0;  ///< [m] UTM of the origin
   int epsg() const { return valid ? (north ? 32600 : 32700) + utm_zone : 0; }  ///< UTM EPSG code
 };
 
 struct Survey {
-  std::string name;                  ///< for messages (directory or file name)
-  std::vector<NavSample> nav;        ///< dead-reckoning / measured navigation
+  std::string name;            ///< for messages (directory or file name)
+  std::vector<NavSample> nav;  ///< dead-reckoning / measured navigation
   std::vector<Ping> pings;
   GeoReference geo;
-  bool nav_latlon = false;           ///< nav.csv was given in lat/lon (export it so too)
+  bool nav_latlon = false;  ///< nav.csv was given in lat/lon (export it so too)
   std::optional<std::vector<NavSample>> nav_truth;  ///< simulated surveys only
-  std::vector<PositionFix> fixes;    ///< absolute fixes (fixes.csv), often none
+  std::vector<PositionFix> fixes;                   ///< absolute fixes (fixes.csv), often none
 
   std::size_t sounding_count(bool valid_only = true) const;
 };

@@ -28,19 +28,23 @@ double surface_distance(const Entry& p, const std::vector<const Entry*>& nb, int
   std::vector<std::pair<float, const Entry*>> cand;
   for (const Entry* q : nb) {
     if (q->submap != submap) continue;
-    const float d2 = (p.x - q->x) * (p.x - q->x) + (p.y - q->y) * (p.y - q->y) + (p.z - q->z) * (p.z - q->z);
+    const float d2 =
+        (p.x - q->x) * (p.x - q->x) + (p.y - q->y) * (p.y - q->y) + (p.z - q->z) * (p.z - q->z);
     cand.emplace_back(d2, q);
   }
   if (cand.size() < 3) return -1;
   const std::size_t k = std::min(kNeighbours, cand.size());
-  std::partial_sort(cand.begin(), cand.begin() + k, cand.end(),
-                    [](const auto& a, const auto& b) { return a.first < b.first || (a.first == b.first && a.second < b.second); });
+  std::partial_sort(cand.begin(), cand.begin() + k, cand.end(), [](const auto& a, const auto& b) {
+    return a.first < b.first || (a.first == b.first && a.second < b.second);
+  });
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (std::size_t i = 0; i < k; ++i) mean += Eigen::Vector3d(cand[i].second->x, cand[i].second->y, cand[i].second->z);
+  for (std::size_t i = 0; i < k; ++i)
+    mean += Eigen::Vector3d(cand[i].second->x, cand[i].second->y, cand[i].second->z);
   mean /= static_cast<double>(k);
   Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
   for (std::size_t i = 0; i < k; ++i) {
-    const Eigen::Vector3d d = Eigen::Vector3d(cand[i].second->x, cand[i].second->y, cand[i].second->z) - mean;
+    const Eigen::Vector3d d =
+        Eigen::Vector3d(cand[i].second->x, cand[i].second->y, cand[i].second->z) - mean;
     C += d * d.transpose();
   }
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(C);
@@ -59,7 +63,10 @@ void validate(const ConsistencyConfig& c, const char* prefix) {
 ConsistencyResult consistency_error(const std::vector<std::vector<Eigen::Vector3d>>& maps,
                                     const ConsistencyConfig& c) {
   // Bucket all points by cell (cells sorted by key, points inside by submap).
-  struct Keyed { std::int64_t key; Entry e; };
+  struct Keyed {
+    std::int64_t key;
+    Entry e;
+  };
   std::vector<Keyed> all;
   std::size_t total = 0;
   for (const auto& m : maps) total += m.size();
@@ -68,8 +75,9 @@ ConsistencyResult consistency_error(const std::vector<std::vector<Eigen::Vector3
     for (const auto& p : maps[static_cast<std::size_t>(s)]) {
       const std::int64_t ix = static_cast<std::int64_t>(std::floor(p.x() / c.cell_size));
       const std::int64_t iy = static_cast<std::int64_t>(std::floor(p.y() / c.cell_size));
-      all.push_back({pack(ix, iy),
-                     {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()), s}});
+      all.push_back(
+          {pack(ix, iy),
+           {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()), s}});
     }
   std::stable_sort(all.begin(), all.end(), [](const Keyed& a, const Keyed& b) {
     return a.key != b.key ? a.key < b.key : a.e.submap < b.e.submap;
@@ -97,7 +105,8 @@ ConsistencyResult consistency_error(const std::vector<std::vector<Eigen::Vector3
         const std::int64_t key = pack(ix + dx, iy + dy);
         const auto it = index.find(key);
         if (it == index.end()) continue;
-        for (std::size_t q = begin[it->second]; q < begin[it->second + 1]; ++q) nb.push_back(&all[q].e);
+        for (std::size_t q = begin[it->second]; q < begin[it->second + 1]; ++q)
+          nb.push_back(&all[q].e);
       }
     double worst = -1;
     for (std::size_t i = b; i < e;) {

@@ -21,7 +21,7 @@ namespace slam {
 
 struct ConsistencyConfig {
   enum class Mode { kPoint, kSurface };
-  double cell_size = 1.0;   ///< [m]
+  double cell_size = 1.0;    ///< [m]
   Mode mode = Mode::kPoint;  ///< point (Roman & Singh) | surface
 };
 template <>
@@ -43,9 +43,9 @@ struct ConsistencyCell {
 };
 
 struct ConsistencyResult {
-  double rms = 0, mean = 0, max = 0;  ///< [m]
-  int cells = 0;                      ///< cells covered by >= 2 submaps
-  double cell_size = 0;               ///< [m] of the grid below
+  double rms = 0, mean = 0, max = 0;      ///< [m]
+  int cells = 0;                          ///< cells covered by >= 2 submaps
+  double cell_size = 0;                   ///< [m] of the grid below
   std::vector<ConsistencyCell> per_cell;  ///< every scored cell (the consistency map)
 };
 

@@ -18,7 +18,7 @@ struct MapMetrics {
   TrajectoryError submap_ate;  ///< submap anchor poses vs truth
   TrajectoryError nav_ate;     ///< every nav sample vs truth
   bool has_height = false;
-  HeightError height;          ///< vs the true seabed
+  HeightError height;  ///< vs the true seabed
 };
 
 /// Everything a map can be scored on. Truth-based fields are filled when

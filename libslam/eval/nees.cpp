@@ -11,8 +11,8 @@ double relative_pose_nees(const Eigen::Isometry3d& T_true, const Eigen::Isometry
   Vector6d d;
   d.head<3>() = T_est.translation() - dR * T_true.translation();
   d.tail<3>() = so3_log(dR);
-  const std::vector<int> idx = four_dof ? std::vector<int>{0, 1, 2, 5}
-                                        : std::vector<int>{0, 1, 2, 3, 4, 5};
+  const std::vector<int> idx =
+      four_dof ? std::vector<int>{0, 1, 2, 5} : std::vector<int>{0, 1, 2, 3, 4, 5};
   const int n = static_cast<int>(idx.size());
   Eigen::MatrixXd C(n, n);
   Eigen::VectorXd e(n);

@@ -8,8 +8,8 @@
 namespace slam {
 
 struct TrajectoryError {
-  double ate_rms = 0;     ///< [m] RMS 3-D position error after alignment
-  double ate_max = 0;     ///< [m]
+  double ate_rms = 0;            ///< [m] RMS 3-D position error after alignment
+  double ate_max = 0;            ///< [m]
   double ate_rms_unaligned = 0;  ///< [m] without alignment
   int count = 0;
 };

@@ -9,12 +9,12 @@
 namespace slam {
 
 struct BeamGateConfig {
-  bool sonar_flags = true;     ///< drop beams the sonar (or an earlier stage) flagged
-  double min_range = 0;        ///< [m] slant range from the sonar; 0 = off
-  double max_range = 0;        ///< [m] 0 = off
-  double max_beam_angle = 0;   ///< [deg] from nadir, |atan2(across, depth)|; 0 = off
-  double min_depth = 0;        ///< [m] below the vehicle reference point; 0 = off
-  double max_depth = 0;        ///< [m] 0 = off
+  bool sonar_flags = true;    ///< drop beams the sonar (or an earlier stage) flagged
+  double min_range = 0;       ///< [m] slant range from the sonar; 0 = off
+  double max_range = 0;       ///< [m] 0 = off
+  double max_beam_angle = 0;  ///< [deg] from nadir, |atan2(across, depth)|; 0 = off
+  double min_depth = 0;       ///< [m] below the vehicle reference point; 0 = off
+  double max_depth = 0;       ///< [m] 0 = off
 };
 
 /// True if the beam carries a measurement at all (readers zero beams without a

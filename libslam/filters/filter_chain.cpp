@@ -8,7 +8,8 @@
 namespace slam {
 namespace {
 
-const std::vector<std::string> kStages = {"gates", "spike", "sor", "time", "mls", "voxel", "uniform"};
+const std::vector<std::string> kStages = {"gates", "spike", "sor",    "time",
+                                          "mls",   "voxel", "uniform"};
 
 bool has_gates(const FiltersConfig& c) {
   return std::find(c.order.begin(), c.order.end(), "gates") != c.order.end();
@@ -45,12 +46,14 @@ void validate(const FiltersConfig& c) {
   for (std::size_t i = 0; i < c.order.size(); ++i) {
     const std::string& s = c.order[i];
     if (std::find(kStages.begin(), kStages.end(), s) == kStages.end())
-      throw ConfigError("filters.order", "unknown stage '" + s +
-                                             "' (expected gates, spike, sor, time, mls, voxel, uniform)");
+      throw ConfigError(
+          "filters.order",
+          "unknown stage '" + s + "' (expected gates, spike, sor, time, mls, voxel, uniform)");
     if (std::find(c.order.begin(), c.order.begin() + i, s) != c.order.begin() + i)
       throw ConfigError("filters.order", "stage '" + s + "' listed twice");
     if (s == "gates" && i != 0)
-      throw ConfigError("filters.order", "gates act on beams before the cloud is built: list them first");
+      throw ConfigError("filters.order",
+                        "gates act on beams before the cloud is built: list them first");
   }
   validate(c.gates, "filters.gates.");
   validate(c.sor, "filters.sor.");

@@ -36,9 +36,9 @@ struct FilterStageReport {
 };
 
 struct FilterReport {
-  std::vector<FilterStageReport> stages;  ///< in the configured order
+  std::vector<FilterStageReport> stages;                ///< in the configured order
   FilterReport& operator+=(const FilterReport& other);  ///< stage-wise sums
-  std::size_t removed(const std::string& stage) const;   ///< 0 if the stage did not run
+  std::size_t removed(const std::string& stage) const;  ///< 0 if the stage did not run
   std::size_t total_removed() const;
 };
 

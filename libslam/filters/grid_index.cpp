@@ -11,7 +11,8 @@ namespace {
 // The bounding box of the points in x, y.
 void bounds(const std::vector<Eigen::Vector3d>& points, Eigen::Vector2d* lo, Eigen::Vector2d* hi) {
   *lo = *hi = points[0].head<2>();
-  for (const Eigen::Vector3d& p : points) *lo = lo->cwiseMin(p.head<2>()), *hi = hi->cwiseMax(p.head<2>());
+  for (const Eigen::Vector3d& p : points)
+    *lo = lo->cwiseMin(p.head<2>()), *hi = hi->cwiseMax(p.head<2>());
 }
 
 // (squared distance, index) lexicographically: the candidate order.
@@ -59,8 +60,10 @@ double GridIndex::cell_for_knn(const std::vector<Eigen::Vector3d>& points, int k
   constexpr double g = 2.0;  // [m] occupancy cells
   Eigen::Vector2d lo, hi;
   bounds(points, &lo, &hi);
-  const double gx = std::max(g, (hi.x() - lo.x()) / 2048), gy = std::max(g, (hi.y() - lo.y()) / 2048);
-  const int nx = static_cast<int>((hi.x() - lo.x()) / gx) + 1, ny = static_cast<int>((hi.y() - lo.y()) / gy) + 1;
+  const double gx = std::max(g, (hi.x() - lo.x()) / 2048),
+               gy = std::max(g, (hi.y() - lo.y()) / 2048);
+  const int nx = static_cast<int>((hi.x() - lo.x()) / gx) + 1,
+            ny = static_cast<int>((hi.y() - lo.y()) / gy) + 1;
   std::vector<char> occupied(static_cast<std::size_t>(nx) * ny, 0);
   std::size_t cells = 0;
   for (const Eigen::Vector3d& p : points) {
@@ -73,7 +76,8 @@ double GridIndex::cell_for_knn(const std::vector<Eigen::Vector3d>& points, int k
 }
 
 Eigen::Vector2i GridIndex::column_of(const Eigen::Vector3d& p) const {
-  const Eigen::Vector2d c = ((p.head<2>() - origin_) / cell_).array().floor().cwiseMax(-1e9).cwiseMin(1e9);
+  const Eigen::Vector2d c =
+      ((p.head<2>() - origin_) / cell_).array().floor().cwiseMax(-1e9).cwiseMin(1e9);
   return c.cast<int>();
 }
 
@@ -102,7 +106,8 @@ int GridIndex::knn(const Eigen::Vector3d& q, int k, double max_dist, int max_rin
           const double e = (points_[*it] - q).squaredNorm();
           if (e > max_d2 || (m == k && !closer(e, *it, d2[k - 1], idx[k - 1]))) continue;
           int j = m < k ? m++ : k - 1;  // insertion into the sorted candidates
-          for (; j > 0 && closer(e, *it, d2[j - 1], idx[j - 1]); --j) d2[j] = d2[j - 1], idx[j] = idx[j - 1];
+          for (; j > 0 && closer(e, *it, d2[j - 1], idx[j - 1]); --j)
+            d2[j] = d2[j - 1], idx[j] = idx[j - 1];
           d2[j] = e, idx[j] = *it;
         }
       }

@@ -54,8 +54,8 @@ class GridIndex {
   double cell_;
   Eigen::Vector2d origin_ = Eigen::Vector2d::Zero();
   int nx_ = 0, ny_ = 0;
-  std::vector<int> order_;         ///< point indices grouped by column
-  std::vector<std::size_t> start_; ///< column c holds order_[start_[c], start_[c + 1])
+  std::vector<int> order_;          ///< point indices grouped by column
+  std::vector<std::size_t> start_;  ///< column c holds order_[start_[c], start_[c + 1])
 };
 
 }  // namespace slam

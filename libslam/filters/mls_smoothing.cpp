@@ -6,9 +6,9 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "core/parallel.hpp"
 #include "filters/grid_index.hpp"
-#include "registration/kdtree.hpp"
-#include "registration/parallel.hpp"
+#include "spatial/kdtree.hpp"
 
 namespace slam {
 namespace {
@@ -87,8 +87,10 @@ MlsResult mls_smooth(PointCloud& cloud, const MlsConfig& c, int threads, Neighbo
   // settles the query.
   std::unique_ptr<GridIndex> index;
   std::unique_ptr<KdTree> tree;
-  if (search == NeighbourSearch::grid) index = std::make_unique<GridIndex>(original, 0.5 * c.radius);
-  else tree = std::make_unique<KdTree>(original);
+  if (search == NeighbourSearch::grid)
+    index = std::make_unique<GridIndex>(original, 0.5 * c.radius);
+  else
+    tree = std::make_unique<KdTree>(original);
   const std::size_t chunks = (n + kParallelChunk - 1) / kParallelChunk;
   std::vector<ShiftSum> partial(chunks);
   parallel_chunks(chunks, threads, [&](std::size_t chunk) {
@@ -131,7 +133,8 @@ MlsResult mls_smooth(PointCloud& cloud, const MlsConfig& c, int threads, Neighbo
 void validate(const MlsConfig& c, const char* prefix) {
   const std::string p(prefix);
   if (!(c.radius > 0)) throw ConfigError(p + "radius", "must be positive");
-  if (c.order != 1 && c.order != 2) throw ConfigError(p + "order", "must be 1 (plane) or 2 (quadric)");
+  if (c.order != 1 && c.order != 2)
+    throw ConfigError(p + "order", "must be 1 (plane) or 2 (quadric)");
   if (c.min_neighbors < 3) throw ConfigError(p + "min_neighbors", "must be at least 3");
   if (c.max_neighbors < c.min_neighbors)
     throw ConfigError(p + "max_neighbors", "must be at least min_neighbors");

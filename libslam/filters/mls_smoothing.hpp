@@ -1,7 +1,7 @@
 #pragma once
 // Moving-least-squares smoothing: each point is projected onto a polynomial surface
-// fitted to its (at most max_neighbors nearest) neighbours within `radius`, weighted by exp(-d^2 / (radius/2)^2):
-// a weighted plane (PCA of the neighbourhood) gives the local frame (u, v, w), then
+// fitted to its (at most max_neighbors nearest) neighbours within `radius`, weighted by exp(-d^2 /
+// (radius/2)^2): a weighted plane (PCA of the neighbourhood) gives the local frame (u, v, w), then
 // w = poly(u, v) of degree `order` (1: the plane, 2: a quadric that keeps curvature,
 // e.g. a pipeline's crest or a pockmark's rim) is fitted and the point moved onto it
 // along the plane normal. A projection longer than `max_shift` means the local surface
@@ -22,10 +22,10 @@ struct MlsConfig {
 };
 
 struct MlsResult {
-  std::size_t moved = 0;     ///< points projected
-  std::size_t kept = 0;      ///< too few neighbours or projection longer than max_shift
-  double mean_shift = 0;     ///< [m] over moved points
-  double max_applied = 0;    ///< [m] longest applied shift
+  std::size_t moved = 0;   ///< points projected
+  std::size_t kept = 0;    ///< too few neighbours or projection longer than max_shift
+  double mean_shift = 0;   ///< [m] over moved points
+  double max_applied = 0;  ///< [m] longest applied shift
 };
 
 /// Projects the points of `cloud` in place (the point count never changes; the

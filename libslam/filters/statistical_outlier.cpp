@@ -7,9 +7,9 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "core/parallel.hpp"
 #include "filters/grid_index.hpp"
-#include "registration/kdtree.hpp"
-#include "registration/parallel.hpp"
+#include "spatial/kdtree.hpp"
 
 namespace slam {
 
@@ -35,16 +35,19 @@ std::vector<bool> statistical_outlier_mask(const PointCloud& cloud,
   // One k-nearest pass over the points `which`; returns those `knn` could not settle.
   const auto pass = [&](const std::vector<std::size_t>& which, const auto& knn) {
     std::vector<char> unsettled(which.size(), 0);
-    parallel_chunks((which.size() + kParallelChunk - 1) / kParallelChunk, threads, [&](std::size_t chunk) {
-      std::vector<int> idx(kq);
-      std::vector<double> d2(kq);
-      const std::size_t end = std::min(which.size(), (chunk + 1) * kParallelChunk);
-      for (std::size_t w = chunk * kParallelChunk; w < end; ++w) {
-        const int found = knn(cloud.points[which[w]], idx.data(), d2.data());
-        if (found < 0) unsettled[w] = 1;
-        else record(which[w], found, idx.data(), d2.data());
-      }
-    });
+    parallel_chunks((which.size() + kParallelChunk - 1) / kParallelChunk, threads,
+                    [&](std::size_t chunk) {
+                      std::vector<int> idx(kq);
+                      std::vector<double> d2(kq);
+                      const std::size_t end = std::min(which.size(), (chunk + 1) * kParallelChunk);
+                      for (std::size_t w = chunk * kParallelChunk; w < end; ++w) {
+                        const int found = knn(cloud.points[which[w]], idx.data(), d2.data());
+                        if (found < 0)
+                          unsettled[w] = 1;
+                        else
+                          record(which[w], found, idx.data(), d2.data());
+                      }
+                    });
     std::vector<std::size_t> rest;
     for (std::size_t w = 0; w < which.size(); ++w)
       if (unsettled[w]) rest.push_back(which[w]);
@@ -55,20 +58,23 @@ std::vector<bool> statistical_outlier_mask(const PointCloud& cloud,
   constexpr double kAll = std::numeric_limits<double>::infinity();
   if (search == NeighbourSearch::kdtree) {
     const KdTree tree(cloud.points);
-    pass(all, [&](const Eigen::Vector3d& q, int* idx, double* d2) { return tree.knn(q, kq, idx, d2); });
+    pass(all,
+         [&](const Eigen::Vector3d& q, int* idx, double* d2) { return tree.knn(q, kq, idx, d2); });
   } else {
     // Columns sized for the seabed's density, up to six rings; the few points that leaves
     // unsettled (returns far above the seabed) on columns 8 times larger, as many rings
     // as they need.
     const GridIndex fine(cloud.points, GridIndex::cell_for_knn(cloud.points, kq));
-    const std::vector<std::size_t> rest = pass(all, [&](const Eigen::Vector3d& q, int* idx, double* d2) {
-      return fine.knn(q, kq, kAll, 6, idx, d2);
-    });
+    const std::vector<std::size_t> rest =
+        pass(all, [&](const Eigen::Vector3d& q, int* idx, double* d2) {
+          return fine.knn(q, kq, kAll, 6, idx, d2);
+        });
     if (!rest.empty()) {
       const GridIndex coarse(cloud.points, 8 * fine.cell());
-      [[maybe_unused]] const auto none = pass(rest, [&](const Eigen::Vector3d& q, int* idx, double* d2) {
-        return coarse.knn(q, kq, kAll, std::numeric_limits<int>::max() / 2, idx, d2);
-      });
+      [[maybe_unused]] const auto none =
+          pass(rest, [&](const Eigen::Vector3d& q, int* idx, double* d2) {
+            return coarse.knn(q, kq, kAll, std::numeric_limits<int>::max() / 2, idx, d2);
+          });
       assert(none.empty());
     }
   }

@@ -12,9 +12,9 @@
 namespace slam {
 
 struct StatisticalOutlierConfig {
-  int k = 8;              ///< [-] neighbours per point
-  double n_sigma = 3.0;   ///< [-] threshold above the mean ratio, in sigmas of the ratios
-  double min_ratio = 2.0; ///< [-] never remove a point closer than this to its neighbours' spacing
+  int k = 8;               ///< [-] neighbours per point
+  double n_sigma = 3.0;    ///< [-] threshold above the mean ratio, in sigmas of the ratios
+  double min_ratio = 2.0;  ///< [-] never remove a point closer than this to its neighbours' spacing
 };
 
 /// Keep-mask (true = keep). Deterministic for any thread count.

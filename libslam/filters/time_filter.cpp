@@ -5,16 +5,15 @@
 #include <utility>
 
 #include "core/error.hpp"
+#include "core/parallel.hpp"
 #include "filters/grid_index.hpp"
-#include "registration/kdtree.hpp"
-#include "registration/parallel.hpp"
+#include "spatial/kdtree.hpp"
 
 namespace slam {
 
 std::vector<bool> time_filter_mask(const PointCloud& cloud,
                                    const std::vector<std::uint32_t>& ping_of_point,
-                                   const TimeFilterConfig& c, int threads,
-                                   NeighbourSearch search) {
+                                   const TimeFilterConfig& c, int threads, NeighbourSearch search) {
   const std::size_t n = cloud.size();
   std::vector<bool> keep(n, true);
   // Rank of every point's ping among the distinct pings of the stream.

@@ -13,9 +13,9 @@
 namespace slam {
 
 struct TimeFilterConfig {
-  int pings = 3;         ///< [pings] window of previous pings
-  double radius = 2.0;   ///< [m] support radius (above ping spacing and outer-beam spacing)
-  int min_support = 1;   ///< [soundings] needed in the window
+  int pings = 3;        ///< [pings] window of previous pings
+  double radius = 2.0;  ///< [m] support radius (above ping spacing and outer-beam spacing)
+  int min_support = 1;  ///< [soundings] needed in the window
 };
 
 /// Keep-mask (true = keep). `ping_of_point[i]` is the ping index of point i (any order).

@@ -13,7 +13,8 @@ namespace {
 
 std::string_view trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
+    s.remove_suffix(1);
   return s;
 }
 
@@ -22,8 +23,8 @@ void split(std::string_view line, std::vector<std::string_view>& out) {
   std::size_t start = 0;
   for (;;) {
     const std::size_t comma = line.find(',', start);
-    out.push_back(trim(line.substr(start, comma == std::string_view::npos ? std::string_view::npos
-                                                                           : comma - start)));
+    out.push_back(trim(line.substr(
+        start, comma == std::string_view::npos ? std::string_view::npos : comma - start)));
     if (comma == std::string_view::npos) break;
     start = comma + 1;
   }
@@ -40,7 +41,8 @@ CsvReader::CsvReader(const std::filesystem::path& file) : file_(file.string()) {
   if (data_.compare(0, 3, "\xEF\xBB\xBF") == 0) pos_ = 3;  // UTF-8 byte order mark
   if (data_.find('\0') != std::string::npos)
     throw InputError::in_file(file_, "binary data (a NUL byte at byte " +
-                                         std::to_string(data_.find('\0')) + "), not a CSV text file");
+                                         std::to_string(data_.find('\0')) +
+                                         "), not a CSV text file");
   std::string_view line;
   if (!next_line(line)) throw InputError::in_file(file_, "empty file (a header row is required)");
   split(line, fields_);
@@ -78,8 +80,8 @@ int CsvReader::require(const std::string& name) const {
   if (c < 0) {
     std::string have;
     for (const auto& h : header_) have += (have.empty() ? "" : ",") + h;
-    throw InputError::in_file(file_, "missing required column '" + name + "' (header has: " +
-                                         echo(have) + ")");
+    throw InputError::in_file(
+        file_, "missing required column '" + name + "' (header has: " + echo(have) + ")");
   }
   return c;
 }
@@ -106,7 +108,8 @@ double CsvReader::number(int col) const {
   const auto [ptr, ec] = std::from_chars(first, f.data() + f.size(), v);
   if (f.empty() || ec != std::errc() || ptr != f.data() + f.size())
     fail("column '" + echo(header_[col], 64) + "': not a number: '" + echo(f) + "'");
-  if (!std::isfinite(v)) fail("column '" + echo(header_[col], 64) + "': not finite: '" + echo(f) + "'");
+  if (!std::isfinite(v))
+    fail("column '" + echo(header_[col], 64) + "': not finite: '" + echo(f) + "'");
   return v;
 }
 

@@ -26,7 +26,7 @@ class CsvReader {
   /// Field of the current row as text (trimmed).
   std::string_view text(int col) const { return fields_.at(static_cast<std::size_t>(col)); }
   long line() const { return line_no_; }
-  std::size_t bytes_read() const { return pos_; }      ///< of the file, up to the current row
+  std::size_t bytes_read() const { return pos_; }  ///< of the file, up to the current row
   std::size_t bytes_total() const { return data_.size(); }
   const std::string& file() const { return file_; }
   [[noreturn]] void fail(const std::string& what) const;  ///< throws at the current line

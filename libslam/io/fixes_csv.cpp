@@ -29,7 +29,8 @@ std::vector<PositionFix> read_fixes_csv(const std::filesystem::path& file) {
       if (!(f.sigma_v > 0)) csv.fail("sigma_v must be positive");
     }
     if (!out.empty() && f.time < out.back().time)
-      csv.fail("time " + fixed(f.time, 3) + " is before the previous fix's " + fixed(out.back().time, 3));
+      csv.fail("time " + fixed(f.time, 3) + " is before the previous fix's " +
+               fixed(out.back().time, 3));
     out.push_back(f);
   }
   return out;
@@ -42,8 +43,11 @@ void write_fixes_csv(const std::filesystem::path& file, const std::vector<Positi
   auto& os = out.stream();
   os << "time,x,y,sigma_h" << (depth ? ",depth,sigma_v" : "") << "\n";
   for (const PositionFix& f : fixes) {
-    os << fixed(f.time, 3) << "," << fixed(f.x, 3) << "," << fixed(f.y, 3) << "," << fixed(f.sigma_h, 3);
-    if (depth) os << "," << (std::isnan(f.depth) ? std::string() : fixed(f.depth, 3)) << "," << fixed(f.sigma_v, 3);
+    os << fixed(f.time, 3) << "," << fixed(f.x, 3) << "," << fixed(f.y, 3) << ","
+       << fixed(f.sigma_h, 3);
+    if (depth)
+      os << "," << (std::isnan(f.depth) ? std::string() : fixed(f.depth, 3)) << ","
+         << fixed(f.sigma_v, 3);
     os << "\n";
   }
   out.commit();

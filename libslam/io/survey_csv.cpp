@@ -5,7 +5,6 @@
 #include <cmath>
 #include <ostream>
 
-
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/georef.hpp"
@@ -95,12 +94,17 @@ GeoReference read_survey_yaml(const fs::path& file) {
   for (const auto& kv : root) {
     const std::string key = kv.first.as<std::string>();
     try {
-      if (key == "origin_lat") lat = kv.second.as<double>(), have_lat = true;
-      else if (key == "origin_lon") lon = kv.second.as<double>(), have_lon = true;
-      else if (key == "utm_zone") zone = kv.second.as<int>();
-      else if (key == "name" || key == "description") continue;
-      else throw InputError::at_line(file.string(), kv.first.Mark().line + 1,
-                                     "unknown key '" + key + "'");
+      if (key == "origin_lat")
+        lat = kv.second.as<double>(), have_lat = true;
+      else if (key == "origin_lon")
+        lon = kv.second.as<double>(), have_lon = true;
+      else if (key == "utm_zone")
+        zone = kv.second.as<int>();
+      else if (key == "name" || key == "description")
+        continue;
+      else
+        throw InputError::at_line(file.string(), kv.first.Mark().line + 1,
+                                  "unknown key '" + key + "'");
     } catch (const YAML::Exception& e) {
       throw InputError::at_line(file.string(), kv.second.Mark().line + 1,
                                 "key '" + key + "': " + e.msg);
@@ -133,8 +137,7 @@ std::vector<Ping> read_pings_csv(const fs::path& file, GateReport& gates) {
       if (!pings.empty() && id < pings.back().id)
         csv.fail("ping " + std::to_string(id) + " after ping " + std::to_string(pings.back().id) +
                  " (ping numbers must not decrease)");
-      if (!pings.empty() && t < pings.back().time)
-        csv.fail("ping time goes backwards");
+      if (!pings.empty() && t < pings.back().time) csv.fail("ping time goes backwards");
       pings.push_back(Ping{id, t, {}});
       pings.back().beams.reserve(pings.size() > 1 ? pings[pings.size() - 2].beams.size() : 64);
     } else if (t != pings.back().time) {
@@ -145,7 +148,8 @@ std::vector<Ping> read_pings_csv(const fs::path& file, GateReport& gates) {
     b.flag = c_flag >= 0 ? static_cast<int>(csv.integer(c_flag)) : 0;
     const double along = csv.number(c_along), across = csv.number(c_across);
     const double depth = csv.number(c_depth);
-    const bool fits_float = std::abs(along) < 1e30 && std::abs(across) < 1e30 && std::abs(depth) < 1e30;
+    const bool fits_float =
+        std::abs(along) < 1e30 && std::abs(across) < 1e30 && std::abs(depth) < 1e30;
     if (fits_float) {  // a double beyond float's range would not convert
       b.along = static_cast<float>(along);
       b.across = static_cast<float>(across);
@@ -187,11 +191,11 @@ Survey read_survey_dir(const fs::path& dir, std::ostream* log) {
     constexpr double kTolerance = 1e-3;  // [s]
     const double u0 = s.nav_truth->front().time, u1 = s.nav_truth->back().time;
     if (u0 > t0 + kTolerance || u1 < t1 - kTolerance)
-      throw InputError::in_file(
-          truth.string(), "covers times [" + fixed(u0, 3) + ", " + fixed(u1, 3) + "] (" +
-                              std::to_string(s.nav_truth->size()) +
-                              " rows), not the nav.csv time span [" + fixed(t0, 3) + ", " +
-                              fixed(t1, 3) + "]: a truncated or stale ground truth");
+      throw InputError::in_file(truth.string(),
+                                "covers times [" + fixed(u0, 3) + ", " + fixed(u1, 3) + "] (" +
+                                    std::to_string(s.nav_truth->size()) +
+                                    " rows), not the nav.csv time span [" + fixed(t0, 3) + ", " +
+                                    fixed(t1, 3) + "]: a truncated or stale ground truth");
   }
   if (fs::exists(dir / "fixes.csv")) s.fixes = read_fixes_csv(dir / "fixes.csv");
   if (log)
@@ -205,8 +209,8 @@ void write_nav_csv(const fs::path& file, const std::vector<NavSample>& nav, bool
   if (latlon && !geo.valid)
     throw InputError::in_file(file.string(), "lat/lon output needs a georeference");
   AtomicFile out(file);
-  std::string text = latlon ? "time,lat,lon,depth,heading,roll,pitch\n"
-                            : "time,x,y,depth,heading,roll,pitch\n";
+  std::string text =
+      latlon ? "time,lat,lon,depth,heading,roll,pitch\n" : "time,x,y,depth,heading,roll,pitch\n";
   for (const NavSample& n : nav) {
     double a = n.x, b = n.y;
     int ab_decimals = 4;
@@ -234,8 +238,8 @@ void write_nav_csv(const fs::path& file, const std::vector<NavSample>& nav, bool
 
 const std::vector<std::string>& survey_dir_files() {
   static const std::vector<std::string> files = {"survey.yaml",   "nav.csv",  "pings.csv",
-                                                  "nav_truth.csv", "sim.yaml", "spikes.csv",
-                                                  "fixes.csv"};
+                                                 "nav_truth.csv", "sim.yaml", "spikes.csv",
+                                                 "fixes.csv"};
   return files;
 }
 
@@ -247,8 +251,9 @@ void write_survey_dir(const Survey& survey, const fs::path& dir) {
   if (survey.geo.valid) {
     AtomicFile y(dir / "survey.yaml");
     y.stream().precision(12);
-    y.stream() << "origin_lat: " << survey.geo.origin_lat << "\norigin_lon: " << survey.geo.origin_lon
-               << "\nutm_zone: " << survey.geo.utm_zone << "\n";
+    y.stream() << "origin_lat: " << survey.geo.origin_lat
+               << "\norigin_lon: " << survey.geo.origin_lon << "\nutm_zone: " << survey.geo.utm_zone
+               << "\n";
     y.commit();
   }
   write_nav_csv(dir / "nav.csv", survey.nav, survey.nav_latlon, survey.geo);

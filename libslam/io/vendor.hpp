@@ -43,8 +43,8 @@ struct VendorReadOptions {
 };
 
 /// Reads and parses one file (no georeferencing) and applies the plausibility gates
-/// (io/vendor_gates.hpp; what they dropped is in the result's `gates`). Throws InputError naming the file if
-/// it cannot be read or is not one of the formats at all.
+/// (io/vendor_gates.hpp; what they dropped is in the result's `gates`). Throws InputError naming
+/// the file if it cannot be read or is not one of the formats at all.
 VendorFile read_vendor_file(const std::filesystem::path& file);
 
 /// Reads the files, projects every position to one UTM zone and merges pings and

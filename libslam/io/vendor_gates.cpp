@@ -26,7 +26,8 @@ bool same_beams(const std::vector<Beam>& a, const std::vector<Beam>& b) {
 
 const char* ping_problem(const VendorPing& p, double t_first, double t_last) {
   if (!plausible_time(p.time)) return "ping time before 1980 or after 2100";
-  if (p.time < t_first || p.time > t_last) return "ping time outside the span of the position fixes";
+  if (p.time < t_first || p.time > t_last)
+    return "ping time outside the span of the position fixes";
   if (!(p.tx_depth_m >= L::kMinDepth && p.tx_depth_m <= L::kMaxDepth))
     return "transducer depth out of range";
   if (!(std::abs(p.depth_offset_m) <= L::kMaxDepth)) return "depth offset out of range";
@@ -42,7 +43,9 @@ void gate_vendor_file(VendorFile& f) {
   GateReport& g = f.gates;
   g.file = f.path;
   // Position fixes and attitude: no offsets are kept for them, the count is reported.
-  auto bad_fix = [](const GeoFix& x) { return !plausible_time(x.time) || !plausible_latlon(x.lat, x.lon); };
+  auto bad_fix = [](const GeoFix& x) {
+    return !plausible_time(x.time) || !plausible_latlon(x.lat, x.lon);
+  };
   for (const GeoFix& x : f.fixes)
     if (bad_fix(x)) g.add("position fix time or coordinates out of range", "position record");
   f.fixes.erase(std::remove_if(f.fixes.begin(), f.fixes.end(), bad_fix), f.fixes.end());
@@ -59,9 +62,9 @@ void gate_vendor_file(VendorFile& f) {
   // carry their own position; their fixes are the pings).
   double t_first = -INFINITY, t_last = INFINITY;
   if (f.format != "gsf" && f.fixes.size() >= 2) {
-    const auto [lo, hi] = std::minmax_element(
-        f.fixes.begin(), f.fixes.end(),
-        [](const GeoFix& a, const GeoFix& b) { return a.time < b.time; });
+    const auto [lo, hi] =
+        std::minmax_element(f.fixes.begin(), f.fixes.end(),
+                            [](const GeoFix& a, const GeoFix& b) { return a.time < b.time; });
     t_first = lo->time - L::kSpanMargin, t_last = hi->time + L::kSpanMargin;
   }
   // A repeat is the same number, time and soundings: dual-head / dual-swath systems give two
@@ -91,7 +94,8 @@ void gate_vendor_file(VendorFile& f) {
     beams.resize(w);
     const auto key = std::make_pair(p.id, p.time);
     const auto [lo, hi] = seen.equal_range(key);
-    if (std::any_of(lo, hi, [&](const auto& e) { return same_beams(kept[e.second].beams, beams); })) {
+    if (std::any_of(lo, hi,
+                    [&](const auto& e) { return same_beams(kept[e.second].beams, beams); })) {
       g.add("duplicate ping (same number, time and soundings)", at_byte(p.offset));
       continue;
     }

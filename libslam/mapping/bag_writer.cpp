@@ -9,10 +9,12 @@
 namespace slam {
 
 void write_bag(const std::filesystem::path& file, const GridRaster& depth,
-               const GridRaster& uncertainty, const GeoReference& geo, const std::string& abstract) {
+               const GridRaster& uncertainty, const GeoReference& geo,
+               const std::string& abstract) {
   if (!geo.valid)
-    throw InputError::in_file(file.string(), "BAG needs a coordinate reference system: the survey "
-                                             "has no georeference");
+    throw InputError::in_file(file.string(),
+                              "BAG needs a coordinate reference system: the survey "
+                              "has no georeference");
   if (depth.width != uncertainty.width || depth.height != uncertainty.height || depth.width <= 0 ||
       depth.height <= 0)
     throw InputError::in_file(file.string(), "elevation and uncertainty grids differ in size");
@@ -22,15 +24,20 @@ void write_bag(const std::filesystem::path& file, const GridRaster& depth,
   if (!mem || !bag) throw InputError::in_file(file.string(), "GDAL has no BAG driver");
   GDALDataset* src = mem->Create("", depth.width, depth.height, 2, GDT_Float32, nullptr);
   if (!src) throw InputError::in_file(file.string(), "cannot create the BAG in memory");
-  double gt[6] = {depth.x_min + geo.origin_easting, depth.cell_size, 0,
-                  depth.y_max + geo.origin_northing, 0, -depth.cell_size};
+  double gt[6] = {depth.x_min + geo.origin_easting,
+                  depth.cell_size,
+                  0,
+                  depth.y_max + geo.origin_northing,
+                  0,
+                  -depth.cell_size};
   src->SetGeoTransform(gt);
   OGRSpatialReference srs;
   srs.importFromEPSG(geo.epsg());
   src->SetSpatialRef(&srs);
   std::vector<float> elevation(depth.values.size()), unc(depth.values.size());
   for (std::size_t k = 0; k < depth.values.size(); ++k) {
-    const bool empty = depth.values[k] == depth.nodata || uncertainty.values[k] == uncertainty.nodata;
+    const bool empty =
+        depth.values[k] == depth.nodata || uncertainty.values[k] == uncertainty.nodata;
     elevation[k] = empty ? kBagNoData : -depth.values[k];
     unc[k] = empty ? kBagNoData : uncertainty.values[k];
   }

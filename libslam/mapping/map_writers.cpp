@@ -23,8 +23,10 @@ void write_map_ply(const std::filesystem::path& file,
   for (const auto& m : maps) n += m.size();
   for (const PlyFloatProperty& p : extra) {
     bool same = p.values && p.values->size() == maps.size();
-    for (std::size_t s = 0; same && s < maps.size(); ++s) same = (*p.values)[s].size() == maps[s].size();
-    if (!same) throw std::invalid_argument("write_map_ply: property " + p.name + " has the wrong shape");
+    for (std::size_t s = 0; same && s < maps.size(); ++s)
+      same = (*p.values)[s].size() == maps[s].size();
+    if (!same)
+      throw std::invalid_argument("write_map_ply: property " + p.name + " has the wrong shape");
   }
   AtomicFile out(file, true);
   auto& os = out.stream();
@@ -42,7 +44,8 @@ void write_map_ply(const std::filesystem::path& file,
     for (std::size_t i = 0; i < maps[s].size(); ++i) {
       std::memcpy(w, maps[s][i].data(), 24);
       std::memcpy(w + 24, &id, 4);
-      for (std::size_t e = 0; e < extra.size(); ++e) std::memcpy(w + 28 + 4 * e, &(*extra[e].values)[s][i], 4);
+      for (std::size_t e = 0; e < extra.size(); ++e)
+        std::memcpy(w + 28 + 4 * e, &(*extra[e].values)[s][i], 4);
       w += stride;
     }
     os.write(buf.data(), static_cast<std::streamsize>(buf.size()));

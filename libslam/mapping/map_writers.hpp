@@ -13,7 +13,7 @@ namespace slam {
 
 /// An extra float vertex property of the PLY: one value per point of every submap.
 struct PlyFloatProperty {
-  std::string name;                                  ///< e.g. "thu"
+  std::string name;                                         ///< e.g. "thu"
   const std::vector<std::vector<float>>* values = nullptr;  ///< same shape as the maps
 };
 

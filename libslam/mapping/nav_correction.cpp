@@ -31,8 +31,10 @@ std::vector<NavSample> correct_navigation(const std::vector<NavSample>& nav,
     const Eigen::Isometry3d T_dr = make_pose(n.x, n.y, -n.depth, deg2rad(n.roll_deg),
                                              deg2rad(n.pitch_deg), heading_to_yaw(n.heading_deg));
     Eigen::Isometry3d T;
-    if (k == cs.size()) T = correction(cs.back()) * T_dr;
-    else if (t >= cs[k].t_begin || k == 0) T = correction(cs[k]) * T_dr;
+    if (k == cs.size())
+      T = correction(cs.back()) * T_dr;
+    else if (t >= cs[k].t_begin || k == 0)
+      T = correction(cs[k]) * T_dr;
     else {
       // The two corrections applied to this sample, blended: a blend of the corrections
       // themselves would rotate about the world origin, hundreds of metres away.

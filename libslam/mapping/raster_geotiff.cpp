@@ -23,7 +23,8 @@ void write_raster_geotiff(const std::filesystem::path& file, const GridRaster& g
 }
 
 void write_raster_bands_geotiff(const std::filesystem::path& file,
-                                const std::vector<const GridRaster*>& bands, const GeoReference& geo,
+                                const std::vector<const GridRaster*>& bands,
+                                const GeoReference& geo,
                                 const std::vector<std::string>& descriptions) {
   if (bands.empty() || descriptions.size() != bands.size())
     throw std::invalid_argument("write_raster_bands_geotiff: one description per band");

@@ -27,7 +27,8 @@ void write_raster_geotiff(const std::filesystem::path& file, const GridRaster& g
 /// Several grids of the same size and corner as the bands of one GeoTIFF (band k + 1 is
 /// bands[k], described by descriptions[k]); same errors as above.
 void write_raster_bands_geotiff(const std::filesystem::path& file,
-                                const std::vector<const GridRaster*>& bands, const GeoReference& geo,
+                                const std::vector<const GridRaster*>& bands,
+                                const GeoReference& geo,
                                 const std::vector<std::string>& descriptions);
 
 /// The consistency map: every scored cell's error, the rest nodata; empty (0 x 0) if no

@@ -31,9 +31,12 @@ int shared_cells(const Footprint& a, const Footprint& b) {
   int n = 0;
   auto i = a.cells.begin(), j = b.cells.begin();
   while (i != a.cells.end() && j != b.cells.end()) {
-    if (*i < *j) ++i;
-    else if (*j < *i) ++j;
-    else ++n, ++i, ++j;
+    if (*i < *j)
+      ++i;
+    else if (*j < *i)
+      ++j;
+    else
+      ++n, ++i, ++j;
   }
   return n;
 }
@@ -55,7 +58,8 @@ std::vector<SubmapPair> find_overlapping_pairs(const std::vector<Footprint>& fp,
   SubmapPair p;
   for (std::size_t i = 0; i < fp.size(); ++i)
     for (std::size_t j = i + 1; j < fp.size(); ++j)
-      if (overlapping_pair(fp[i], fp[j], static_cast<int>(i), static_cast<int>(j), c, p)) pairs.push_back(p);
+      if (overlapping_pair(fp[i], fp[j], static_cast<int>(i), static_cast<int>(j), c, p))
+        pairs.push_back(p);
   return pairs;
 }
 

@@ -34,21 +34,22 @@ struct SubmapPair {
   int target = 0, source = 0;  ///< submap indices, target < source
   double overlap = 0;          ///< [-] shared / smaller footprint
   int shared_cells = 0;
-  bool consecutive = false;    ///< source == target + 1 (also linked by odometry)
-  double dilation = 0;         ///< [m] found only with the footprint dilated this much (0: as is)
+  bool consecutive = false;  ///< source == target + 1 (also linked by odometry)
+  double dilation = 0;       ///< [m] found only with the footprint dilated this much (0: as is)
 };
 
 std::int64_t cell_key(double x, double y, double cell_size);
 
-Footprint make_footprint(const std::vector<Eigen::Vector3d>& world_points, const OverlapConfig& config);
+Footprint make_footprint(const std::vector<Eigen::Vector3d>& world_points,
+                         const OverlapConfig& config);
 
 /// Number of cells two footprints share.
 int shared_cells(const Footprint& a, const Footprint& b);
 
 /// Whether footprints a (target) and b (source) overlap by at least the configured amount;
 /// if so, `pair` is filled with their indices i < j and the overlap.
-bool overlapping_pair(const Footprint& a, const Footprint& b, int i, int j, const OverlapConfig& config,
-                      SubmapPair& pair);
+bool overlapping_pair(const Footprint& a, const Footprint& b, int i, int j,
+                      const OverlapConfig& config, SubmapPair& pair);
 
 /// All pairs whose footprints overlap by at least the configured amount.
 std::vector<SubmapPair> find_overlapping_pairs(const std::vector<Footprint>& footprints,

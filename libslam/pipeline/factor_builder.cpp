@@ -90,7 +90,7 @@ namespace {
 
 // chi2 of each x, y, z, yaw difference under `cov`; passed, or why the first one fails.
 Check basin_chi2(const std::vector<Eigen::Vector4d>& diffs, const Matrix6d& cov, double d,
-                       double max_chi2) {
+                 double max_chi2) {
   const int idx[4] = {0, 1, 2, 5};
   Eigen::Matrix4d cov4;
   for (int i = 0; i < 4; ++i)
@@ -141,7 +141,9 @@ Check check_basin(const PointCloud& target, const PointCloud& source,
   Eigen::Matrix4d spread = Eigen::Matrix4d::Zero();
   for (const Eigen::Vector4d& e : diffs) spread += 0.5 * e * e.transpose();
   const double weakest =
-      Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(spread.topLeftCorner<2, 2>()).eigenvalues().minCoeff();
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(spread.topLeftCorner<2, 2>())
+          .eigenvalues()
+          .minCoeff();
   if (weakest > 0.25 * d * d) {
     std::ostringstream why;
     why << "basin test: no horizontal basin (answers from starts " << d << " m away spread "

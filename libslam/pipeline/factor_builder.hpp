@@ -3,7 +3,7 @@
 // consecutive submaps, and checked registrations between overlapping ones.
 #include <string>
 
-#include "pipeline/pipeline_config.hpp"
+#include "config/pipeline_config.hpp"
 #include "pipeline/verdict.hpp"
 
 namespace slam {

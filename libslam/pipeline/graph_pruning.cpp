@@ -33,7 +33,8 @@ PrunedSolve solve_and_prune(PoseGraph& graph, const PoseGraphOptions& options,
       const PoseGraphEdge& edge = trial.edges[e];
       if (!edge.enabled) continue;
       out.chi2[e] = edge_chi2(trial, edge, options.dof);
-      if (edge.is_loop && out.chi2[e] > worst_chi2) worst_chi2 = out.chi2[e], worst = static_cast<int>(e);
+      if (edge.is_loop && out.chi2[e] > worst_chi2)
+        worst_chi2 = out.chi2[e], worst = static_cast<int>(e);
     }
     if (worst < 0) {
       for (std::size_t i = 0; i < graph.nodes.size(); ++i)

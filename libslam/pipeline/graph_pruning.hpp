@@ -5,17 +5,17 @@
 #include <string>
 #include <vector>
 
+#include "pipeline/verdict.hpp"
 #include "posegraph/loop_consistency.hpp"
 #include "posegraph/pose_graph.hpp"
-#include "pipeline/verdict.hpp"
 
 namespace slam {
 
 class Progress;
 
 struct PrunedEdge {
-  int edge = -1;     ///< index into PoseGraph::edges
-  double chi2 = 0;   ///< its chi2 after the solve that condemned it (or worst cycle chi2)
+  int edge = -1;       ///< index into PoseGraph::edges
+  double chi2 = 0;     ///< its chi2 after the solve that condemned it (or worst cycle chi2)
   std::string reason;  ///< why, for reports ("pairwise inconsistent: ...", "inconsistent with ...")
   Verdict verdict = Verdict::kGraphInconsistent;  ///< or kPairwiseInconsistent
 };
@@ -36,6 +36,7 @@ double loop_chi2_bound(PoseGraphOptions::Dof dof);
 /// solved again from the same start. The node poses of the final solve are written back.
 /// `progress` (optional) counts the solves.
 PrunedSolve solve_and_prune(PoseGraph& graph, const PoseGraphOptions& options,
-                            const LoopConsistencyOptions& consistency, Progress* progress = nullptr);
+                            const LoopConsistencyOptions& consistency,
+                            Progress* progress = nullptr);
 
 }  // namespace slam

@@ -43,7 +43,8 @@ MapPlacement place(const std::vector<Submap>& submaps, const std::vector<Eigen::
 
 std::string describe_pair(const SubmapPair& pair, const PairReport& rep) {
   std::ostringstream msg;
-  msg << "  pair " << pair.target << "-" << pair.source << " overlap " << std::round(pair.overlap * 100) << "%";
+  msg << "  pair " << pair.target << "-" << pair.source << " overlap "
+      << std::round(pair.overlap * 100) << "%";
   if (pair.dilation > 0) msg << " (candidate within " << pair.dilation << " m)";
   if (rep.coarse.method != CoarseMethod::kNone)
     msg << ", coarse " << enum_name(rep.coarse.method) << ": "
@@ -53,7 +54,8 @@ std::string describe_pair(const SubmapPair& pair, const PairReport& rep) {
   msg << ": " << rep.verdict << " (" << rep.registration.iterations << " it, inliers "
       << std::round(rep.registration.inlier_ratio * 100) << "%, rms "
       << rep.registration.rms_distance << " m, " << rep.registration.time_s << " s";
-  if (rep.truth_translation_error >= 0) msg << ", error vs truth " << rep.truth_translation_error << " m";
+  if (rep.truth_translation_error >= 0)
+    msg << ", error vs truth " << rep.truth_translation_error << " m";
   msg << ")";
   if (rep.registration.strip_degenerate)
     msg << "; overlap " << std::round(rep.registration.overlap_length * 100) / 100 << " m x "
@@ -95,7 +97,8 @@ void IncrementalMapper::find_pairs() {
   track_.assign(std::max(0, n_ - 1), 0.0);
   std::vector<double> chain_variance(n_, 0.0);
   for (int i = 0; i + 1 < n_; ++i) {
-    track_[i] = track_between(survey_.nav, set_.submaps[i].anchor_time, set_.submaps[i + 1].anchor_time);
+    track_[i] =
+        track_between(survey_.nav, set_.submaps[i].anchor_time, set_.submaps[i + 1].anchor_time);
     const double s = std::max(cfg_.odometry.sigma_xy_min, cfg_.odometry.sigma_xy_per_m * track_[i]);
     chain_variance[i + 1] = chain_variance[i] + s * s;
   }
@@ -109,7 +112,8 @@ void IncrementalMapper::find_pairs() {
   for (int i = 0; i + 1 < n_; ++i) {
     const double gap = survey_.pings[set_.submaps[i + 1].span.first_ping].time -
                        survey_.pings[set_.submaps[i].span.last_ping].time;
-    graph_.edges.push_back(odometry_edge(i, i + 1, T_dr_[i], T_dr_[i + 1], track_[i], cfg_.odometry, gap));
+    graph_.edges.push_back(
+        odometry_edge(i, i + 1, T_dr_[i], T_dr_[i + 1], track_[i], cfg_.odometry, gap));
   }
   edge_of_pair_.assign(pairs_.size(), -1);
   out_.pairs.resize(pairs_.size());
@@ -154,7 +158,8 @@ double IncrementalMapper::source_overlap(std::size_t k) const {
 // Pair k registered from a world pose of its source, its target where the graph has it.
 PairReport IncrementalMapper::register_at(std::size_t k, const Eigen::Isometry3d& T_world_source,
                                           const PipelineConfig& c) const {
-  const Eigen::Isometry3d T_init = graph_.nodes[pairs_[k].target].T_world_node.inverse() * T_world_source;
+  const Eigen::Isometry3d T_init =
+      graph_.nodes[pairs_[k].target].T_world_node.inverse() * T_world_source;
   return register_pair(set_, pairs_[k], T_init, source_overlap(k), c);
 }
 
@@ -167,11 +172,13 @@ PairReport IncrementalMapper::register_from_graph(std::size_t k) const {
 void IncrementalMapper::vote(int j) {
   const std::vector<std::size_t>& ks = pairs_of_source_[j];
   std::vector<VotePair> vp;
-  for (std::size_t k : ks) vp.push_back({out_.pairs[k], graph_.nodes[pairs_[k].target].T_world_node});
+  for (std::size_t k : ks)
+    vp.push_back({out_.pairs[k], graph_.nodes[pairs_[k].target].T_world_node});
   auto from = [&](std::size_t i, const Eigen::Isometry3d& T_world_source) {
     return register_at(ks[i], T_world_source, fine_only_);
   };
-  const PoseVoteResult v = vote_submap_pose(vp, from, {cfg_.validation.vote_distance, cfg_.validation.vote_yaw});
+  const PoseVoteResult v =
+      vote_submap_pose(vp, from, {cfg_.validation.vote_distance, cfg_.validation.vote_yaw});
   if (!v.contested) return;
   for (std::size_t i = 0; i < ks.size(); ++i) out_.pairs[ks[i]] = v.reports[i];
   ++out_.pose_votes;
@@ -180,7 +187,8 @@ void IncrementalMapper::vote(int j) {
       << v.hypotheses.size() << " poses:";
   for (std::size_t h = 0; h < v.hypotheses.size(); ++h)
     msg << (static_cast<int>(h) == v.winner ? " [" : " ") << v.hypotheses[h].confirmed_by.size()
-        << " pairs, score " << v.hypotheses[h].score << (static_cast<int>(h) == v.winner ? "]" : "");
+        << " pairs, score " << v.hypotheses[h].score
+        << (static_cast<int>(h) == v.winner ? "]" : "");
   say(msg.str());
 }
 
@@ -190,16 +198,19 @@ void IncrementalMapper::add_predicted_pairs(int j) {
   for (int i = 0; i <= j; ++i) {
     const Eigen::Isometry3d D = footprint_pose_[i].inverse() * graph_.nodes[i].T_world_node;
     const double reach = 100.0;  // [m] a rotation moves a submap's far end by about this lever arm
-    if (D.translation().norm() + reach * Eigen::AngleAxisd(D.linear()).angle() < 0.25 * cfg_.overlap.cell_size)
+    if (D.translation().norm() + reach * Eigen::AngleAxisd(D.linear()).angle() <
+        0.25 * cfg_.overlap.cell_size)
       continue;
-    footprint_now_[i] = make_footprint(world_points(set_.submaps[i], graph_.nodes[i].T_world_node), cfg_.overlap);
+    footprint_now_[i] =
+        make_footprint(world_points(set_.submaps[i], graph_.nodes[i].T_world_node), cfg_.overlap);
     footprint_pose_[i] = graph_.nodes[i].T_world_node;
   }
   for (int i = 0; i < j; ++i) {
     bool known = false;
     for (std::size_t k : pairs_of_source_[j]) known |= pairs_[k].target == i;
     SubmapPair p;
-    if (known || !overlapping_pair(footprint_now_[i], footprint_now_[j], i, j, cfg_.overlap, p)) continue;
+    if (known || !overlapping_pair(footprint_now_[i], footprint_now_[j], i, j, cfg_.overlap, p))
+      continue;
     pairs_.push_back(p);
     pairs_of_source_[j].push_back(pairs_.size() - 1);
     edge_of_pair_.push_back(-1);
@@ -215,7 +226,8 @@ bool IncrementalMapper::add_loop_factors(int j) {
     const PairReport& rep = out_.pairs[k];
     if (rep.accepted) {
       edge_of_pair_[k] = static_cast<int>(graph_.edges.size());
-      graph_.edges.push_back(registration_edge(pairs_[k].target, pairs_[k].source, rep.registration, cfg_.validation));
+      graph_.edges.push_back(
+          registration_edge(pairs_[k].target, pairs_[k].source, rep.registration, cfg_.validation));
       added = true;
     }
     say(describe_pair(pairs_[k], rep));
@@ -310,9 +322,9 @@ void IncrementalMapper::refine_trajectory() {
   std::vector<std::pair<int, int>> overlaps;  // (target, source) of the accepted pairs
   for (const PairReport& p : out_.pairs)
     if (p.accepted) overlaps.emplace_back(p.pair.target, p.pair.source);
-  out_.refinement = slam::refine_trajectory(survey_, set_.submaps, overlaps, out_.nav_corrected,
-                                            survey_.fixes, cfg_.refinement, cfg_.point_noise,
-                                            cfg_.num_threads);
+  out_.refinement =
+      slam::refine_trajectory(survey_, set_.submaps, overlaps, out_.nav_corrected, survey_.fixes,
+                              cfg_.refinement, cfg_.point_noise, cfg_.num_threads);
   out_.nav_corrected = out_.refinement.nav;
   out_.T_world_submap_opt = out_.refinement.T_world_submap;
   say("trajectory refinement: " + std::to_string(out_.refinement.knots) + " knots, " +
@@ -339,10 +351,11 @@ void IncrementalMapper::estimate_uncertainty(const std::function<double(double, 
   if (!cfg_.uncertainty.enabled) return;
   const UncertaintyInputs in{cfg_.graph, cfg_.point_noise, cfg_.uncertainty,
                              cfg_.output.dem_cell_size, cfg_.num_threads};
-  out_.uncertainty = slam::estimate_uncertainty(survey_, set_.submaps, graph_, T_dr_,
-                                                out_.T_world_submap_opt,
-                                                out_.solution_check.passed, in, seabed);
-  if (!out_.uncertainty.computed) out_.warnings.push_back("uncertainty: " + out_.uncertainty.message);
+  out_.uncertainty =
+      slam::estimate_uncertainty(survey_, set_.submaps, graph_, T_dr_, out_.T_world_submap_opt,
+                                 out_.solution_check.passed, in, seabed);
+  if (!out_.uncertainty.computed)
+    out_.warnings.push_back("uncertainty: " + out_.uncertainty.message);
 }
 
 PipelineResult IncrementalMapper::take_result() {

@@ -73,14 +73,14 @@ class IncrementalMapper {
   PipelineResult out_;
   SubmapSet set_;
   int n_ = 0;
-  std::vector<Eigen::Isometry3d> T_dr_;              ///< dead-reckoning submap poses
-  std::vector<Footprint> footprints_;                ///< at dead reckoning
-  std::vector<double> track_;                        ///< [m] between consecutive anchors
+  std::vector<Eigen::Isometry3d> T_dr_;  ///< dead-reckoning submap poses
+  std::vector<Footprint> footprints_;    ///< at dead reckoning
+  std::vector<double> track_;            ///< [m] between consecutive anchors
   std::vector<SubmapPair> pairs_;
   std::vector<std::vector<std::size_t>> pairs_of_source_;
-  std::vector<int> edge_of_pair_;                    ///< graph edge of pair k, -1 none
+  std::vector<int> edge_of_pair_;  ///< graph edge of pair k, -1 none
   PoseGraph graph_;
-  std::vector<Footprint> footprint_now_;             ///< at footprint_pose_ (predicted pairs)
+  std::vector<Footprint> footprint_now_;  ///< at footprint_pose_ (predicted pairs)
   std::vector<Eigen::Isometry3d> footprint_pose_;
 };
 

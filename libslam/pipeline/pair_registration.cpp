@@ -1,10 +1,10 @@
 #include "pipeline/pair_registration.hpp"
 
-#include "eval/nees.hpp"
-#include "pipeline/factor_builder.hpp"
-
 #include <algorithm>
 #include <cmath>
+
+#include "eval/nees.hpp"
+#include "pipeline/factor_builder.hpp"
 
 namespace slam {
 
@@ -43,7 +43,8 @@ PairReport register_pair(const SubmapSet& set, const SubmapPair& pair,
       // Every other check passed (they run before the jump bounds): a far answer if it
       // also has a basin.
       rep.beyond_jump_only =
-          check_basin(target, source, T_start, rep.registration, cfg.registration, cfg.validation).passed();
+          check_basin(target, source, T_start, rep.registration, cfg.registration, cfg.validation)
+              .passed();
     }
   };
   fine(T_init, source_overlap);

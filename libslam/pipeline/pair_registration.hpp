@@ -6,8 +6,8 @@
 #include <string>
 
 #include "coarse/coarse_alignment.hpp"
+#include "config/pipeline_config.hpp"
 #include "overlap/footprint.hpp"
-#include "pipeline/pipeline_config.hpp"
 #include "pipeline/submap_builder.hpp"
 #include "pipeline/verdict.hpp"
 
@@ -18,17 +18,18 @@ struct PairReport {
   SubmapPair pair;
   RegistrationResult registration;
   Eigen::Isometry3d T_target_source_init = Eigen::Isometry3d::Identity();  ///< the prediction used
-  CoarseResult coarse;             ///< coarse alignment (method "none" when off or not needed)
-  /// Start of the reported fine registration: the coarse answer if it was used, else the prediction.
+  CoarseResult coarse;  ///< coarse alignment (method "none" when off or not needed)
+  /// Start of the reported fine registration: the coarse answer if it was used, else the
+  /// prediction.
   Eigen::Isometry3d T_target_source_start = Eigen::Isometry3d::Identity();
-  bool accepted = false;           ///< outcome == Verdict::kAccepted
+  bool accepted = false;  ///< outcome == Verdict::kAccepted
   Verdict outcome = Verdict::kNotRegistered;
-  std::string verdict;             ///< "accepted" or why it was rejected (human text)
+  std::string verdict;  ///< "accepted" or why it was rejected (human text)
   /// Rejected only because it moved further from its start than max_translation_jump /
   /// max_rotation_jump allow (every other check, the basin test included, passed): a far
   /// answer that the pose vote may weigh against the submap's other pairs.
   bool beyond_jump_only = false;
-  double chi2_after = 0;           ///< Mahalanobis residual of its factor after optimisation
+  double chi2_after = 0;                ///< Mahalanobis residual of its factor after optimisation
   double truth_translation_error = -1;  ///< [m] vs true relative pose (simulated), -1 unknown
   double truth_rotation_error = -1;     ///< [deg]
   /// NEES of the factor covariance (factor_covariance) against the true relative pose, over

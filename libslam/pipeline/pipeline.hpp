@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
+#include "config/pipeline_config.hpp"
 #include "core/survey.hpp"
 #include "eval/map_metrics.hpp"
 #include "pipeline/pair_registration.hpp"
-#include "pipeline/pipeline_config.hpp"
 #include "pipeline/solution_check.hpp"
 #include "posegraph/loop_injection.hpp"
 #include "refine/trajectory_refinement.hpp"
@@ -21,20 +21,20 @@ namespace slam {
 
 struct StageTimes {
   double submaps = 0, pairs = 0, registration = 0, graph = 0, evaluation = 0, total = 0;  ///< [s]
-  double uncertainty = 0;  ///< [s]
+  double uncertainty = 0;                                                                 ///< [s]
 };
 
 struct PipelineResult {
-  std::vector<Submap> submaps;                       ///< clouds built with DR navigation
+  std::vector<Submap> submaps;  ///< clouds built with DR navigation
   std::vector<Eigen::Isometry3d> T_world_submap_opt;
   std::vector<PairReport> pairs;
-  std::vector<InjectedLoop> injected_loops;          ///< validation.inject_wrong_loops (tests)
-  int pose_votes = 0;                                ///< submaps whose registrations disagreed (pose vote)
+  std::vector<InjectedLoop> injected_loops;  ///< validation.inject_wrong_loops (tests)
+  int pose_votes = 0;                        ///< submaps whose registrations disagreed (pose vote)
   PoseGraphSummary graph;
-  SolutionCheck solution_check;                     ///< truth-free: better than dead reckoning?
-  std::vector<NavSample> nav_corrected;             ///< one per survey nav sample
+  SolutionCheck solution_check;          ///< truth-free: better than dead reckoning?
+  std::vector<NavSample> nav_corrected;  ///< one per survey nav sample
   std::size_t spikes_removed = 0;
-  FilterReport filters;                             ///< what each filter stage removed
+  FilterReport filters;  ///< what each filter stage removed
   /// refinement.enabled: the trajectory refined at ping resolution; nav_corrected,
   /// T_world_submap_opt, the map and metrics_optimized then come from it.
   RefinementResult refinement;
@@ -43,9 +43,9 @@ struct PipelineResult {
   /// directory); empty otherwise.
   std::vector<std::pair<std::string, double>> dead_reckoning_truth;
   MapMetrics metrics_dr, metrics_optimized, metrics_truth;  ///< truth: simulated surveys only
-  UncertaintyResult uncertainty;                    ///< uncertainty.enabled: THU/TVU, grid, S-44
+  UncertaintyResult uncertainty;  ///< uncertainty.enabled: THU/TVU, grid, S-44
   StageTimes times;
-  std::vector<std::string> warnings;                 ///< e.g. "no overlapping pairs found"
+  std::vector<std::string> warnings;  ///< e.g. "no overlapping pairs found"
 };
 
 using Log = std::function<void(const std::string&)>;

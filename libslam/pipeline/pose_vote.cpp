@@ -16,8 +16,8 @@ bool poses_agree(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, const P
          rad2deg(Eigen::AngleAxisd(d.linear()).angle()) <= o.agree_yaw;
 }
 
-PoseVoteResult vote_submap_pose(const std::vector<VotePair>& pairs, const RegisterFrom& register_from,
-                                const PoseVoteOptions& o) {
+PoseVoteResult vote_submap_pose(const std::vector<VotePair>& pairs,
+                                const RegisterFrom& register_from, const PoseVoteOptions& o) {
   PoseVoteResult out;
   for (const VotePair& p : pairs) out.reports.push_back(p.report);
   // Hypotheses: the implied poses of the accepted registrations, greedily grouped in pair
@@ -42,7 +42,8 @@ PoseVoteResult vote_submap_pose(const std::vector<VotePair>& pairs, const Regist
     if (pairs[k].report.accepted) propose(k, false);
   for (std::size_t k = 0; k < pairs.size(); ++k)
     if (!pairs[k].report.accepted && pairs[k].report.beyond_jump_only) propose(k, true);
-  out.contested = out.hypotheses.size() > 1 || (out.hypotheses.size() == 1 && out.hypotheses[0].far);
+  out.contested =
+      out.hypotheses.size() > 1 || (out.hypotheses.size() == 1 && out.hypotheses[0].far);
   if (!out.contested) return out;
 
   // Each hypothesis: every pair registered again from it; it is confirmed by the accepted
@@ -60,7 +61,8 @@ PoseVoteResult vote_submap_pose(const std::vector<VotePair>& pairs, const Regist
       hyp.score += r.registration.inlier_ratio;
     }
     if (hyp.far && hyp.confirmed_by.size() < 2) continue;
-    if (out.winner < 0 || hyp.score > out.hypotheses[out.winner].score) out.winner = static_cast<int>(h);
+    if (out.winner < 0 || hyp.score > out.hypotheses[out.winner].score)
+      out.winner = static_cast<int>(h);
   }
   if (out.winner < 0) return out;  // only an unconfirmed far answer: the first verdicts stand
   const PoseHypothesis& win = out.hypotheses[out.winner];
@@ -81,9 +83,10 @@ PoseVoteResult vote_submap_pose(const std::vector<VotePair>& pairs, const Regist
     } else if (out.reports[k].accepted) {
       out.reports[k].accepted = false;
       out.reports[k].outcome = Verdict::kPoseVote;
-      out.reports[k].verdict = "disagrees with the submap pose most of its pairs confirm (pose vote: " +
-                               std::to_string(win.confirmed_by.size()) + " of " +
-                               std::to_string(pairs.size()) + " pairs)";
+      out.reports[k].verdict =
+          "disagrees with the submap pose most of its pairs confirm (pose vote: " +
+          std::to_string(win.confirmed_by.size()) + " of " + std::to_string(pairs.size()) +
+          " pairs)";
     }
   }
   return out;

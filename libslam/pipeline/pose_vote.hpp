@@ -45,24 +45,26 @@ struct PoseVoteResult {
   /// The accepted registrations disagreed, or a far answer was proposed.
   bool contested = false;
   std::vector<PoseHypothesis> hypotheses;
-  int winner = -1;                 ///< index into hypotheses; -1 when not contested
+  int winner = -1;  ///< index into hypotheses; -1 when not contested
   /// Final report per pair (same order as the input): for a contested vote, the pairs
   /// confirming the winner carry their registration from it, the others are rejected.
   std::vector<PairReport> reports;
 };
 
 /// Registers pair `index` from a world pose of the source submap (fine stage only).
-using RegisterFrom = std::function<PairReport(std::size_t index, const Eigen::Isometry3d& T_world_source)>;
+using RegisterFrom =
+    std::function<PairReport(std::size_t index, const Eigen::Isometry3d& T_world_source)>;
 
 /// World pose of the source implied by an accepted report.
 Eigen::Isometry3d implied_source_pose(const VotePair& pair);
 
 /// True when two world poses agree within the options' distance and yaw.
-bool poses_agree(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, const PoseVoteOptions& options);
+bool poses_agree(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b,
+                 const PoseVoteOptions& options);
 
 /// Decides between the poses the accepted registrations of one submap imply (see above).
 /// Deterministic: hypotheses are formed and scored in pair order; ties keep the earlier one.
-PoseVoteResult vote_submap_pose(const std::vector<VotePair>& pairs, const RegisterFrom& register_from,
-                                const PoseVoteOptions& options);
+PoseVoteResult vote_submap_pose(const std::vector<VotePair>& pairs,
+                                const RegisterFrom& register_from, const PoseVoteOptions& options);
 
 }  // namespace slam

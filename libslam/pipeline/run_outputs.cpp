@@ -108,7 +108,8 @@ MetricsJson metrics_json_document(const PipelineResult& r) {
   std::sort(nees.begin(), nees.end());
   if (!nees.empty()) {
     j.begin_object("factor_nees").value("pairs", nees.size());
-    j.value("mean", std::accumulate(nees.begin(), nees.end(), 0.0) / static_cast<double>(nees.size()), 3);
+    j.value("mean",
+            std::accumulate(nees.begin(), nees.end(), 0.0) / static_cast<double>(nees.size()), 3);
     j.value("median", nees[nees.size() / 2], 3).end_object();
   }
   const SolutionCheck& c = r.solution_check;
@@ -134,14 +135,18 @@ MetricsJson metrics_json_document(const PipelineResult& r) {
     j.value("knots", f.knots).value("outer_iterations", f.outer_iterations);
     j.value("solver_iterations", f.solver_iterations).value("converged", f.converged);
     j.value("surface_residuals", static_cast<long long>(f.surface_residuals));
-    j.value("surface_rms_before", f.surface_rms_before).value("surface_rms_after", f.surface_rms_after);
-    j.value("fixes", f.fixes_used).value("fix_outliers", f.fix_outliers).value("time_s", f.time_s, 3);
+    j.value("surface_rms_before", f.surface_rms_before)
+        .value("surface_rms_after", f.surface_rms_after);
+    j.value("fixes", f.fixes_used)
+        .value("fix_outliers", f.fix_outliers)
+        .value("time_s", f.time_s, 3);
     const DeadReckoningEstimate& e = f.estimate;
     j.begin_object("estimate").value("dvl_scale_error", e.dvl_scale_error, 6);
     j.value("heading_bias_deg", e.heading_bias_deg, 4);
     j.value("heading_bias_start_deg", e.heading_bias_start_deg, 4);
     j.value("heading_bias_end_deg", e.heading_bias_end_deg, 4);
-    j.value("deviation_cos_deg", e.deviation_cos_deg, 4).value("deviation_sin_deg", e.deviation_sin_deg, 4);
+    j.value("deviation_cos_deg", e.deviation_cos_deg, 4)
+        .value("deviation_sin_deg", e.deviation_sin_deg, 4);
     j.value("depth_offset", e.depth_offset, 4).value("velocity_bias_rms", e.velocity_bias_rms, 6);
     j.end_object();
   }
@@ -209,11 +214,11 @@ std::vector<std::string> write_run_outputs(const fs::path& dir, const Survey& su
       const Submap& m = r.submaps[i];
       const Vector6d a = pose_vector(m.T_world_submap), b = pose_vector(r.T_world_submap_opt[i]);
       os << m.span.id << "," << survey.pings[m.span.first_ping].id << ","
-         << survey.pings[m.span.last_ping].id << "," << fmt(m.anchor_time, 3) << "," << m.cloud.size()
-         << "," << fmt(a[0]) << "," << fmt(a[1]) << "," << fmt(a[2]) << "," << fmt(rad2deg(a[3]))
-         << "," << fmt(rad2deg(a[4])) << "," << fmt(rad2deg(a[5]))
-         << "," << fmt(b[0]) << "," << fmt(b[1]) << "," << fmt(b[2]) << "," << fmt(rad2deg(b[3]))
-         << "," << fmt(rad2deg(b[4])) << "," << fmt(rad2deg(b[5])) << "\n";
+         << survey.pings[m.span.last_ping].id << "," << fmt(m.anchor_time, 3) << ","
+         << m.cloud.size() << "," << fmt(a[0]) << "," << fmt(a[1]) << "," << fmt(a[2]) << ","
+         << fmt(rad2deg(a[3])) << "," << fmt(rad2deg(a[4])) << "," << fmt(rad2deg(a[5])) << ","
+         << fmt(b[0]) << "," << fmt(b[1]) << "," << fmt(b[2]) << "," << fmt(rad2deg(b[3])) << ","
+         << fmt(rad2deg(b[4])) << "," << fmt(rad2deg(b[5])) << "\n";
     }
     f.commit();
   }
@@ -226,24 +231,27 @@ std::vector<std::string> write_run_outputs(const fs::path& dir, const Survey& su
       const Eigen::Isometry3d D = p.T_target_source_init.inverse() * p.registration.T_target_source;
       const Vector6d d = pose_vector(D);
       std::string verdict = p.verdict;
-      for (char& ch : verdict) if (ch == ',') ch = ';';
+      for (char& ch : verdict)
+        if (ch == ',') ch = ';';
       os << p.pair.target << "," << p.pair.source << "," << fmt(p.pair.overlap, 3) << ","
          << p.accepted << "," << verdict << "," << p.registration.iterations << ","
          << fmt(p.registration.inlier_ratio, 3) << "," << fmt(p.registration.rms_distance) << ","
-         << fmt(p.registration.time_s, 3) << "," << fmt(d[0]) << "," << fmt(d[1]) << "," << fmt(d[2])
-         << "," << fmt(rad2deg(d[5])) << "," << fmt(p.chi2_after, 3) << ","
+         << fmt(p.registration.time_s, 3) << "," << fmt(d[0]) << "," << fmt(d[1]) << ","
+         << fmt(d[2]) << "," << fmt(rad2deg(d[5])) << "," << fmt(p.chi2_after, 3) << ","
          << fmt(p.truth_translation_error) << "," << fmt(p.truth_rotation_error) << "\n";
     }
     for (const InjectedLoop& inj : r.injected_loops) {  // validation.inject_wrong_loops
       std::string verdict = "injected wrong loop (" + fmt(inj.shift) + " m; " + fmt(inj.yaw) +
                             " deg)" + (inj.rejected ? ": " + inj.verdict : ": not rejected");
-      for (char& ch : verdict) if (ch == ',') ch = ';';
+      for (char& ch : verdict)
+        if (ch == ',') ch = ';';
       os << inj.from << "," << inj.to << ",0," << !inj.rejected << "," << verdict
          << ",0,0,0,0,0,0,0,0,0,-1,-1\n";
     }
     f.commit();
   }
-  std::vector<std::vector<Eigen::Vector3d>> maps = r.refinement.world_points;  // per ping, if refined
+  std::vector<std::vector<Eigen::Vector3d>> maps =
+      r.refinement.world_points;  // per ping, if refined
   for (std::size_t i = 0; i < r.submaps.size() && !r.refinement.ran; ++i)
     maps.push_back(world_points(r.submaps[i], r.T_world_submap_opt[i]));
   // THU and TVU of every sounding as vertex properties when they were computed.

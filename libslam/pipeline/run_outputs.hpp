@@ -14,8 +14,8 @@ void prepare_output_dir(const std::filesystem::path& dir);
 
 /// nav_corrected.csv, submaps.csv, pairs.csv, map.ply, dem.tif, metrics.json,
 /// config.yaml (the resolved configuration); with uncertainty.enabled also soundings.csv,
-/// dem_uncertainty.tif and dem.bag (pipeline/uncertainty_outputs.hpp). Returns warnings (a metric that is not finite,
-/// written to metrics.json as null).
+/// dem_uncertainty.tif and dem.bag (pipeline/uncertainty_outputs.hpp). Returns warnings (a metric
+/// that is not finite, written to metrics.json as null).
 std::vector<std::string> write_run_outputs(const std::filesystem::path& dir, const Survey& survey,
                                            const PipelineConfig& config,
                                            const PipelineResult& result,

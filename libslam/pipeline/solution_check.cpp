@@ -59,16 +59,19 @@ SolutionCheck check_solution(const PoseGraph& graph, const std::vector<Eigen::Is
   for (std::size_t k = 0; k < loops.size(); ++k) {
     const PoseGraphEdge& e = graph.edges[static_cast<std::size_t>(loops[k])];
     fit_dr[k] = pair_fit(submaps, e.from, e.to, T_dr[e.from], T_dr[e.to], metric);
-    fit_solved[k] = pair_fit(submaps, e.from, e.to, node_pose(graph, e.from), node_pose(graph, e.to), metric);
+    fit_solved[k] =
+        pair_fit(submaps, e.from, e.to, node_pose(graph, e.from), node_pose(graph, e.to), metric);
   }
   // Fold f holds loops f, f + folds, f + 2 folds, ... (time order: each fold spans the survey).
   for (int f = 0; f < c.folds; ++f) {
     PoseGraph g = graph;
     for (std::size_t i = 0; i < g.nodes.size(); ++i) g.nodes[i].T_world_node = T_dr[i];
-    for (std::size_t k = static_cast<std::size_t>(f); k < loops.size(); k += static_cast<std::size_t>(c.folds))
+    for (std::size_t k = static_cast<std::size_t>(f); k < loops.size();
+         k += static_cast<std::size_t>(c.folds))
       g.edges[static_cast<std::size_t>(loops[k])].enabled = false;
     optimize_pose_graph(g, cfg.graph);
-    for (std::size_t k = static_cast<std::size_t>(f); k < loops.size(); k += static_cast<std::size_t>(c.folds)) {
+    for (std::size_t k = static_cast<std::size_t>(f); k < loops.size();
+         k += static_cast<std::size_t>(c.folds)) {
       const PoseGraphEdge& e = graph.edges[static_cast<std::size_t>(loops[k])];
       fit_cv[k] = pair_fit(submaps, e.from, e.to, node_pose(g, e.from), node_pose(g, e.to), metric);
     }
@@ -86,17 +89,19 @@ SolutionCheck check_solution(const PoseGraph& graph, const std::vector<Eigen::Is
     c.passed = false;
     c.reason = "the solved loop pairs fit the seabed worse than at dead reckoning (" +
                fixed(c.consistency_solved) + " vs " + fixed(c.consistency_dr) + " m)";
-  } else if (c.folds >= 2 && c.consistency_held_out > c.consistency_dr * (1 - cfg.validation.check_min_gain)) {
+  } else if (c.folds >= 2 &&
+             c.consistency_held_out > c.consistency_dr * (1 - cfg.validation.check_min_gain)) {
     c.passed = false;
-    c.reason = "loop pairs held out of the solve fit the seabed no better than at dead reckoning (" +
-               fixed(c.consistency_held_out) + " vs " + fixed(c.consistency_dr) + " m over " +
-               std::to_string(c.folds) + " folds; at least " +
-               std::to_string(static_cast<int>(std::round(100 * cfg.validation.check_min_gain))) +
-               " % better needed)";
+    c.reason =
+        "loop pairs held out of the solve fit the seabed no better than at dead reckoning (" +
+        fixed(c.consistency_held_out) + " vs " + fixed(c.consistency_dr) + " m over " +
+        std::to_string(c.folds) + " folds; at least " +
+        std::to_string(static_cast<int>(std::round(100 * cfg.validation.check_min_gain))) +
+        " % better needed)";
   } else {
     c.reason = "held-out loop pairs fit " + fixed(c.consistency_held_out) + " m vs " +
-               fixed(c.consistency_dr) + " m at dead reckoning (" + std::to_string(c.improved_pairs) +
-               " of " + std::to_string(c.loops) + " better)";
+               fixed(c.consistency_dr) + " m at dead reckoning (" +
+               std::to_string(c.improved_pairs) + " of " + std::to_string(c.loops) + " better)";
   }
   if (!c.passed) c.decision = "dead reckoning";
   return c;

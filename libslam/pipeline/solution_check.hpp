@@ -5,24 +5,25 @@
 // and the held-out pairs' map consistency (eval/consistency.hpp in surface mode, the two
 // submaps alone) is
 // compared with their consistency at dead reckoning. A solution whose held-out pairs do not
-// fit clearly better than at dead reckoning (validation.check_min_gain) does not generalise — its registrations contradict the seabed —
-// and the run falls back to dead reckoning, says so and records the decision. The solved
-// graph's own loop pairs (in-sample) must not fit worse than dead reckoning either.
+// fit clearly better than at dead reckoning (validation.check_min_gain) does not generalise — its
+// registrations contradict the seabed — and the run falls back to dead reckoning, says so and
+// records the decision. The solved graph's own loop pairs (in-sample) must not fit worse than dead
+// reckoning either.
 #include <Eigen/Geometry>
 #include <string>
 #include <vector>
 
-#include "pipeline/pipeline_config.hpp"
+#include "config/pipeline_config.hpp"
 #include "posegraph/pose_graph.hpp"
 #include "submap/submap.hpp"
 
 namespace slam {
 
 struct SolutionCheck {
-  bool ran = false;            ///< false: switched off, or no loop to judge by
-  int loops = 0;               ///< enabled loop factors of the solved graph
+  bool ran = false;  ///< false: switched off, or no loop to judge by
+  int loops = 0;     ///< enabled loop factors of the solved graph
   int folds = 0;
-  int improved_pairs = 0;      ///< held-out pairs that fit better than at dead reckoning
+  int improved_pairs = 0;  ///< held-out pairs that fit better than at dead reckoning
   /// Mean consistency RMS [m] of the held-out loop pairs: at dead reckoning, at the
   /// solutions without their fold, and at the full solution (in-sample).
   double consistency_dr = 0, consistency_held_out = 0, consistency_solved = 0;

@@ -24,7 +24,8 @@ SubmapSet build_submaps(const Survey& survey, const PipelineConfig& cfg) {
     Submap m = make_submap(survey, span, survey.nav, use_beam);
     if (static_cast<int>(m.cloud.size()) < cfg.submaps.min_points) continue;
     std::size_t beams = 0;
-    for (std::size_t i = span.first_ping; i <= span.last_ping; ++i) beams += survey.pings[i].beams.size();
+    for (std::size_t i = span.first_ping; i <= span.last_ping; ++i)
+      beams += survey.pings[i].beams.size();
     const std::size_t gated = beams - m.cloud.size();
     // The cloud stages in the configured order; the truth copy loses the same points.
     Submap t;

@@ -4,9 +4,9 @@
 #include <cstddef>
 #include <vector>
 
+#include "config/pipeline_config.hpp"
 #include "core/survey.hpp"
 #include "filters/filter_chain.hpp"
-#include "pipeline/pipeline_config.hpp"
 
 namespace slam {
 

@@ -40,7 +40,8 @@ SurveyGeometry measure_survey(const Survey& survey) {
     const Ping& p = survey.pings[i];
     xd.clear();
     for (const Beam& b : p.beams)
-      if (b.flag == 0 && std::isfinite(b.across) && std::isfinite(b.depth)) xd.emplace_back(b.across, b.depth);
+      if (b.flag == 0 && std::isfinite(b.across) && std::isfinite(b.depth))
+        xd.emplace_back(b.across, b.depth);
     if (xd.size() < 8) continue;
     std::sort(xd.begin(), xd.end());
     const double w = xd.back().first - xd.front().first;
@@ -48,7 +49,8 @@ SurveyGeometry measure_survey(const Survey& survey) {
     spacing.push_back(w / static_cast<double>(xd.size() - 1));
     // Nadir range: the median depth of the soundings nearest the track.
     std::vector<double> near;
-    for (const auto& [a, d] : xd) if (std::abs(a) < 0.1 * w) near.push_back(d);
+    for (const auto& [a, d] : xd)
+      if (std::abs(a) < 0.1 * w) near.push_back(d);
     if (near.empty()) continue;
     const double r = median(near);
     range.push_back(r);
@@ -93,15 +95,18 @@ SurveyGeometry measure_survey(const Survey& survey) {
   g.along_spacing = median(step);
   // The median of runs longer than two swath widths (turns and transits are short).
   std::vector<double> long_runs;
-  for (double r : runs) if (r > 2 * g.swath_width) long_runs.push_back(r);
+  for (double r : runs)
+    if (r > 2 * g.swath_width) long_runs.push_back(r);
   g.line_length = long_runs.empty() ? median(runs) : median(long_runs);
   return g;
 }
 
 std::vector<DerivedSetting> derive_settings(const SurveyGeometry& g) {
   std::vector<DerivedSetting> s;
-  if (g.swath_width <= 0 || g.across_spacing <= 0) return s;  // nothing measurable: library defaults
-  const double spacing = std::sqrt(std::max(g.across_spacing, 1e-3) * std::max(g.along_spacing, 1e-3));
+  if (g.swath_width <= 0 || g.across_spacing <= 0)
+    return s;  // nothing measurable: library defaults
+  const double spacing =
+      std::sqrt(std::max(g.across_spacing, 1e-3) * std::max(g.along_spacing, 1e-3));
   // Registration: downsample to about the survey's own sounding spacing; look for partners
   // within four cells.
   const double voxel = clamp_round(1.1 * spacing, 0.05, 2.0, 0.05);

@@ -13,14 +13,14 @@ namespace slam {
 /// What the survey looks like, measured without any truth (medians over pings).
 struct SurveyGeometry {
   std::size_t pings = 0, soundings = 0;
-  double swath_width = 0;       ///< [m] across-track extent of a ping's valid soundings
-  double across_spacing = 0;    ///< [m] between neighbouring soundings of a ping
-  double along_spacing = 0;     ///< [m] between consecutive pings (track distance)
-  double range = 0;             ///< [m] nadir depth below the sonar (altitude for an AUV)
-  double water_depth = 0;       ///< [m] range plus the vehicle's depth
-  double depth_noise = 0;       ///< [m] robust 1-sigma of the across-track second difference / sqrt(6)
-  double line_length = 0;       ///< [m] median length of the straight runs between turns
-  double track_length = 0;      ///< [m] whole survey, pings only
+  double swath_width = 0;     ///< [m] across-track extent of a ping's valid soundings
+  double across_spacing = 0;  ///< [m] between neighbouring soundings of a ping
+  double along_spacing = 0;   ///< [m] between consecutive pings (track distance)
+  double range = 0;           ///< [m] nadir depth below the sonar (altitude for an AUV)
+  double water_depth = 0;     ///< [m] range plus the vehicle's depth
+  double depth_noise = 0;   ///< [m] robust 1-sigma of the across-track second difference / sqrt(6)
+  double line_length = 0;   ///< [m] median length of the straight runs between turns
+  double track_length = 0;  ///< [m] whole survey, pings only
 };
 
 SurveyGeometry measure_survey(const Survey& survey);

@@ -20,7 +20,8 @@ GridRaster band(const UncertaintyGrid& g, const std::vector<float>& values) {
   return r;
 }
 
-template <class T, class F> std::vector<float> per_cell(const UncertaintyGrid& g, const std::vector<T>& v, F f) {
+template <class T, class F>
+std::vector<float> per_cell(const UncertaintyGrid& g, const std::vector<T>& v, F f) {
   std::vector<float> out(v.size(), UncertaintyGrid::kNoData);
   for (std::size_t k = 0; k < v.size(); ++k)
     if (g.count[k] > 0) out[k] = f(v[k]);
@@ -41,7 +42,8 @@ void coverage_json(JsonWriter& j, const char* name, const Coverage& c, bool hori
 void map_json(JsonWriter& j, const char* name, const MapUncertainty& m, bool truth) {
   j.begin_object(name);
   j.begin_object("s44").value("cells", m.s44.cells);
-  for (int k = 0; k < kS44Orders; ++k) j.value(s44_name(static_cast<S44Order>(k)), m.s44.meets[k], 4);
+  for (int k = 0; k < kS44Orders; ++k)
+    j.value(s44_name(static_cast<S44Order>(k)), m.s44.meets[k], 4);
   j.end_object();
   if (truth) {
     coverage_json(j, "soundings", m.coverage, true);
@@ -55,7 +57,8 @@ std::string pct(double v) { return fixed(100 * v, 1) + " %"; }
 }  // namespace
 
 std::vector<std::string> write_uncertainty_outputs(const fs::path& dir, const Survey& survey,
-                                                   const PipelineConfig& cfg, const PipelineResult& r) {
+                                                   const PipelineConfig& cfg,
+                                                   const PipelineResult& r) {
   std::vector<std::string> warnings;
   const UncertaintyResult& u = r.uncertainty;
   if (!u.computed) return warnings;
@@ -69,7 +72,8 @@ std::vector<std::string> write_uncertainty_outputs(const fs::path& dir, const Su
       const std::string id = std::to_string(r.submaps[s].span.id) + ",";
       for (std::size_t i = 0; i < p.size(); ++i)
         os << id << fixed(p[i].x(), 3) << "," << fixed(p[i].y(), 3) << "," << fixed(p[i].z(), 3)
-           << "," << fixed(m.soundings[s].thu[i], 3) << "," << fixed(m.soundings[s].tvu[i], 3) << "\n";
+           << "," << fixed(m.soundings[s].thu[i], 3) << "," << fixed(m.soundings[s].tvu[i], 3)
+           << "\n";
     }
     f.commit();
   }
@@ -77,9 +81,10 @@ std::vector<std::string> write_uncertainty_outputs(const fs::path& dir, const Su
   if (g.width == 0) return warnings;
   const GridRaster depth = band(g, g.depth), unc = band(g, g.uncertainty);
   const GridRaster thu = band(g, g.thu), sd = band(g, g.stddev);
-  const GridRaster count = band(g, per_cell(g, g.count, [](int c) { return static_cast<float>(c); }));
-  const GridRaster order =
-      band(g, per_cell(g, g.order, [](S44Order o) { return static_cast<float>(static_cast<int>(o)); }));
+  const GridRaster count =
+      band(g, per_cell(g, g.count, [](int c) { return static_cast<float>(c); }));
+  const GridRaster order = band(
+      g, per_cell(g, g.order, [](S44Order o) { return static_cast<float>(static_cast<int>(o)); }));
   write_raster_bands_geotiff(dir / "dem_uncertainty.tif", {&depth, &unc, &thu, &sd, &count, &order},
                              survey.geo,
                              {"depth [m, positive down]", "uncertainty [m, 95 %]", "THU [m, 95 %]",

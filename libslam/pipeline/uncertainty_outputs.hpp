@@ -13,7 +13,8 @@ namespace slam {
 
 /// Writes the files into `dir`; returns warnings (dem.bag skipped without a georeference).
 std::vector<std::string> write_uncertainty_outputs(const std::filesystem::path& dir,
-                                                   const Survey& survey, const PipelineConfig& config,
+                                                   const Survey& survey,
+                                                   const PipelineConfig& config,
                                                    const PipelineResult& result);
 
 /// The "uncertainty" object of metrics.json (nothing if it was not computed).

@@ -34,6 +34,8 @@ struct Check {
 };
 
 /// The far answers the pose vote may weigh: rejected only by the jump bounds.
-inline bool is_jump(Verdict v) { return v == Verdict::kTranslationJump || v == Verdict::kRotationJump; }
+inline bool is_jump(Verdict v) {
+  return v == Verdict::kTranslationJump || v == Verdict::kRotationJump;
+}
 
 }  // namespace slam

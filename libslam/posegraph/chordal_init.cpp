@@ -1,8 +1,8 @@
 #include "posegraph/chordal_init.hpp"
 
+#include <Eigen/CholmodSupport>
 #include <Eigen/SVD>
 #include <Eigen/Sparse>
-#include <Eigen/CholmodSupport>
 #include <chrono>
 #include <stdexcept>
 

@@ -84,7 +84,7 @@ struct OdometryTree {
     while (depth[u] > depth[v]) up.push_back(u), u = parent[u];
     while (depth[v] > depth[u]) down.push_back(v), v = parent[v];
     while (u != v) up.push_back(u), u = parent[u], down.push_back(v), v = parent[v];
-    Uncertain T;  // T_i_i
+    Uncertain T;                                               // T_i_i
     for (int w : up) T = compose(T, inverse(from_parent[w]));  // i -> ... -> lca
     for (auto it = down.rbegin(); it != down.rend(); ++it) T = compose(T, from_parent[*it]);
     *out = T;
@@ -199,8 +199,8 @@ LoopConsistencyResult check_loop_consistency(const PoseGraph& graph,
   std::vector<std::vector<char>> adj(m, std::vector<char>(m, 0));
   for (int i = 0; i < m; ++i)
     for (int j = i + 1; j < m; ++j) {
-      const double d = pair_chi2(graph, tree, graph.edges[loops[i]], graph.edges[loops[j]],
-                                 options.dof);
+      const double d =
+          pair_chi2(graph, tree, graph.edges[loops[i]], graph.edges[loops[j]], options.dof);
       chi2[i][j] = chi2[j][i] = std::max(0.0, d);
       adj[i][j] = adj[j][i] = d < bound;
       if (d >= 0) {
@@ -229,7 +229,8 @@ LoopConsistencyResult check_loop_consistency(const PoseGraph& graph,
     for (int v : clique) {
       if (v == i || adj[i][v]) continue;
       ++verdict.conflicts_in_clique;
-      if (chi2[i][v] > verdict.worst_chi2) verdict.worst_chi2 = chi2[i][v], verdict.worst_with = loops[v];
+      if (chi2[i][v] > verdict.worst_chi2)
+        verdict.worst_chi2 = chi2[i][v], verdict.worst_with = loops[v];
     }
     if (verdict.kept) continue;
     out.rejected.push_back(loops[i]);

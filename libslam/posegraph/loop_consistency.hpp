@@ -28,7 +28,7 @@ double chi2_bound_999(PoseGraphOptions::Dof dof);
 struct LoopConsistencyOptions {
   bool enabled = true;
   PoseGraphOptions::Dof dof = PoseGraphOptions::Dof::kFour;  ///< components compared
-  double max_cycle_chi2 = 0;  ///< [-] pairwise bound; 0 = chi2_bound_999(dof)
+  double max_cycle_chi2 = 0;        ///< [-] pairwise bound; 0 = chi2_bound_999(dof)
   long max_search_nodes = 2000000;  ///< exact clique search budget, then the best found so far
 };
 

@@ -5,7 +5,8 @@
 
 namespace slam {
 
-std::vector<InjectedLoop> inject_wrong_loops(PoseGraph& graph, const LoopInjectionOptions& options) {
+std::vector<InjectedLoop> inject_wrong_loops(PoseGraph& graph,
+                                             const LoopInjectionOptions& options) {
   std::vector<InjectedLoop> out;
   std::vector<int> loops;
   for (std::size_t k = 0; k < graph.edges.size(); ++k)
@@ -29,14 +30,16 @@ std::vector<InjectedLoop> inject_wrong_loops(PoseGraph& graph, const LoopInjecti
     const double dir = uniform(0.0, 2.0 * M_PI);
     const double yaw = uniform(options.min_yaw, options.max_yaw) * (pick(2) ? 1.0 : -1.0);
     Eigen::Isometry3d error = Eigen::Isometry3d::Identity();
-    error.linear() = Eigen::AngleAxisd(yaw * M_PI / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    error.linear() =
+        Eigen::AngleAxisd(yaw * M_PI / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     error.translation() = Eigen::Vector3d(shift * std::cos(dir), shift * std::sin(dir), 0.0);
 
     PoseGraphEdge e;
     e.from = graph.nodes[a].id, e.to = graph.nodes[b].id;
     e.T_from_to = graph.nodes[a].T_world_node.inverse() * graph.nodes[b].T_world_node * error;
-    e.information = loops.empty() ? Matrix6d::Identity() * 25.0  // 0.2 m / 0.2 rad
-                                  : graph.edges[loops[pick(static_cast<int>(loops.size()))]].information;
+    e.information = loops.empty()
+                        ? Matrix6d::Identity() * 25.0  // 0.2 m / 0.2 rad
+                        : graph.edges[loops[pick(static_cast<int>(loops.size()))]].information;
     e.is_loop = true;
     e.label = "injected " + std::to_string(e.from) + "-" + std::to_string(e.to);
     InjectedLoop injected;

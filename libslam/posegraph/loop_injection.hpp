@@ -26,10 +26,10 @@ struct LoopInjectionOptions {
 };
 
 struct InjectedLoop {
-  int edge = -1;        ///< index into PoseGraph::edges
-  int from = 0, to = 0;  ///< node ids
-  double shift = 0;     ///< [m] horizontal error put in
-  double yaw = 0;       ///< [deg] signed yaw error put in
+  int edge = -1;          ///< index into PoseGraph::edges
+  int from = 0, to = 0;   ///< node ids
+  double shift = 0;       ///< [m] horizontal error put in
+  double yaw = 0;         ///< [deg] signed yaw error put in
   bool rejected = false;  ///< filled in by the caller's outlier rejection
   std::string verdict;    ///< ... and why
 };

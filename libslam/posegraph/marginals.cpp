@@ -67,7 +67,8 @@ PoseMarginals pose_marginals(const PoseGraph& graph, const PoseGraphOptions& opt
   ceres::Problem::Options po;
   ceres::Problem problem(po);
   // Owned here until the problem takes them (Ceres deletes each shared object once).
-  std::unique_ptr<ceres::Manifold> manifold_owner(six ? new ceres::EigenQuaternionManifold : nullptr);
+  std::unique_ptr<ceres::Manifold> manifold_owner(six ? new ceres::EigenQuaternionManifold
+                                                      : nullptr);
   ceres::Manifold* quaternion_manifold = manifold_owner.get();
   auto use_node = [&](int i) {
     Blocks& b = blocks[i];
@@ -86,7 +87,8 @@ PoseMarginals pose_marginals(const PoseGraph& graph, const PoseGraphOptions& opt
   for (const PoseGraphEdge& e : graph.edges) {
     if (!e.enabled) continue;
     const int a = graph.index_of(e.from), b = graph.index_of(e.to);
-    if (a < 0 || b < 0) throw std::invalid_argument("pose_marginals: edge refers to an unknown node");
+    if (a < 0 || b < 0)
+      throw std::invalid_argument("pose_marginals: edge refers to an unknown node");
     use_node(a);
     use_node(b);
     ceres::LossFunction* loss = e.is_loop ? robust : nullptr;
@@ -165,8 +167,9 @@ PoseMarginals pose_marginals(const PoseGraph& graph, const PoseGraphOptions& opt
       out.estimated[i] = true;
     }
   }
-  if (out.valid) out.message = "marginal covariances of " + std::to_string(wanted.size() / (six ? 3 : 1)) +
-                               " poses, relative to the fixed node";
+  if (out.valid)
+    out.message = "marginal covariances of " + std::to_string(wanted.size() / (six ? 3 : 1)) +
+                  " poses, relative to the fixed node";
   out.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
 }

@@ -21,7 +21,7 @@
 namespace slam {
 
 struct PoseMarginals {
-  bool valid = false;            ///< false: the information was rank deficient (see message)
+  bool valid = false;  ///< false: the information was rank deficient (see message)
   std::string message;
   std::vector<Matrix6d> covariance;  ///< one per graph node, over delta above [m^2, rad^2]
   std::vector<bool> estimated;       ///< false for the fixed nodes and nodes without edges

@@ -52,15 +52,17 @@ Eigen::Isometry3d pose_of(const NodeBlocks& b, PoseGraphOptions::Dof dof) {
   return T;
 }
 
-
 }  // namespace
 
 namespace posegraph_detail {
 ceres::LossFunction* make_loss(const PoseGraphOptions& o) {
   switch (o.loss) {
-    case PoseGraphOptions::Loss::kNone: return nullptr;
-    case PoseGraphOptions::Loss::kHuber: return new ceres::HuberLoss(o.loss_scale);
-    case PoseGraphOptions::Loss::kCauchy: return new ceres::CauchyLoss(o.loss_scale);
+    case PoseGraphOptions::Loss::kNone:
+      return nullptr;
+    case PoseGraphOptions::Loss::kHuber:
+      return new ceres::HuberLoss(o.loss_scale);
+    case PoseGraphOptions::Loss::kCauchy:
+      return new ceres::CauchyLoss(o.loss_scale);
   }
   return nullptr;
 }

@@ -40,10 +40,10 @@ struct PoseGraph {
 
 struct PoseGraphOptions {
   enum class Dof { kFour, kSix };
-  Dof dof = Dof::kFour;         ///< kFour: x, y, z, yaw (roll, pitch held); kSix: full SE(3)
+  Dof dof = Dof::kFour;  ///< kFour: x, y, z, yaw (roll, pitch held); kSix: full SE(3)
   enum class Loss { kNone, kHuber, kCauchy };
-  Loss loss = Loss::kCauchy;    ///< robust loss on loop edges: none|huber|cauchy
-  double loss_scale = 3.0;      ///< [sigma] scale of the robust loss on whitened residuals
+  Loss loss = Loss::kCauchy;  ///< robust loss on loop edges: none|huber|cauchy
+  double loss_scale = 3.0;    ///< [sigma] scale of the robust loss on whitened residuals
   int max_iterations = 200;
   double function_tolerance = 1e-10;
   int num_threads = 1;  ///< CHOLMOD assembly threads (posegraph/solver_threads.hpp); same answer

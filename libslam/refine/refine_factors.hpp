@@ -52,8 +52,8 @@ struct DeadReckoningResidual {
   double inv_sigma = 1;
 
   template <class T>
-  bool operator()(const T* k0, const T* k1, const T* u0, const T* u1, const T* scale,
-                  const T* dev, T* r) const {
+  bool operator()(const T* k0, const T* k1, const T* u0, const T* u1, const T* scale, const T* dev,
+                  T* r) const {
     using std::cos;
     using std::sin;
     const T ex = T(iv.dp.x()) - (dev[0] * iv.a_cos.y() + dev[1] * iv.a_sin.y());
@@ -68,8 +68,8 @@ struct DeadReckoningResidual {
     return true;
   }
   static ceres::CostFunction* Create(const KnotInterval& iv, double sigma) {
-    return new ceres::AutoDiffCostFunction<DeadReckoningResidual, 2, kKnotSize, kKnotSize, 2, 2, 1, 2>(
-        new DeadReckoningResidual{iv, 1.0 / sigma});
+    return new ceres::AutoDiffCostFunction<DeadReckoningResidual, 2, kKnotSize, kKnotSize, 2, 2, 1,
+                                           2>(new DeadReckoningResidual{iv, 1.0 / sigma});
   }
 };
 
@@ -113,7 +113,8 @@ struct DepthResidual {
     return true;
   }
   static ceres::CostFunction* Create(double sigma) {
-    return new ceres::AutoDiffCostFunction<DepthResidual, 1, kKnotSize, 1>(new DepthResidual{1.0 / sigma});
+    return new ceres::AutoDiffCostFunction<DepthResidual, 1, kKnotSize, 1>(
+        new DepthResidual{1.0 / sigma});
   }
 };
 
@@ -127,7 +128,8 @@ struct PriorResidual {
     return true;
   }
   static ceres::CostFunction* Create(double mean, double sigma) {
-    return new ceres::AutoDiffCostFunction<PriorResidual, N, N>(new PriorResidual{mean, 1.0 / sigma});
+    return new ceres::AutoDiffCostFunction<PriorResidual, N, N>(
+        new PriorResidual{mean, 1.0 / sigma});
   }
 };
 
@@ -135,7 +137,7 @@ struct PriorResidual {
 ///   r = ((p_xy(t) - fix_xy) / sigma_h, (z(t) - fix_z) / sigma_v)   (z only if the fix has depth)
 struct FixResidual {
   KnotInterp w;
-  Eigen::Vector3d fix;  ///< x, y, z (z = -depth)
+  Eigen::Vector3d fix;                      ///< x, y, z (z = -depth)
   double inv_sigma_h = 1, inv_sigma_v = 0;  ///< inv_sigma_v = 0: horizontal only
   template <class T>
   bool operator()(const T* k0, const T* k1, const T* dev, T* r) const {
@@ -147,7 +149,8 @@ struct FixResidual {
     return true;
   }
   static ceres::CostFunction* Create(const FixResidual& f) {
-    return new ceres::AutoDiffCostFunction<FixResidual, 3, kKnotSize, kKnotSize, 2>(new FixResidual(f));
+    return new ceres::AutoDiffCostFunction<FixResidual, 3, kKnotSize, kKnotSize, 2>(
+        new FixResidual(f));
   }
 };
 

@@ -27,7 +27,8 @@ TrajectoryModel::TrajectoryModel(const std::vector<NavSample>& nav_dr, double kn
   for (double t : times_) nav_at_knot_.push_back(interpolate_nav(nav_, t));
   knot.resize(times_.size());
   velocity_bias.assign(times_.size(), {0.0, 0.0});
-  for (std::size_t k = 0; k < times_.size(); ++k) knot[k] = {nav_at_knot_[k].x, nav_at_knot_[k].y, 0, 0};
+  for (std::size_t k = 0; k < times_.size(); ++k)
+    knot[k] = {nav_at_knot_[k].x, nav_at_knot_[k].y, 0, 0};
 
   // Each interval's DR increment, split at the nav samples inside it.
   intervals_.resize(times_.size() - 1);
@@ -37,11 +38,13 @@ TrajectoryModel::TrajectoryModel(const std::vector<NavSample>& nav_dr, double kn
     iv.dt = times_[k + 1] - times_[k];
     std::vector<NavSample> seq{nav_at_knot_[k]};
     while (j < nav_.size() && nav_[j].time <= times_[k]) ++j;
-    for (std::size_t i = j; i < nav_.size() && nav_[i].time < times_[k + 1]; ++i) seq.push_back(nav_[i]);
+    for (std::size_t i = j; i < nav_.size() && nav_[i].time < times_[k + 1]; ++i)
+      seq.push_back(nav_[i]);
     seq.push_back(nav_at_knot_[k + 1]);
     for (std::size_t i = 0; i + 1 < seq.size(); ++i) {
       const Eigen::Vector2d d = xy(seq[i + 1]) - xy(seq[i]);
-      const double h = deg2rad(interpolate_nav({seq[i], seq[i + 1]}, 0.5 * (seq[i].time + seq[i + 1].time)).heading_deg);
+      const double h = deg2rad(
+          interpolate_nav({seq[i], seq[i + 1]}, 0.5 * (seq[i].time + seq[i + 1].time)).heading_deg);
       iv.dp += d;
       iv.a_cos += std::cos(h) * d;
       iv.a_sin += std::sin(h) * d;
@@ -85,8 +88,8 @@ NavSample TrajectoryModel::nav_at(double t) const {
   const KnotInterp w = at(t);
   NavSample n = interpolate_nav(nav_, std::clamp(t, times_.front(), times_.back()));
   const Eigen::Vector3d p = place(w, Eigen::Vector3d::Zero());
-  const double beta = (1 - w.u) * knot[w.k][3] + w.u * knot[w.k + 1][3] +
-                      deviation[0] * w.cos_h + deviation[1] * w.sin_h;
+  const double beta = (1 - w.u) * knot[w.k][3] + w.u * knot[w.k + 1][3] + deviation[0] * w.cos_h +
+                      deviation[1] * w.sin_h;
   const bool surface = n.depth == 0 && std::abs(p.z()) < 1e-9;
   n.time = t;
   n.x = p.x();

@@ -66,8 +66,8 @@ void place_point(const KnotInterp& w, const T* knot0, const T* knot1, const T* d
 
 /// Dead reckoning between two consecutive knots, for the factors joining them.
 struct KnotInterval {
-  double dt = 0;                                    ///< [s]
-  Eigen::Vector2d dp = Eigen::Vector2d::Zero();     ///< [m] DR increment
+  double dt = 0;                                 ///< [s]
+  Eigen::Vector2d dp = Eigen::Vector2d::Zero();  ///< [m] DR increment
   /// [m] sum of cos h / sin h times the DR increments of the nav samples inside: the
   /// increment's derivative by the deviation terms is J (dc a_cos + ds a_sin), J = Rz(90 deg).
   Eigen::Vector2d a_cos = Eigen::Vector2d::Zero(), a_sin = Eigen::Vector2d::Zero();
@@ -97,11 +97,11 @@ class TrajectoryModel {
   Eigen::Vector3d place(const KnotInterp& w, const Eigen::Vector3d& q_vehicle) const;
 
   // --- states (Ceres parameter blocks point into these) ---
-  std::vector<std::array<double, kKnotSize>> knot;  ///< x, y, c, beta per knot
-  std::vector<std::array<double, 2>> velocity_bias; ///< [m/s] DVL bias (forward, port) per knot
-  double scale = 1.0;                               ///< [-] true / DR speed
-  double depth_offset = 0.0;                        ///< [m] reported minus true depth (z = z_dr + d)
-  std::array<double, 2> deviation{0.0, 0.0};        ///< [rad] dc, ds
+  std::vector<std::array<double, kKnotSize>> knot;   ///< x, y, c, beta per knot
+  std::vector<std::array<double, 2>> velocity_bias;  ///< [m/s] DVL bias (forward, port) per knot
+  double scale = 1.0;                                ///< [-] true / DR speed
+  double depth_offset = 0.0;                  ///< [m] reported minus true depth (z = z_dr + d)
+  std::array<double, 2> deviation{0.0, 0.0};  ///< [rad] dc, ds
 
  private:
   std::vector<NavSample> nav_;  ///< dead reckoning

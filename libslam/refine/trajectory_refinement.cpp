@@ -5,12 +5,12 @@
 #include <chrono>
 #include <memory>
 
+#include "core/parallel.hpp"
 #include "core/pose.hpp"
 #include "posegraph/solver_threads.hpp"
 #include "refine/refine_factors.hpp"
 #include "refine/trajectory_model.hpp"
-#include "registration/kdtree.hpp"
-#include "registration/parallel.hpp"
+#include "spatial/kdtree.hpp"
 
 namespace slam {
 namespace {
@@ -63,7 +63,8 @@ LocalPlane local_plane(const KdTree& tree, const std::vector<Eigen::Vector3d>& p
   mean /= used;
   Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
   for (int i = 0; i < found; ++i)
-    if (d2[i] <= max_radius * max_radius) C += (pts[idx[i]] - mean) * (pts[idx[i]] - mean).transpose();
+    if (d2[i] <= max_radius * max_radius)
+      C += (pts[idx[i]] - mean) * (pts[idx[i]] - mean).transpose();
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(C);
   const Eigen::Vector3d ev = es.eigenvalues();  // ascending
   if (!(ev[1] > 0) || ev[0] > 0.3 * ev[1]) return out;
@@ -74,7 +75,8 @@ LocalPlane local_plane(const KdTree& tree, const std::vector<Eigen::Vector3d>& p
   return out;
 }
 
-Eigen::Matrix3d world_covariance(const Eigen::Vector3d& q, double yaw, const PointNoiseConfig& noise) {
+Eigen::Matrix3d world_covariance(const Eigen::Vector3d& q, double yaw,
+                                 const PointNoiseConfig& noise) {
   const Eigen::Matrix3d R = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   return R * sonar_covariance(q, noise) * R.transpose();
 }
@@ -104,12 +106,15 @@ RefinementResult refine_trajectory(const Survey& survey, const std::vector<Subma
 
   // Pose weights of every ping, soundings in their ping's vehicle frame.
   std::vector<KnotInterp> ping_w(survey.pings.size());
-  parallel_for(survey.pings.size(), threads, [&](std::size_t i) { ping_w[i] = model.at(survey.pings[i].time); });
+  parallel_for(survey.pings.size(), threads,
+               [&](std::size_t i) { ping_w[i] = model.at(survey.pings[i].time); });
   std::vector<std::vector<Eigen::Vector3d>> q(submaps.size());
-  parallel_chunks(submaps.size(), threads, [&](std::size_t s) { q[s] = vehicle_points(submaps[s], survey); });
+  parallel_chunks(submaps.size(), threads,
+                  [&](std::size_t s) { q[s] = vehicle_points(submaps[s], survey); });
   auto place_all = [&](std::size_t s) {
     std::vector<Eigen::Vector3d> w(q[s].size());
-    for (std::size_t i = 0; i < w.size(); ++i) w[i] = model.place(ping_w[submaps[s].ping_of_point[i]], q[s][i]);
+    for (std::size_t i = 0; i < w.size(); ++i)
+      w[i] = model.place(ping_w[submaps[s].ping_of_point[i]], q[s][i]);
     return w;
   };
   std::vector<std::pair<int, int>> jobs;  // (target, source), both directions of every overlap
@@ -128,7 +133,8 @@ RefinementResult refine_trajectory(const Survey& survey, const std::vector<Subma
       const auto [a, b] = jobs[j];
       if (!tree[a] || world[b].empty()) return;
       const std::size_t n = world[b].size();
-      const std::size_t stride = std::max<std::size_t>(1, n / (8 * std::max(1, cfg.points_per_pair)));
+      const std::size_t stride =
+          std::max<std::size_t>(1, n / (8 * std::max(1, cfg.points_per_pair)));
       std::vector<std::pair<std::size_t, int>> matched;
       const double max_d2 = gate * gate;
       for (std::size_t i = 0; i < n; i += stride) {
@@ -150,7 +156,12 @@ RefinementResult refine_trajectory(const Survey& survey, const std::vector<Subma
         const Eigen::Vector3d& nrm = plane.normal;
         const Eigen::Matrix3d S = world_covariance(q[a][ia], wa.yaw_dr, noise) / plane.neighbours +
                                   world_covariance(q[b][ib], wb.yaw_dr, noise);
-        c.residual = {wa, wb, q[a][ia], q[b][ib], nrm, plane.centroid - world[a][ia],
+        c.residual = {wa,
+                      wb,
+                      q[a][ia],
+                      q[b][ib],
+                      nrm,
+                      plane.centroid - world[a][ia],
                       1.0 / std::sqrt(nrm.dot(S * nrm) + cfg.surface_sigma * cfg.surface_sigma)};
         per_job[j].push_back(c);
       }
@@ -163,7 +174,7 @@ RefinementResult refine_trajectory(const Survey& survey, const std::vector<Subma
     double s = 0;
     for (const Correspondence& c : cs) {
       double r = 0;
-      const auto& ka = model.knot, &kb = model.knot;
+      const auto &ka = model.knot, &kb = model.knot;
       const SurfaceResidual& f = c.residual;
       f(ka[f.wa.k].data(), ka[f.wa.k + 1].data(), kb[f.wb.k].data(), kb[f.wb.k + 1].data(),
         model.deviation.data(), &r);
@@ -178,8 +189,9 @@ RefinementResult refine_trajectory(const Survey& survey, const std::vector<Subma
   const int outers = std::max(1, cfg.outer_iterations);
   for (int outer = 0; outer < outers; ++outer) {
     const double f = outers == 1 ? 1.0 : static_cast<double>(outer) / (outers - 1);
-    cs = find_correspondences(cfg.max_correspondence *
-                              std::pow(std::min(1.0, cfg.min_correspondence / cfg.max_correspondence), f));
+    cs = find_correspondences(
+        cfg.max_correspondence *
+        std::pow(std::min(1.0, cfg.min_correspondence / cfg.max_correspondence), f));
     if (outer == 0) out.surface_rms_before = surface_rms(cs);
 
     ceres::Problem::Options po;
@@ -197,10 +209,12 @@ RefinementResult refine_trajectory(const Survey& survey, const std::vector<Subma
     if (fixes.empty())
       problem.SetManifold(model.knot[0].data(), new ceres::SubsetManifold(kKnotSize, {0, 1, 3}));
     double* dev = model.deviation.data();
-    problem.AddResidualBlock(refine_detail::PriorResidual<1>::Create(1.0, cfg.scale_prior), nullptr, &model.scale);
-    problem.AddResidualBlock(refine_detail::PriorResidual<1>::Create(0.0, cfg.depth_offset_prior), nullptr,
-                             &model.depth_offset);
-    problem.AddResidualBlock(refine_detail::PriorResidual<2>::Create(0.0, deg2rad(cfg.deviation_prior)), nullptr, dev);
+    problem.AddResidualBlock(refine_detail::PriorResidual<1>::Create(1.0, cfg.scale_prior), nullptr,
+                             &model.scale);
+    problem.AddResidualBlock(refine_detail::PriorResidual<1>::Create(0.0, cfg.depth_offset_prior),
+                             nullptr, &model.depth_offset);
+    problem.AddResidualBlock(
+        refine_detail::PriorResidual<2>::Create(0.0, deg2rad(cfg.deviation_prior)), nullptr, dev);
     for (int k = 0; k + 1 < K; ++k) {
       const KnotInterval& iv = model.interval(k);
       const double dt = std::max(iv.dt, 1e-3);
@@ -210,13 +224,14 @@ RefinementResult refine_trajectory(const Survey& survey, const std::vector<Subma
                                    iv, std::max(1e-3, cfg.velocity_noise * std::sqrt(dt))),
                                nullptr, k0, k1, model.velocity_bias[k].data(),
                                model.velocity_bias[k + 1].data(), &model.scale, dev);
-      problem.AddResidualBlock(
-          refine_detail::KnotWalkResidual::Create(std::max(1e-4, cfg.depth_walk * std::sqrt(dt)),
-                                                  std::max(1e-6, deg2rad(cfg.heading_bias_walk) * std::sqrt(dt))),
-          nullptr, k0, k1);
+      problem.AddResidualBlock(refine_detail::KnotWalkResidual::Create(
+                                   std::max(1e-4, cfg.depth_walk * std::sqrt(dt)),
+                                   std::max(1e-6, deg2rad(cfg.heading_bias_walk) * std::sqrt(dt))),
+                               nullptr, k0, k1);
       problem.AddResidualBlock(refine_detail::VelocityWalkResidual::Create(
                                    std::max(1e-6, cfg.velocity_random_walk * std::sqrt(dt))),
-                               nullptr, model.velocity_bias[k].data(), model.velocity_bias[k + 1].data());
+                               nullptr, model.velocity_bias[k].data(),
+                               model.velocity_bias[k + 1].data());
     }
     for (int k = 0; k < K; ++k)
       problem.AddResidualBlock(refine_detail::DepthResidual::Create(cfg.depth_sigma), nullptr,
@@ -233,9 +248,9 @@ RefinementResult refine_trajectory(const Survey& survey, const std::vector<Subma
     }
     for (const Correspondence& c : cs) {
       const SurfaceResidual& f = c.residual;
-      problem.AddResidualBlock(SurfaceResidual::Create(f), surface_loss.get(), model.knot[f.wa.k].data(),
-                               model.knot[f.wa.k + 1].data(), model.knot[f.wb.k].data(),
-                               model.knot[f.wb.k + 1].data(), dev);
+      problem.AddResidualBlock(SurfaceResidual::Create(f), surface_loss.get(),
+                               model.knot[f.wa.k].data(), model.knot[f.wa.k + 1].data(),
+                               model.knot[f.wb.k].data(), model.knot[f.wb.k + 1].data(), dev);
     }
 
     ceres::Solver::Options so;
@@ -266,7 +281,8 @@ RefinementResult refine_trajectory(const Survey& survey, const std::vector<Subma
   for (const AbsoluteFix& f : fixes) {
     const NavSample n = model.nav_at(f.time);
     double e2 = ((n.x - f.x) * (n.x - f.x) + (n.y - f.y) * (n.y - f.y)) / (f.sigma_h * f.sigma_h);
-    if (!std::isnan(f.depth)) e2 += (n.depth - f.depth) * (n.depth - f.depth) / (f.sigma_v * f.sigma_v);
+    if (!std::isnan(f.depth))
+      e2 += (n.depth - f.depth) * (n.depth - f.depth) / (f.sigma_v * f.sigma_v);
     out.fix_outliers += std::sqrt(e2) > cfg.fix_loss_scale;
   }
 
@@ -274,14 +290,17 @@ RefinementResult refine_trajectory(const Survey& survey, const std::vector<Subma
   out.nav.reserve(survey.nav.size());
   for (const NavSample& n : survey.nav) out.nav.push_back(model.nav_at(n.time));
   out.world_points.resize(submaps.size());
-  parallel_chunks(submaps.size(), threads, [&](std::size_t s) { out.world_points[s] = place_all(s); });
-  for (const Submap& m : submaps) out.T_world_submap.push_back(vehicle_pose(model.nav_at(m.anchor_time)));
+  parallel_chunks(submaps.size(), threads,
+                  [&](std::size_t s) { out.world_points[s] = place_all(s); });
+  for (const Submap& m : submaps)
+    out.T_world_submap.push_back(vehicle_pose(model.nav_at(m.anchor_time)));
   DeadReckoningEstimate& e = out.estimate;
   e.dvl_scale_error = 1.0 / model.scale - 1.0;
   double beta_sum = 0, u2 = 0;
   for (int k = 0; k < model.knots(); ++k) {
     beta_sum += model.knot[k][3];
-    u2 += model.velocity_bias[k][0] * model.velocity_bias[k][0] + model.velocity_bias[k][1] * model.velocity_bias[k][1];
+    u2 += model.velocity_bias[k][0] * model.velocity_bias[k][0] +
+          model.velocity_bias[k][1] * model.velocity_bias[k][1];
   }
   e.heading_bias_deg = rad2deg(beta_sum / model.knots());
   e.heading_bias_start_deg = rad2deg(model.knot.front()[3]);

@@ -27,31 +27,32 @@ using AbsoluteFix = PositionFix;
 
 /// Estimated dead-reckoning error parameters (in the conventions of sim/dead_reckoning.hpp).
 struct DeadReckoningEstimate {
-  double dvl_scale_error = 0;   ///< [-] DR speed / true speed - 1
+  double dvl_scale_error = 0;  ///< [-] DR speed / true speed - 1
   /// [deg] compass bias (added to the true heading), mean over the survey. Without fixes a
   /// constant bias turns the whole map rigidly and is not observable: the first knot keeps
   /// the submap graph's heading (the gauge) and this is the bias relative to it.
   double heading_bias_deg = 0;
   double heading_bias_start_deg = 0, heading_bias_end_deg = 0;  ///< [deg] first and last knot
   double deviation_cos_deg = 0, deviation_sin_deg = 0;          ///< [deg]
-  double depth_offset = 0;      ///< [m] reported minus true depth (needs vertical fixes)
-  double velocity_bias_rms = 0; ///< [m/s] RMS of the DVL velocity bias over the knots
+  double depth_offset = 0;       ///< [m] reported minus true depth (needs vertical fixes)
+  double velocity_bias_rms = 0;  ///< [m/s] RMS of the DVL velocity bias over the knots
 };
 
 struct RefinementResult {
   bool ran = false;
-  bool converged = false;          ///< last solve converged
+  bool converged = false;  ///< last solve converged
   int knots = 0;
   int outer_iterations = 0;
-  int solver_iterations = 0;       ///< summed over the outer iterations
+  int solver_iterations = 0;          ///< summed over the outer iterations
   std::size_t surface_residuals = 0;  ///< in the last outer iteration
-  int fixes_used = 0, fix_outliers = 0;  ///< outliers: |whitened residual| > fix_loss_scale at the end
+  int fixes_used = 0,
+      fix_outliers = 0;  ///< outliers: |whitened residual| > fix_loss_scale at the end
   /// [m] RMS point-to-plane distance of the last outer iteration's correspondences at the
   /// submap-graph trajectory and at the refined one.
   double surface_rms_before = 0, surface_rms_after = 0;
   double initial_cost = 0, final_cost = 0;
   DeadReckoningEstimate estimate;
-  std::vector<NavSample> nav;      ///< refined, one per input nav sample
+  std::vector<NavSample> nav;                              ///< refined, one per input nav sample
   std::vector<std::vector<Eigen::Vector3d>> world_points;  ///< every submap point, per ping
   std::vector<Eigen::Isometry3d> T_world_submap;           ///< refined pose at each anchor ping
   double time_s = 0;

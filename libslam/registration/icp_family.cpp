@@ -7,8 +7,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "core/parallel.hpp"
 #include "registration/factors.hpp"
-#include "registration/parallel.hpp"
 #include "registration/registration_covariance.hpp"
 #include "registration/robust_kernel.hpp"
 
@@ -41,12 +41,12 @@ struct Sum {
 
 // Source-indexed correspondence state of one iteration.
 struct Pairs {
-  std::vector<int> target;     // matched target index or -1
-  std::vector<double> sq_dist; // [m^2] Euclidean
-  std::vector<double> e2;      // squared (whitened) residual norm, < 0 if unusable
+  std::vector<int> target;      // matched target index or -1
+  std::vector<double> sq_dist;  // [m^2] Euclidean
+  std::vector<double> e2;       // squared (whitened) residual norm, < 0 if unusable
   std::vector<std::uint8_t> kept;
-  std::vector<int> kept_list;        // source indices with kept[i], ascending
-  std::vector<Eigen::Matrix3d> W;    // GICP weight at the matching pose (held in the step)
+  std::vector<int> kept_list;      // source indices with kept[i], ascending
+  std::vector<Eigen::Matrix3d> W;  // GICP weight at the matching pose (held in the step)
   std::size_t found = 0, num_kept = 0;
 };
 
@@ -125,9 +125,9 @@ class Loop {
       for (std::size_t i = 0; i < n_; ++i)
         if (pairs_.e2[i] >= 0) scratch_.push_back(pairs_.e2[i]);
       if (!scratch_.empty()) {
-        const std::size_t k = std::min(
-            scratch_.size() - 1,
-            static_cast<std::size_t>(std::ceil(s_.trim_fraction * scratch_.size())) - 1);
+        const std::size_t k =
+            std::min(scratch_.size() - 1,
+                     static_cast<std::size_t>(std::ceil(s_.trim_fraction * scratch_.size())) - 1);
         std::nth_element(scratch_.begin(), scratch_.begin() + k, scratch_.end());
         threshold = scratch_[k];
       }
@@ -144,8 +144,8 @@ class Loop {
   bool needs_refresh(const Eigen::Isometry3d& T) const {
     if (!refreshed_) return true;
     const Eigen::Isometry3d D = T * T_ref_.inverse();
-    const double moved = (D * c_ref_ - c_ref_).norm() +
-                         Eigen::AngleAxisd(D.linear()).angle() * r_ref_;
+    const double moved =
+        (D * c_ref_ - c_ref_).norm() + Eigen::AngleAxisd(D.linear()).angle() * r_ref_;
     return moved > margin();
   }
   double margin() const { return s_.max_correspondence_distance; }
@@ -160,8 +160,10 @@ class Loop {
     });
     active_.clear();
     for (std::size_t i = 0; i < n_; ++i) {
-      if (near[i]) active_.push_back(static_cast<int>(i));
-      else pairs_.target[i] = -1, pairs_.e2[i] = -1;
+      if (near[i])
+        active_.push_back(static_cast<int>(i));
+      else
+        pairs_.target[i] = -1, pairs_.e2[i] = -1;
     }
     c_ref_.setZero();
     for (std::size_t i = 0; i < n_; ++i) c_ref_ += T * src[i];
@@ -250,67 +252,69 @@ class Loop {
 
   // Normal equations of the kept pairs at T about pivot (IRLS weights from the current e2).
   LinearSystem linearize(const Eigen::Isometry3d& T, const Eigen::Vector3d& pivot) const {
-    return parallel_reduce<LinearSystem>(pairs_.num_kept, s_.num_threads, [&](LinearSystem& sys,
-                                                                              std::size_t k) {
-      const int i = pairs_.kept_list[k];
-      const int j = pairs_.target[i];
-      const Eigen::Vector3d& ps = (*p_.source)[i];
-      const Eigen::Vector3d& pt = (*p_.target)[j];
-      const double w = robust_weight(kernel_, pairs_.e2[i], s_.kernel_scale);
-      const LocalSurface& surf = p_.target_surfaces->at(j);
-      if (s_.degeneracy_aware && p_.target_surfaces->done(j) && surf.valid) {
-        const RowVector6d Jn = surf.normal.transpose() * point_jacobian(T * ps, pivot);
-        sys.Hp.noalias() += Jn.transpose() * Jn;
-      }
-      switch (type_) {
-        case IcpFactorType::kPointToPoint: {
-          const Eigen::Vector3d r = PointToPointFactor::residual(T, ps, pt);
-          const Matrix36d J = PointToPointFactor::jacobian(T, ps, pivot);
-          sys.H.noalias() += w * J.transpose() * J;
-          sys.b.noalias() += w * J.transpose() * r;
-          sys.cost += robust_cost(kernel_, r.squaredNorm(), s_.kernel_scale);
-          break;
-        }
-        case IcpFactorType::kPointToPlane:
-        case IcpFactorType::kPicp:
-        case IcpFactorType::kSemiPicp: {
-          // The plane fitted to the target neighbourhood (mean, normal), not through the
-          // noisy matched point itself.
-          const LocalSurface& st = p_.target_surfaces->at(j);
-          const Eigen::Vector3d& nt = st.normal;
-          const double r = PointToPlaneFactor::residual(T, ps, st.mean, nt);
-          const RowVector6d J = PointToPlaneFactor::jacobian(T, ps, nt, pivot);
-          const double iv =
-              type_ == IcpFactorType::kPointToPlane ? 1.0 : 1.0 / picp_variance(T, i, j, nt);
-          sys.H.noalias() += (w * iv) * J.transpose() * J;
-          sys.b.noalias() += (w * iv * r) * J.transpose();
-          sys.cost += robust_cost(kernel_, r * r * iv, s_.kernel_scale);
-          break;
-        }
-        case IcpFactorType::kNdt:
-        case IcpFactorType::kGicp: {
-          const Eigen::Matrix3d& W = pairs_.W[i];
-          const Eigen::Vector3d r =
-              GicpFactor::residual(T, ps, type_ == IcpFactorType::kNdt ? surf.mean : pt);
-          const Matrix36d J = GicpFactor::jacobian(T, ps, pivot);
-          const Eigen::Matrix<double, 6, 3> JtW = J.transpose() * W;
-          sys.H.noalias() += w * JtW * J;
-          sys.b.noalias() += w * JtW * r;
-          sys.cost += robust_cost(kernel_, r.dot(W * r), s_.kernel_scale);
-          break;
-        }
-      }
-      ++sys.n;
-    });
+    return parallel_reduce<LinearSystem>(
+        pairs_.num_kept, s_.num_threads, [&](LinearSystem& sys, std::size_t k) {
+          const int i = pairs_.kept_list[k];
+          const int j = pairs_.target[i];
+          const Eigen::Vector3d& ps = (*p_.source)[i];
+          const Eigen::Vector3d& pt = (*p_.target)[j];
+          const double w = robust_weight(kernel_, pairs_.e2[i], s_.kernel_scale);
+          const LocalSurface& surf = p_.target_surfaces->at(j);
+          if (s_.degeneracy_aware && p_.target_surfaces->done(j) && surf.valid) {
+            const RowVector6d Jn = surf.normal.transpose() * point_jacobian(T * ps, pivot);
+            sys.Hp.noalias() += Jn.transpose() * Jn;
+          }
+          switch (type_) {
+            case IcpFactorType::kPointToPoint: {
+              const Eigen::Vector3d r = PointToPointFactor::residual(T, ps, pt);
+              const Matrix36d J = PointToPointFactor::jacobian(T, ps, pivot);
+              sys.H.noalias() += w * J.transpose() * J;
+              sys.b.noalias() += w * J.transpose() * r;
+              sys.cost += robust_cost(kernel_, r.squaredNorm(), s_.kernel_scale);
+              break;
+            }
+            case IcpFactorType::kPointToPlane:
+            case IcpFactorType::kPicp:
+            case IcpFactorType::kSemiPicp: {
+              // The plane fitted to the target neighbourhood (mean, normal), not through the
+              // noisy matched point itself.
+              const LocalSurface& st = p_.target_surfaces->at(j);
+              const Eigen::Vector3d& nt = st.normal;
+              const double r = PointToPlaneFactor::residual(T, ps, st.mean, nt);
+              const RowVector6d J = PointToPlaneFactor::jacobian(T, ps, nt, pivot);
+              const double iv =
+                  type_ == IcpFactorType::kPointToPlane ? 1.0 : 1.0 / picp_variance(T, i, j, nt);
+              sys.H.noalias() += (w * iv) * J.transpose() * J;
+              sys.b.noalias() += (w * iv * r) * J.transpose();
+              sys.cost += robust_cost(kernel_, r * r * iv, s_.kernel_scale);
+              break;
+            }
+            case IcpFactorType::kNdt:
+            case IcpFactorType::kGicp: {
+              const Eigen::Matrix3d& W = pairs_.W[i];
+              const Eigen::Vector3d r =
+                  GicpFactor::residual(T, ps, type_ == IcpFactorType::kNdt ? surf.mean : pt);
+              const Matrix36d J = GicpFactor::jacobian(T, ps, pivot);
+              const Eigen::Matrix<double, 6, 3> JtW = J.transpose() * W;
+              sys.H.noalias() += w * JtW * J;
+              sys.b.noalias() += w * JtW * r;
+              sys.cost += robust_cost(kernel_, r.dot(W * r), s_.kernel_scale);
+              break;
+            }
+          }
+          ++sys.n;
+        });
   }
 
   // Robust cost of the kept pairs at T (correspondences fixed).
   double cost(const Eigen::Isometry3d& T) const {
-    return parallel_reduce<Sum>(pairs_.num_kept, s_.num_threads, [&](Sum& acc, std::size_t k) {
-             const int i = pairs_.kept_list[k];
-             const double e2 = residual_sq(T, i);
-             if (e2 >= 0) acc.value += robust_cost(kernel_, e2, s_.kernel_scale);
-           })
+    return parallel_reduce<Sum>(pairs_.num_kept, s_.num_threads,
+                                [&](Sum& acc, std::size_t k) {
+                                  const int i = pairs_.kept_list[k];
+                                  const double e2 = residual_sq(T, i);
+                                  if (e2 >= 0)
+                                    acc.value += robust_cost(kernel_, e2, s_.kernel_scale);
+                                })
         .value;
   }
 
@@ -369,7 +373,8 @@ bool solve_step(const LinearSystem& sys, double lambda, const RegistrationSettin
   Eigen::MatrixXd A(n, n), P(n, n);
   Eigen::VectorXd g(n);
   double max_diag = 0;
-  for (int i = 0; i < n; ++i) max_diag = std::max(max_diag, sys.H(idx[i], idx[i]) / (scale(i) * scale(i)));
+  for (int i = 0; i < n; ++i)
+    max_diag = std::max(max_diag, sys.H(idx[i], idx[i]) / (scale(i) * scale(i)));
   for (int i = 0; i < n; ++i) {
     g(i) = -sys.b(idx[i]) / scale(i);
     for (int j = 0; j < n; ++j) {
@@ -521,8 +526,8 @@ RegistrationResult align_icp_family(IcpFactorType type, const IcpProblem& proble
     if (loop.pairs().num_kept < static_cast<std::size_t>(std::max(6, s.min_correspondences))) {
       result.status = RegistrationStatus::kTooFewCorrespondences;
       result.failure = "only " + std::to_string(loop.pairs().num_kept) +
-                       " usable correspondences (minimum " +
-                       std::to_string(s.min_correspondences) + ")";
+                       " usable correspondences (minimum " + std::to_string(s.min_correspondences) +
+                       ")";
       result.iterations = it;
       return result;
     }
@@ -620,8 +625,8 @@ RegistrationResult align_icp_family(IcpFactorType type, const IcpProblem& proble
   if (pairs.num_kept < static_cast<std::size_t>(std::max(6, s.min_correspondences))) {
     result.T_target_source = T;
     result.status = RegistrationStatus::kTooFewCorrespondences;
-    result.failure = "only " + std::to_string(pairs.num_kept) +
-                     " usable correspondences at the solution";
+    result.failure =
+        "only " + std::to_string(pairs.num_kept) + " usable correspondences at the solution";
     return result;
   }
   const LinearSystem final_sys = loop.linearize(T, Eigen::Vector3d::Zero());

@@ -5,9 +5,9 @@
 #include <Eigen/Geometry>
 #include <vector>
 
-#include "registration/kdtree.hpp"
 #include "registration/point_features.hpp"
 #include "registration/registration.hpp"
+#include "spatial/kdtree.hpp"
 
 namespace slam {
 
@@ -26,7 +26,7 @@ struct IcpProblem {
   const KdTree* target_tree = nullptr;
   SurfaceModel* target_surfaces = nullptr;
   const std::vector<Eigen::Vector3d>* source = nullptr;
-  SurfaceModel* source_surfaces = nullptr;                   ///< GICP only
+  SurfaceModel* source_surfaces = nullptr;  ///< GICP only
   /// PICP / semi-PICP per-point sensor covariances [m^2]; when absent, the noise is taken
   /// from the data: the smallest eigenvalue of the matched target patch, per cloud.
   const std::vector<Eigen::Matrix3d>* target_noise = nullptr;

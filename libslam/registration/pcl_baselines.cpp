@@ -23,14 +23,13 @@ pcl::PointCloud<P>::Ptr to_pcl(const PointCloud& c, const Eigen::Vector3d& shift
   out->reserve(c.size());
   for (const auto& p : c.points) {
     const Eigen::Vector3d q = p - shift;
-    out->push_back(P(static_cast<float>(q.x()), static_cast<float>(q.y()),
-                     static_cast<float>(q.z())));
+    out->push_back(
+        P(static_cast<float>(q.x()), static_cast<float>(q.y()), static_cast<float>(q.z())));
   }
   return out;
 }
 
 }  // namespace
-
 
 RegistrationResult register_pcl(const PointCloud& target, const PointCloud& source,
                                 const Eigen::Isometry3d& T_init, const RegistrationSettings& s) {

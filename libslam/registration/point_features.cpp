@@ -4,7 +4,7 @@
 #include <cmath>
 #include <unordered_map>
 
-#include "registration/parallel.hpp"
+#include "core/parallel.hpp"
 
 namespace slam {
 
@@ -125,9 +125,9 @@ SurfaceModel::SurfaceModel(const std::vector<Eigen::Vector3d>& points, const KdT
     slot_of_.resize(points.size());
     for (std::size_t i = 0; i < points.size(); ++i) {
       const Eigen::Vector3d d = (points[i] - origin_) * inv;
-      const std::int64_t key =
-          pack_key(static_cast<std::int64_t>(std::floor(d.x())), static_cast<std::int64_t>(std::floor(d.y())),
-                   static_cast<std::int64_t>(std::floor(d.z())));
+      const std::int64_t key = pack_key(static_cast<std::int64_t>(std::floor(d.x())),
+                                        static_cast<std::int64_t>(std::floor(d.y())),
+                                        static_cast<std::int64_t>(std::floor(d.z())));
       auto [it, inserted] = slot_of_key_.emplace(key, static_cast<int>(key_of_slot_.size()));
       if (inserted) {
         key_of_slot_.push_back(key);

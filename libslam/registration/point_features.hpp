@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "core/point_cloud.hpp"
-#include "registration/kdtree.hpp"
+#include "spatial/kdtree.hpp"
 
 namespace slam {
 
@@ -16,8 +16,8 @@ PointCloud voxel_downsample(const PointCloud& cloud, double voxel_size);
 
 struct LocalSurface {
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Identity();  ///< plane-regularised, (eps, 1, 1)
-  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  ///< unit, oriented towards +z
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();     ///< [m] centroid of the neighbourhood
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();         ///< unit, oriented towards +z
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();            ///< [m] centroid of the neighbourhood
   double normal_variance = 0;  ///< [m^2] smallest eigenvalue of the sample covariance
   /// Rows: in-plane axes divided by their standard deviations, so |support * (q - mean)| is
   /// the in-plane Mahalanobis distance of q from the patch (large: q lies beyond it).

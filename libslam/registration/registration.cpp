@@ -5,10 +5,10 @@
 #include <memory>
 
 #include "registration/icp_family.hpp"
-#include "registration/kdtree.hpp"
 #include "registration/pcl_baselines.hpp"
 #include "registration/point_features.hpp"
 #include "registration/robust_kernel.hpp"
+#include "spatial/kdtree.hpp"
 
 namespace slam {
 namespace {
@@ -60,19 +60,33 @@ RegistrationResult run_method(const PointCloud& target, const PointCloud& source
     return r;
 #else
     r.status = RegistrationStatus::kUnavailable;
-    r.failure = std::string("method '") + enum_name(s.method) + "' needs a build with BATHYSLAM_WITH_PCL=ON";
+    r.failure = std::string("method '") + enum_name(s.method) +
+                "' needs a build with BATHYSLAM_WITH_PCL=ON";
     return r;
 #endif
   }
   IcpFactorType type = IcpFactorType::kGicp;
   switch (s.method) {
-    case RegistrationMethod::kIcp: type = IcpFactorType::kPointToPoint; break;
-    case RegistrationMethod::kPointToPlane: type = IcpFactorType::kPointToPlane; break;
-    case RegistrationMethod::kGicp: type = IcpFactorType::kGicp; break;
-    case RegistrationMethod::kPicp: type = IcpFactorType::kPicp; break;
-    case RegistrationMethod::kSemiPicp: type = IcpFactorType::kSemiPicp; break;
-    case RegistrationMethod::kNdt: type = IcpFactorType::kNdt; break;
-    default: break;  // pcl-* handled above
+    case RegistrationMethod::kIcp:
+      type = IcpFactorType::kPointToPoint;
+      break;
+    case RegistrationMethod::kPointToPlane:
+      type = IcpFactorType::kPointToPlane;
+      break;
+    case RegistrationMethod::kGicp:
+      type = IcpFactorType::kGicp;
+      break;
+    case RegistrationMethod::kPicp:
+      type = IcpFactorType::kPicp;
+      break;
+    case RegistrationMethod::kSemiPicp:
+      type = IcpFactorType::kSemiPicp;
+      break;
+    case RegistrationMethod::kNdt:
+      type = IcpFactorType::kNdt;
+      break;
+    default:
+      break;  // pcl-* handled above
   }
   const KdTree target_tree(target.points);
   // NDT: cells of ndt_resolution, each the 3x3x3 block of voxels a third of that size.
@@ -89,8 +103,8 @@ RegistrationResult run_method(const PointCloud& target, const PointCloud& source
                                                        s.plane_epsilon, target_surfaces.voxel());
     } else {
       source_tree = std::make_unique<KdTree>(source.points);
-      source_surfaces = std::make_unique<SurfaceModel>(source.points, *source_tree,
-                                                       s.num_neighbors, s.plane_epsilon, 0.0);
+      source_surfaces = std::make_unique<SurfaceModel>(source.points, *source_tree, s.num_neighbors,
+                                                       s.plane_epsilon, 0.0);
     }
   }
   IcpProblem problem;
@@ -120,15 +134,24 @@ RegistrationResult run_method(const PointCloud& target, const PointCloud& source
 
 const char* registration_status_name(RegistrationStatus status) {
   switch (status) {
-    case RegistrationStatus::kConverged: return "converged";
-    case RegistrationStatus::kIterationLimit: return "iteration-limit";
-    case RegistrationStatus::kNotConverged: return "not-converged";
-    case RegistrationStatus::kInvalidInput: return "invalid-input";
-    case RegistrationStatus::kTooFewPoints: return "too-few-points";
-    case RegistrationStatus::kNoOverlap: return "no-overlap";
-    case RegistrationStatus::kTooFewCorrespondences: return "too-few-correspondences";
-    case RegistrationStatus::kNumericalFailure: return "numerical-failure";
-    case RegistrationStatus::kUnavailable: return "unavailable";
+    case RegistrationStatus::kConverged:
+      return "converged";
+    case RegistrationStatus::kIterationLimit:
+      return "iteration-limit";
+    case RegistrationStatus::kNotConverged:
+      return "not-converged";
+    case RegistrationStatus::kInvalidInput:
+      return "invalid-input";
+    case RegistrationStatus::kTooFewPoints:
+      return "too-few-points";
+    case RegistrationStatus::kNoOverlap:
+      return "no-overlap";
+    case RegistrationStatus::kTooFewCorrespondences:
+      return "too-few-correspondences";
+    case RegistrationStatus::kNumericalFailure:
+      return "numerical-failure";
+    case RegistrationStatus::kUnavailable:
+      return "unavailable";
   }
   return "unknown";
 }

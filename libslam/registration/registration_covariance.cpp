@@ -52,8 +52,8 @@ RegistrationCovariance sandwich_covariance(const Matrix6d& H, const Matrix6d& M,
   // Scaled coordinates u = D d'.
   const Matrix6d Hs = Dinv * H * Dinv;
   const Matrix6d Ms = Dinv * M * Dinv;
-  std::vector<int> active = options.four_dof ? std::vector<int>{0, 1, 2, 5}
-                                             : std::vector<int>{0, 1, 2, 3, 4, 5};
+  std::vector<int> active =
+      options.four_dof ? std::vector<int>{0, 1, 2, 5} : std::vector<int>{0, 1, 2, 3, 4, 5};
   const int n = static_cast<int>(active.size());
   Eigen::MatrixXd Ha(n, n), Ma(n, n);
   for (int i = 0; i < n; ++i)

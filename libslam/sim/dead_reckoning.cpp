@@ -23,7 +23,8 @@ std::vector<NavSample> dead_reckon(const std::vector<NavSample>& truth,
       const double vx = (truth[i].x - truth[i - 1].x) / dt, vy = (truth[i].y - truth[i - 1].y) / dt;
       const double h = deg2rad(truth[i].heading_deg);
       const double dev = c.deviation_cos * std::cos(h) + c.deviation_sin * std::sin(h);
-      const double b = deg2rad(-(bias + dev));  // heading is clockwise; rotation is counter-clockwise
+      const double b =
+          deg2rad(-(bias + dev));  // heading is clockwise; rotation is counter-clockwise
       const double s = 1 + c.speed_scale_error;
       double mx = s * (std::cos(b) * vx - std::sin(b) * vy) + c.velocity_noise * N(rng);
       double my = s * (std::sin(b) * vx + std::cos(b) * vy) + c.velocity_noise * N(rng);

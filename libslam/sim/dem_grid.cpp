@@ -54,7 +54,8 @@ std::shared_ptr<const DemGrid> DemGrid::read(const std::filesystem::path& file) 
   if (!ds || ds->GetRasterCount() < 1) throw InputError(name + ": GDAL cannot read it as a raster");
   const OGRSpatialReference* srs = ds->GetSpatialRef();
   if (srs && srs->IsGeographic())
-    throw InputError(name + ": the grid is in geographic coordinates; a projected CRS (metres) is needed");
+    throw InputError(name +
+                     ": the grid is in geographic coordinates; a projected CRS (metres) is needed");
   double gt[6];
   if (ds->GetGeoTransform(gt) != CE_None || gt[2] != 0 || gt[4] != 0 || gt[1] == 0 || gt[5] == 0)
     throw InputError(name + ": no north-up geotransform");
@@ -64,7 +65,8 @@ std::shared_ptr<const DemGrid> DemGrid::read(const std::filesystem::path& file) 
   g->ny_ = ds->GetRasterYSize();
   GDALRasterBand* band = ds->GetRasterBand(1);
   g->z_.assign(static_cast<std::size_t>(g->nx_) * g->ny_, 0.0f);
-  if (band->RasterIO(GF_Read, 0, 0, g->nx_, g->ny_, g->z_.data(), g->nx_, g->ny_, GDT_Float32, 0, 0) != CE_None)
+  if (band->RasterIO(GF_Read, 0, 0, g->nx_, g->ny_, g->z_.data(), g->nx_, g->ny_, GDT_Float32, 0,
+                     0) != CE_None)
     throw InputError(name + ": cannot read band 1");
   int has_nodata = 0;
   const double nodata = band->GetNoDataValue(&has_nodata);
@@ -75,7 +77,8 @@ std::shared_ptr<const DemGrid> DemGrid::read(const std::filesystem::path& file) 
     for (int x = 0; x < g->nx_; ++x) {
       const std::size_t k = static_cast<std::size_t>(y) * g->nx_ + x;
       const float v = g->z_[k];
-      if (!std::isfinite(v) || (has_nodata && std::abs(v - nodata) <= 1e-6 * std::max(1.0, std::abs(nodata))) ||
+      if (!std::isfinite(v) ||
+          (has_nodata && std::abs(v - nodata) <= 1e-6 * std::max(1.0, std::abs(nodata))) ||
           std::abs(v) > 12000)
         continue;
       valid[k] = 1, ++n_valid, n_positive += v > 0;
@@ -87,7 +90,8 @@ std::shared_ptr<const DemGrid> DemGrid::read(const std::filesystem::path& file) 
   for (std::size_t k = 0; k < g->z_.size(); ++k) {
     if (!valid[k]) continue;
     if (depths) g->z_[k] = -g->z_[k];
-    sum += g->z_[k], zmin = std::min<double>(zmin, g->z_[k]), zmax = std::max<double>(zmax, g->z_[k]);
+    sum += g->z_[k], zmin = std::min<double>(zmin, g->z_[k]),
+                     zmax = std::max<double>(zmax, g->z_[k]);
   }
   g->valid_fraction = static_cast<double>(n_valid) / static_cast<double>(g->z_.size());
   g->mean_height = sum / static_cast<double>(n_valid);
@@ -103,7 +107,8 @@ std::shared_ptr<const DemGrid> DemGrid::read(const std::filesystem::path& file) 
     for (int x = 0; x < g->nx_; ++x) {
       if (!valid[static_cast<std::size_t>(y) * g->nx_ + x]) continue;
       const double lx = g->x0_ + x * g->dx_, ly = g->y0_ + y * g->dy_;
-      bx0 = std::min(bx0, lx), bx1 = std::max(bx1, lx), by0 = std::min(by0, ly), by1 = std::max(by1, ly);
+      bx0 = std::min(bx0, lx), bx1 = std::max(bx1, lx), by0 = std::min(by0, ly),
+      by1 = std::max(by1, ly);
     }
   g->valid_x0 = bx0, g->valid_x1 = bx1, g->valid_y0 = by0, g->valid_y1 = by1;
   return g;
@@ -116,7 +121,8 @@ double DemGrid::height(double x, double y) const {
   const int j = std::min(static_cast<int>(v), std::max(0, ny_ - 2));
   const double a = nx_ > 1 ? u - i : 0, b = ny_ > 1 ? v - j : 0;
   auto at = [&](int ii, int jj) {
-    return static_cast<double>(z_[static_cast<std::size_t>(std::min(jj, ny_ - 1)) * nx_ + std::min(ii, nx_ - 1)]);
+    return static_cast<double>(
+        z_[static_cast<std::size_t>(std::min(jj, ny_ - 1)) * nx_ + std::min(ii, nx_ - 1)]);
   };
   return (1 - a) * (1 - b) * at(i, j) + a * (1 - b) * at(i + 1, j) + (1 - a) * b * at(i, j + 1) +
          a * b * at(i + 1, j + 1);

@@ -23,18 +23,18 @@ class DemGrid {
   double height(double x, double y) const;  ///< [m] z-up, local frame
 
   std::string file;
-  double cell_size = 0;           ///< [m] (the larger of the two pixel sizes)
-  double valid_fraction = 0;      ///< [-] cells with data
-  double mean_height = 0;         ///< [m] over the valid cells
+  double cell_size = 0;                   ///< [m] (the larger of the two pixel sizes)
+  double valid_fraction = 0;              ///< [-] cells with data
+  double mean_height = 0;                 ///< [m] over the valid cells
   double min_height = 0, max_height = 0;  ///< [m] over the valid cells
   /// Bounding box of the valid cells in the local frame [m].
   double valid_x0 = 0, valid_y0 = 0, valid_x1 = 0, valid_y1 = 0;
 
  private:
   int nx_ = 0, ny_ = 0;
-  double x0_ = 0, y0_ = 0;    ///< [m] local position of cell (0, 0)'s centre
-  double dx_ = 1, dy_ = -1;   ///< [m] step per column / row (dy < 0 for north-up rasters)
-  std::vector<float> z_;      ///< row-major, filled
+  double x0_ = 0, y0_ = 0;   ///< [m] local position of cell (0, 0)'s centre
+  double dx_ = 1, dy_ = -1;  ///< [m] step per column / row (dy < 0 for north-up rasters)
+  std::vector<float> z_;     ///< row-major, filled
 };
 
 }  // namespace slam

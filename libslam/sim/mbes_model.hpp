@@ -11,14 +11,14 @@ namespace slam {
 
 struct MbesConfig {
   int beams = 256;
-  double swath_half_angle = 60;      ///< [deg]
-  double range_noise = 0.02;         ///< [m] constant part of the range noise (1 sigma)
-  double range_noise_rel = 0.001;    ///< [-] part proportional to range
-  double angle_noise = 0.04;         ///< [deg] beam pointing noise (1 sigma)
-  double spike_fraction = 0.003;     ///< [-] fraction of beams that are spikes
-  double spike_flagged = 0.3;        ///< [-] fraction of spikes the sonar itself flags
-  double max_range = 250;            ///< [m] beams beyond are dropped
-  double clutter_fraction = 0;       ///< [-] beams returning from the water column instead
+  double swath_half_angle = 60;    ///< [deg]
+  double range_noise = 0.02;       ///< [m] constant part of the range noise (1 sigma)
+  double range_noise_rel = 0.001;  ///< [-] part proportional to range
+  double angle_noise = 0.04;       ///< [deg] beam pointing noise (1 sigma)
+  double spike_fraction = 0.003;   ///< [-] fraction of beams that are spikes
+  double spike_flagged = 0.3;      ///< [-] fraction of spikes the sonar itself flags
+  double max_range = 250;          ///< [m] beams beyond are dropped
+  double clutter_fraction = 0;     ///< [-] beams returning from the water column instead
 };
 
 /// Soundings of one ping from the true pose `truth` (level, heading-aligned frame).

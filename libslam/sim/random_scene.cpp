@@ -18,7 +18,9 @@ class Drawer {
       : rng_(seed * 6364136223846793005ULL + 1442695040888963407ULL), facts_(facts) {}
   double uniform(double a, double b) { return a + (b - a) * U_(rng_); }
   bool chance(double p) { return U_(rng_) < p; }
-  int integer(int a, int b) { return a + static_cast<int>(std::floor((b - a + 1) * U_(rng_) * 0.999999)); }
+  int integer(int a, int b) {
+    return a + static_cast<int>(std::floor((b - a + 1) * U_(rng_) * 0.999999));
+  }
   double sign() { return U_(rng_) < 0.5 ? -1.0 : 1.0; }
   template <class T>
   T record(const std::string& key, T value) {
@@ -55,14 +57,18 @@ std::vector<SurveyLine> pattern_lines(const Pattern& p) {
   };
   for (int i = 0; i < p.lines; ++i) {
     const double v = -0.5 * p.width() + i * p.spacing;
-    if (i % 2 == 0) add(-0.5 * p.L, v, 0.5 * p.L, v);
-    else add(0.5 * p.L, v, -0.5 * p.L, v);
+    if (i % 2 == 0)
+      add(-0.5 * p.L, v, 0.5 * p.L, v);
+    else
+      add(0.5 * p.L, v, -0.5 * p.L, v);
   }
   const double v0 = -0.5 * p.width() - 0.3 * p.spacing, v1 = 0.5 * p.width() + 0.3 * p.spacing;
   for (std::size_t k = 0; k < p.cross_at.size(); ++k) {
     const double u = (p.cross_at[k] - 0.5) * p.L;
-    if (k % 2 == 0) add(u, v1, u, v0);
-    else add(u, v0, u, v1);
+    if (k % 2 == 0)
+      add(u, v1, u, v0);
+    else
+      add(u, v0, u, v1);
   }
   return lines;
 }
@@ -118,8 +124,10 @@ SceneDraw draw_scene(const std::string& scene, std::uint64_t seed) {
   m.max_range = std::max(m.max_range, 1.5 * max_slant);
   // Ping rate: drawn, but no faster than two-way travel time over the outer beam allows.
   const double travel_limit = 1500.0 / (2 * max_slant);
-  d.ping_rate = D.record("ping_rate_hz", std::min(D.uniform(auv ? 1.0 : 2.0, auv ? 5.0 : 10.0), travel_limit));
-  d.swath_width = D.record("swath_width_m", 2 * altitude * std::tan(m.swath_half_angle * M_PI / 180));
+  d.ping_rate = D.record("ping_rate_hz",
+                         std::min(D.uniform(auv ? 1.0 : 2.0, auv ? 5.0 : 10.0), travel_limit));
+  d.swath_width =
+      D.record("swath_width_m", 2 * altitude * std::tan(m.swath_half_angle * M_PI / 180));
 
   // Survey pattern: parallel lines overlapping by a drawn fraction, plus cross lines.
   Pattern p;
@@ -128,7 +136,8 @@ SceneDraw draw_scene(const std::string& scene, std::uint64_t seed) {
   p.spacing = D.record("line_spacing_m", d.swath_width * (1 - D.uniform(0.15, 0.5)));
   p.dir = D.record("line_direction_deg", D.uniform(0, 180)) * M_PI / 180;
   const int n_cross = D.record("cross_lines", D.chance(0.8) ? D.integer(1, 2) : 0);
-  for (int k = 0; k < n_cross; ++k) p.cross_at.push_back(n_cross == 1 ? D.uniform(0.3, 0.7) : D.uniform(0.15, 0.4) + 0.45 * k);
+  for (int k = 0; k < n_cross; ++k)
+    p.cross_at.push_back(n_cross == 1 ? D.uniform(0.3, 0.7) : D.uniform(0.15, 0.4) + 0.45 * k);
   if (grid) {  // fit the pattern into the grid's valid area
     const double span_x = grid->valid_x1 - grid->valid_x0, span_y = grid->valid_y1 - grid->valid_y0;
     const double fit = std::min(span_x, span_y) * 0.8;
@@ -145,7 +154,8 @@ SceneDraw draw_scene(const std::string& scene, std::uint64_t seed) {
   // Slope, kept gentle enough that the vehicle stays clear of the seabed.
   if (!grid) {
     const double max_slope = std::min(0.04, 0.35 * altitude / half_extent);
-    const double slope = D.record("slope", D.chance(0.5) ? D.uniform(0.005, max_slope) : D.uniform(0, 0.005));
+    const double slope =
+        D.record("slope", D.chance(0.5) ? D.uniform(0.005, max_slope) : D.uniform(0, 0.005));
     const double sdir = D.uniform(0, 2 * M_PI);
     t.slope_x = slope * std::cos(sdir), t.slope_y = slope * std::sin(sdir);
   }
@@ -155,23 +165,28 @@ SceneDraw draw_scene(const std::string& scene, std::uint64_t seed) {
   // Background roughness on every seabed (a DEM has none below its cell size).
   const double rough_amp = d.seabed == "mud" ? 0.03 : 0.08;
   for (int i = 0; i < 5; ++i)
-    add_bedform(t, D.uniform(8, 60), 2 * rough_amp * D.uniform(0.3, 1.0), D.uniform(0, 2 * M_PI), 0, D.uniform(0, 2 * M_PI));
+    add_bedform(t, D.uniform(8, 60), 2 * rough_amp * D.uniform(0.3, 1.0), D.uniform(0, 2 * M_PI), 0,
+                D.uniform(0, 2 * M_PI));
   auto somewhere = [&](double margin) {
-    return p.world(D.uniform(-0.5, 0.5) * (p.L + margin), D.uniform(-0.5, 0.5) * (p.width() + margin));
+    return p.world(D.uniform(-0.5, 0.5) * (p.L + margin),
+                   D.uniform(-0.5, 0.5) * (p.width() + margin));
   };
   const double margin = d.swath_width;
   if (d.seabed == "sand-waves" || d.seabed == "mixed") {
     const double crest = D.record("sand_wave_direction_deg", D.uniform(0, 180)) * M_PI / 180;
     const double wl = D.record("sand_wave_length_m", D.uniform(20, 60));
-    const double h = D.record("sand_wave_height_m", D.uniform(0.4, d.seabed == "mixed" ? 0.8 : 1.5));
+    const double h =
+        D.record("sand_wave_height_m", D.uniform(0.4, d.seabed == "mixed" ? 0.8 : 1.5));
     add_bedform(t, wl, h, crest, D.uniform(0.3, 0.8), D.uniform(0, 2 * M_PI));
     const double mwl = D.record("megaripple_length_m", D.uniform(5, 15));
     const double mh = D.record("megaripple_height_m", D.uniform(0.1, 0.4));
-    add_bedform(t, mwl, mh, crest + D.uniform(-0.5, 0.5), D.uniform(0, 0.5), D.uniform(0, 2 * M_PI));
+    add_bedform(t, mwl, mh, crest + D.uniform(-0.5, 0.5), D.uniform(0, 0.5),
+                D.uniform(0, 2 * M_PI));
   }
   if (d.seabed == "rough") {
     for (int i = 0; i < 10; ++i)
-      add_bedform(t, D.uniform(3, 20), D.uniform(0.1, 0.5), D.uniform(0, 2 * M_PI), 0, D.uniform(0, 2 * M_PI));
+      add_bedform(t, D.uniform(3, 20), D.uniform(0.1, 0.5), D.uniform(0, 2 * M_PI), 0,
+                  D.uniform(0, 2 * M_PI));
     const int outcrops = D.record("outcrops", D.integer(10, 30));
     for (int i = 0; i < outcrops; ++i) {
       const Eigen::Vector2d c = somewhere(margin);
@@ -185,7 +200,8 @@ SceneDraw draw_scene(const std::string& scene, std::uint64_t seed) {
       Pockmark pm{c.x(), c.y(), D.uniform(2.5, 15), 0};
       pm.depth = std::clamp(0.5 + 2.5 * (pm.radius - 2.5) / 12.5 * D.uniform(0.6, 1.0), 0.5, 3.0);
       bool clash = false;
-      for (const Pockmark& q : t.pockmarks) clash |= std::hypot(pm.x - q.x, pm.y - q.y) < pm.radius + q.radius + 2;
+      for (const Pockmark& q : t.pockmarks)
+        clash |= std::hypot(pm.x - q.x, pm.y - q.y) < pm.radius + q.radius + 2;
       if (!clash) t.pockmarks.push_back(pm);
     }
   }
@@ -215,7 +231,8 @@ SceneDraw draw_scene(const std::string& scene, std::uint64_t seed) {
     const double depth = D.record("trench_depth_m", D.uniform(1, 4));
     const double hw = D.record("trench_half_width_m", D.uniform(3, 10));
     t.trenches.push_back({c.x() - 0.5 * len * std::cos(a), c.y() - 0.5 * len * std::sin(a),
-                          c.x() + 0.5 * len * std::cos(a), c.y() + 0.5 * len * std::sin(a), hw, depth});
+                          c.x() + 0.5 * len * std::cos(a), c.y() + 0.5 * len * std::sin(a), hw,
+                          depth});
   }
   t.index();
 
@@ -224,7 +241,8 @@ SceneDraw draw_scene(const std::string& scene, std::uint64_t seed) {
   DeadReckoningConfig& r = d.dead_reckoning;
   r.speed_scale_error = D.record("dvl_scale_error", D.sign() * D.uniform(0.0005, 0.005));
   r.velocity_noise = D.record("velocity_noise_m_s", D.uniform(0.005, 0.05));
-  r.velocity_random_walk = D.record("velocity_random_walk_m_s_sqrt_s", D.chance(0.6) ? D.uniform(0.00002, 0.0003) : 0.0);
+  r.velocity_random_walk =
+      D.record("velocity_random_walk_m_s_sqrt_s", D.chance(0.6) ? D.uniform(0.00002, 0.0003) : 0.0);
   r.heading_bias = D.record("heading_bias_deg", D.sign() * D.uniform(0, 0.5));
   r.heading_bias_walk = D.record("heading_bias_walk_deg_sqrt_s", D.uniform(0.001, 0.01));
   const double dev = auv ? 0.4 : 0.2;
@@ -237,7 +255,8 @@ SceneDraw draw_scene(const std::string& scene, std::uint64_t seed) {
 
 double limit_soundings(SceneDraw& d, double max_soundings) {
   double line_length = 0;
-  for (const SurveyLine& l : d.trajectory.lines) line_length += std::hypot(l.x1 - l.x0, l.y1 - l.y0);
+  for (const SurveyLine& l : d.trajectory.lines)
+    line_length += std::hypot(l.x1 - l.x0, l.y1 - l.y0);
   const double expected = line_length / d.trajectory.speed * d.ping_rate * d.mbes.beams;
   if (expected <= max_soundings) return 1.0;
   const double f = max_soundings / expected;

@@ -21,11 +21,11 @@ struct SceneDraw {
   TrajectoryConfig trajectory;
   MbesConfig mbes;
   DeadReckoningConfig dead_reckoning;
-  double ping_rate = 1;          ///< [Hz]
-  std::string platform;          ///< auv | ship
-  std::string seabed;            ///< the seabed class drawn (mud, sand-waves, rough, ...)
-  double water_depth = 0;        ///< [m] nominal, at the survey centre
-  double swath_width = 0;        ///< [m] nominal, over a flat seabed
+  double ping_rate = 1;    ///< [Hz]
+  std::string platform;    ///< auv | ship
+  std::string seabed;      ///< the seabed class drawn (mud, sand-waves, rough, ...)
+  double water_depth = 0;  ///< [m] nominal, at the survey centre
+  double swath_width = 0;  ///< [m] nominal, over a flat seabed
   /// Every drawn value as (key, value) in drawing order, for sim.yaml.
   std::vector<std::pair<std::string, std::string>> facts;
 };

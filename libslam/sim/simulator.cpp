@@ -91,7 +91,8 @@ SimulatedSurvey simulate(const SimulationConfig& c) {
     sim.mbes.beams = full ? 256 : 128;
     sim.dead_reckoning = ship_dead_reckoning();
   } else {
-    throw InputError("unknown scene '" + c.scene + "' (expected pockmarks, pipeline, random or dem:FILE)");
+    throw InputError("unknown scene '" + c.scene +
+                     "' (expected pockmarks, pipeline, random or dem:FILE)");
   }
   if (c.noise == "noisy") {
     sim.mbes.spike_fraction = 0.03;
@@ -148,7 +149,8 @@ void write_simulation(const SimulatedSurvey& sim, const SimulationConfig& c,
   if (c.fixes != "none")
     y.stream() << "fixes: " << c.fixes << "\nfix_outliers: " << sim.fix_outliers << "\n";
   if (!sim.drawn.empty()) {
-    y.stream() << "# what the scene drew (docs/simulator.md); the seabed is rebuilt from scene + seed\ndrawn:\n";
+    y.stream() << "# what the scene drew (docs/simulator.md); the seabed is rebuilt from scene + "
+                  "seed\ndrawn:\n";
     for (const auto& [key, value] : sim.drawn) y.stream() << "  " << key << ": " << value << "\n";
   }
   y.commit();
@@ -156,7 +158,8 @@ void write_simulation(const SimulatedSurvey& sim, const SimulationConfig& c,
   sp.stream() << "ping,beam\n";
   for (std::size_t i = 0; i < sim.survey.pings.size(); ++i)
     for (std::size_t j = 0; j < sim.spike_truth[i].size(); ++j)
-      if (sim.spike_truth[i][j]) sp.stream() << sim.survey.pings[i].id << "," << sim.survey.pings[i].beams[j].beam << "\n";
+      if (sim.spike_truth[i][j])
+        sp.stream() << sim.survey.pings[i].id << "," << sim.survey.pings[i].beams[j].beam << "\n";
   sp.commit();
 }
 
@@ -188,9 +191,12 @@ std::function<double(double, double)> simulated_seabed(const std::filesystem::pa
 bool simulated_dead_reckoning(const std::filesystem::path& dir, DeadReckoningConfig& dr) {
   SimulationConfig c;
   if (!std::filesystem::is_directory(dir) || !read_simulation_config(dir, c)) return false;
-  if (c.scene == "random" || is_dem_scene(c.scene)) dr = draw_scene(c.scene, c.seed).dead_reckoning;
-  else if (c.scene == "pipeline") dr = ship_dead_reckoning();
-  else dr = DeadReckoningConfig{};
+  if (c.scene == "random" || is_dem_scene(c.scene))
+    dr = draw_scene(c.scene, c.seed).dead_reckoning;
+  else if (c.scene == "pipeline")
+    dr = ship_dead_reckoning();
+  else
+    dr = DeadReckoningConfig{};
   scale_dead_reckoning(dr, c);
   return true;
 }

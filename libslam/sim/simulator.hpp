@@ -19,9 +19,9 @@ struct SimulationConfig {
   /// pockmarks | pipeline | random (everything drawn from the seed, sim/random_scene.hpp) |
   /// dem:FILE (a real gridded seabed, the rest drawn as for random)
   std::string scene = "pockmarks";
-  std::string scale = "small";      ///< small (ctest) | full (benchmark size)
+  std::string scale = "small";  ///< small (ctest) | full (benchmark size)
   std::uint64_t seed = 1;
-  double drift_factor = 1.0;        ///< multiplies every dead-reckoning error (issue: large drift)
+  double drift_factor = 1.0;  ///< multiplies every dead-reckoning error (issue: large drift)
   /// Multiplies only the systematic heading errors (initial compass bias and the
   /// heading-dependent deviation): drift of tens of metres that moves each survey line
   /// nearly rigidly, while the random errors that bend a submap stay as they are.
@@ -34,16 +34,16 @@ struct SimulationConfig {
 };
 
 struct SimulatedSurvey {
-  Survey survey;                    ///< nav = dead reckoning, nav_truth = truth
+  Survey survey;  ///< nav = dead reckoning, nav_truth = truth
   Terrain terrain;
   std::vector<std::vector<char>> spike_truth;  ///< per ping, per beam: 1 spike, 2 clutter, 0 seabed
   TrajectoryConfig trajectory;
   MbesConfig mbes;
   DeadReckoningConfig dead_reckoning;
-  double ping_rate = 1;             ///< [Hz]
+  double ping_rate = 1;  ///< [Hz]
   /// What a random or dem scene drew (written to sim.yaml under `drawn:`); empty otherwise.
   std::vector<std::pair<std::string, std::string>> drawn;
-  std::size_t fix_outliers = 0;     ///< fixes.csv rows made outliers (--fixes usbl)
+  std::size_t fix_outliers = 0;  ///< fixes.csv rows made outliers (--fixes usbl)
 };
 
 SimulatedSurvey simulate(const SimulationConfig& config);

@@ -81,7 +81,8 @@ double Terrain::height(double x, double y) const {
   }
   for (const Trench& t : trenches) {
     const double dx = t.x1 - t.x0, dy = t.y1 - t.y0;
-    const double u = std::clamp(((x - t.x0) * dx + (y - t.y0) * dy) / (dx * dx + dy * dy), 0.0, 1.0);
+    const double u =
+        std::clamp(((x - t.x0) * dx + (y - t.y0) * dy) / (dx * dx + dy * dy), 0.0, 1.0);
     const double ex = x - (t.x0 + u * dx), ey = y - (t.y0 + u * dy);
     z -= t.depth * std::exp(-0.5 * (ex * ex + ey * ey) / (t.half_width * t.half_width));
   }

@@ -13,12 +13,22 @@ namespace slam {
 
 class DemGrid;
 
-struct Pockmark { double x, y, radius, depth; };     ///< [m]
-struct Boulder { double x, y, radius, height; };     ///< [m] ellipsoid cap on the seabed
-struct Hill { double x, y, sigma, height; };         ///< [m] Gaussian bump
-struct Pipeline { double x0, y0, x1, y1, radius; };  ///< [m] cylinder lying on the seabed
+struct Pockmark {
+  double x, y, radius, depth;
+};  ///< [m]
+struct Boulder {
+  double x, y, radius, height;
+};  ///< [m] ellipsoid cap on the seabed
+struct Hill {
+  double x, y, sigma, height;
+};  ///< [m] Gaussian bump
+struct Pipeline {
+  double x0, y0, x1, y1, radius;
+};  ///< [m] cylinder lying on the seabed
 /// A straight trench with a Gaussian cross-section: depth at the axis, 1-sigma half width.
-struct Trench { double x0, y0, x1, y1, half_width, depth; };  ///< [m]
+struct Trench {
+  double x0, y0, x1, y1, half_width, depth;
+};  ///< [m]
 /// A periodic bedform of phase k·x + phase. With asymmetry a the profile is
 /// amplitude · (sin φ + a/2 · sin 2φ): a steeper lee face, as sand waves have (a in [0, 1]).
 struct Ripple {
@@ -28,8 +38,8 @@ struct Ripple {
 
 class Terrain {
  public:
-  double base_height = -60;          ///< [m] at (0, 0); added to the DEM when there is one
-  double slope_x = 0, slope_y = 0;   ///< [m/m]
+  double base_height = -60;            ///< [m] at (0, 0); added to the DEM when there is one
+  double slope_x = 0, slope_y = 0;     ///< [m/m]
   std::shared_ptr<const DemGrid> dem;  ///< real gridded seabed (heights z-up), or none
   std::vector<Pockmark> pockmarks;
   std::vector<Boulder> boulders;

@@ -18,7 +18,10 @@ TrueTrajectory make_trajectory(const TrajectoryConfig& c) {
   // Waypoint legs: line 0, transit, line 1, ... Each leg is straight; at the start of a
   // leg the heading swings toward the leg's direction at turn_rate while moving on it
   // (a transit leg absorbs the turn before the next line begins).
-  struct Leg { double x0, y0, x1, y1; int line; };
+  struct Leg {
+    double x0, y0, x1, y1;
+    int line;
+  };
   std::vector<Leg> legs;
   for (std::size_t i = 0; i < c.lines.size(); ++i) {
     const SurveyLine& l = c.lines[i];

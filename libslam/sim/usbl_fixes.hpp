@@ -12,14 +12,14 @@
 namespace slam {
 
 struct UsblConfig {
-  double interval = 5.0;          ///< [s] between fixes
-  double range_sigma_rel = 0.01;  ///< [-] horizontal sigma per axis / slant range
-  double min_sigma = 0.1;         ///< [m]
-  double ship_offset = 40.0;      ///< [m] typical horizontal ship-vehicle distance
-  double outlier_fraction = 0.05; ///< [-]
+  double interval = 5.0;                         ///< [s] between fixes
+  double range_sigma_rel = 0.01;                 ///< [-] horizontal sigma per axis / slant range
+  double min_sigma = 0.1;                        ///< [m]
+  double ship_offset = 40.0;                     ///< [m] typical horizontal ship-vehicle distance
+  double outlier_fraction = 0.05;                ///< [-]
   double outlier_min = 5.0, outlier_max = 25.0;  ///< [m] size of an outlier's error
-  int gaps = 3;                   ///< [-] stretches without fixes
-  double gap_min = 60, gap_max = 180;  ///< [s]
+  int gaps = 3;                                  ///< [-] stretches without fixes
+  double gap_min = 60, gap_max = 180;            ///< [s]
 };
 
 struct UsblFixes {

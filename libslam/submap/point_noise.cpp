@@ -9,17 +9,18 @@ namespace slam {
 
 void validate(const PointNoiseConfig& c) {
   const std::pair<const char*, double> sigmas[] = {
-      {"range_sigma", c.range_sigma},       {"range_sigma_rel", c.range_sigma_rel},
+      {"range_sigma", c.range_sigma},           {"range_sigma_rel", c.range_sigma_rel},
       {"beam_angle_sigma", c.beam_angle_sigma}, {"along_sigma", c.along_sigma},
-      {"attitude_sigma", c.attitude_sigma}, {"xy_per_m", c.xy_per_m},
-      {"xy_per_sqrt_m", c.xy_per_sqrt_m},   {"yaw_sigma", c.yaw_sigma},
-      {"yaw_per_sqrt_m", c.yaw_per_sqrt_m}, {"depth_sigma", c.depth_sigma}};
+      {"attitude_sigma", c.attitude_sigma},     {"xy_per_m", c.xy_per_m},
+      {"xy_per_sqrt_m", c.xy_per_sqrt_m},       {"yaw_sigma", c.yaw_sigma},
+      {"yaw_per_sqrt_m", c.yaw_per_sqrt_m},     {"depth_sigma", c.depth_sigma}};
   for (const auto& [key, v] : sigmas)
     if (!(v >= 0) || !std::isfinite(v))
       throw ConfigError(std::string("point_noise.") + key, "must be a finite value >= 0");
   if (c.range_sigma + c.range_sigma_rel <= 0)
-    throw ConfigError("point_noise.range_sigma", "range_sigma and range_sigma_rel are both 0: "
-                                                 "the covariances would be singular along the beam");
+    throw ConfigError("point_noise.range_sigma",
+                      "range_sigma and range_sigma_rel are both 0: "
+                      "the covariances would be singular along the beam");
 }
 
 Eigen::Matrix3d sonar_covariance(const Eigen::Vector3d& p, const PointNoiseConfig& c) {
@@ -45,7 +46,8 @@ Eigen::Matrix3d sonar_covariance(const Eigen::Vector3d& p, const PointNoiseConfi
   return C;
 }
 
-Eigen::Matrix3d dead_reckoning_covariance(double d, const Eigen::Vector3d& lever, const PointNoiseConfig& c) {
+Eigen::Matrix3d dead_reckoning_covariance(double d, const Eigen::Vector3d& lever,
+                                          const PointNoiseConfig& c) {
   d = std::abs(d);
   const double w = deg2rad(c.yaw_per_sqrt_m);
   const double vxy = c.xy_per_m * c.xy_per_m * d * d + c.xy_per_sqrt_m * c.xy_per_sqrt_m * d +
@@ -70,7 +72,8 @@ SubmapPingFrames submap_ping_frames(const Submap& m, const Survey& survey,
   for (std::size_t k = first; k <= last; ++k) {
     const NavSample v = interpolate_nav(nav, survey.pings[k].time);
     const Eigen::Vector2d xy(v.x, v.y);
-    if (k > first) f.track_from_anchor[k - first] = f.track_from_anchor[k - first - 1] + (xy - prev).norm();
+    if (k > first)
+      f.track_from_anchor[k - first] = f.track_from_anchor[k - first - 1] + (xy - prev).norm();
     prev = xy;
     f.T_submap_vehicle[k - first] = T_submap_world * vehicle_pose(v);
   }
@@ -99,8 +102,9 @@ void attach_point_covariances(Submap& m, const Survey& survey, const std::vector
     const Eigen::Vector3d p_vehicle = R.transpose() * (p - T.translation());
     Eigen::Vector3d lever = p - T.translation();
     lever.z() = 0;
-    m.cloud.sensor_covariances[i] = R * sonar_covariance(p_vehicle, c) * R.transpose() +
-                                    dead_reckoning_covariance(frames.track_from_anchor[k - first], lever, c);
+    m.cloud.sensor_covariances[i] =
+        R * sonar_covariance(p_vehicle, c) * R.transpose() +
+        dead_reckoning_covariance(frames.track_from_anchor[k - first], lever, c);
   }
 }
 

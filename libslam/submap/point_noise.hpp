@@ -32,7 +32,8 @@ template <>
 struct EnumNames<CovarianceAttach> {
   static const std::vector<std::pair<CovarianceAttach, const char*>>& list() {
     static const std::vector<std::pair<CovarianceAttach, const char*>> l = {
-        {CovarianceAttach::kAuto, "auto"}, {CovarianceAttach::kAlways, "always"},
+        {CovarianceAttach::kAuto, "auto"},
+        {CovarianceAttach::kAlways, "always"},
         {CovarianceAttach::kNever, "never"}};
     return l;
   }
@@ -41,17 +42,17 @@ struct EnumNames<CovarianceAttach> {
 struct PointNoiseConfig {
   CovarianceAttach attach = CovarianceAttach::kAuto;
   // --- sonar ---
-  double range_sigma = 0.02;          ///< [m] constant part of the range noise
-  double range_sigma_rel = 0.001;     ///< [-] part proportional to the range
-  double beam_angle_sigma = 0.04;     ///< [deg] across-track pointing
-  double along_sigma = 0.01;          ///< [m] along-track position of the sounding in the beam
-  double attitude_sigma = 0.0;        ///< [deg] roll and pitch noise per ping
+  double range_sigma = 0.02;       ///< [m] constant part of the range noise
+  double range_sigma_rel = 0.001;  ///< [-] part proportional to the range
+  double beam_angle_sigma = 0.04;  ///< [deg] across-track pointing
+  double along_sigma = 0.01;       ///< [m] along-track position of the sounding in the beam
+  double attitude_sigma = 0.0;     ///< [deg] roll and pitch noise per ping
   // --- dead reckoning between the ping and the anchor ---
-  double xy_per_m = 0.001;            ///< [m/m] e.g. the DVL scale error
-  double xy_per_sqrt_m = 0.011;       ///< [m/sqrt(m)] integrated velocity noise
-  double yaw_sigma = 0.01;            ///< [deg] heading noise per ping
-  double yaw_per_sqrt_m = 0.012;      ///< [deg/sqrt(m)] random walk of the heading error
-  double depth_sigma = 0.02;          ///< [m] pressure-depth noise per ping
+  double xy_per_m = 0.001;        ///< [m/m] e.g. the DVL scale error
+  double xy_per_sqrt_m = 0.011;   ///< [m/sqrt(m)] integrated velocity noise
+  double yaw_sigma = 0.01;        ///< [deg] heading noise per ping
+  double yaw_per_sqrt_m = 0.012;  ///< [deg/sqrt(m)] random walk of the heading error
+  double depth_sigma = 0.02;      ///< [m] pressure-depth noise per ping
 };
 
 /// Throws ConfigError naming the key (prefix "point_noise.") on a bad value.
@@ -71,7 +72,7 @@ Eigen::Matrix3d dead_reckoning_covariance(double d, const Eigen::Vector3d& lever
 /// distance from the anchor ping [m] (negative before it), from the navigation `nav` the
 /// submap was built with. Index k - span.first_ping.
 struct SubmapPingFrames {
-  std::vector<double> track_from_anchor;            ///< [m]
+  std::vector<double> track_from_anchor;  ///< [m]
   std::vector<Eigen::Isometry3d> T_submap_vehicle;
 };
 SubmapPingFrames submap_ping_frames(const Submap& submap, const Survey& survey,
@@ -81,7 +82,7 @@ SubmapPingFrames submap_ping_frames(const Submap& submap, const Survey& survey,
 /// frame) from the pings in `submap.ping_of_point` and the navigation `nav` the cloud was
 /// built with. Points must still be where make_submap put them (filters that drop points
 /// are fine; smoothing moves them by centimetres, which does not matter here).
-void attach_point_covariances(Submap& submap, const Survey& survey, const std::vector<NavSample>& nav,
-                              const PointNoiseConfig& config);
+void attach_point_covariances(Submap& submap, const Survey& survey,
+                              const std::vector<NavSample>& nav, const PointNoiseConfig& config);
 
 }  // namespace slam

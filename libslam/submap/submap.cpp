@@ -47,7 +47,8 @@ std::vector<SubmapSpan> split_into_submaps(const Survey& survey, const std::vect
   // 2. For "turns": split long straight pieces into equal parts no longer than max_length.
   auto track = [&](std::size_t a, std::size_t b) {
     double L = 0;
-    for (std::size_t k = a + 1; k <= b; ++k) L += std::hypot(at[k].x - at[k - 1].x, at[k].y - at[k - 1].y);
+    for (std::size_t k = a + 1; k <= b; ++k)
+      L += std::hypot(at[k].x - at[k - 1].x, at[k].y - at[k - 1].y);
     return L;
   };
   std::vector<std::pair<std::size_t, std::size_t>> parts;
@@ -101,7 +102,8 @@ Submap make_submap(const Survey& survey, const SubmapSpan& span, const std::vect
   const Eigen::Isometry3d T_submap_world = m.T_world_submap.inverse();
   for (std::size_t i = span.first_ping; i <= span.last_ping; ++i) {
     const Ping& p = survey.pings[i];
-    const Eigen::Isometry3d T_submap_vehicle = T_submap_world * vehicle_pose(interpolate_nav(nav, p.time));
+    const Eigen::Isometry3d T_submap_vehicle =
+        T_submap_world * vehicle_pose(interpolate_nav(nav, p.time));
     for (const Beam& b : p.beams) {
       if (use_beam ? !use_beam(b) : b.flag != 0) continue;
       m.cloud.points.push_back(T_submap_vehicle * beam_point(b));
@@ -111,7 +113,8 @@ Submap make_submap(const Survey& survey, const SubmapSpan& span, const std::vect
   return m;
 }
 
-std::vector<Eigen::Vector3d> world_points(const Submap& submap, const Eigen::Isometry3d& T_world_submap) {
+std::vector<Eigen::Vector3d> world_points(const Submap& submap,
+                                          const Eigen::Isometry3d& T_world_submap) {
   std::vector<Eigen::Vector3d> out;
   out.reserve(submap.cloud.size());
   for (const auto& p : submap.cloud.points) out.push_back(T_world_submap * p);

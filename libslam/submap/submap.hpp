@@ -19,19 +19,21 @@ template <>
 struct EnumNames<SubmapSplit> {
   static const std::vector<std::pair<SubmapSplit, const char*>>& list() {
     static const std::vector<std::pair<SubmapSplit, const char*>> l = {
-        {SubmapSplit::kTurns, "turns"}, {SubmapSplit::kPings, "pings"}, {SubmapSplit::kLength, "length"}};
+        {SubmapSplit::kTurns, "turns"},
+        {SubmapSplit::kPings, "pings"},
+        {SubmapSplit::kLength, "length"}};
     return l;
   }
 };
 
 struct SubmapConfig {
   SubmapSplit split = SubmapSplit::kTurns;  ///< turns | pings | length
-  int max_pings = 600;          ///< pings: pings per submap; turns/length: upper bound too
-  double max_length = 260;      ///< [m] longest track of one submap (turns, length)
-  double turn_threshold = 25;   ///< [deg] heading change from the submap start that ends it
-  double max_time_gap = 10;     ///< [s] a gap between pings longer than this ends a submap
-  double min_length = 20;       ///< [m] shorter pieces are merged into the previous submap
-  int min_points = 500;         ///< submaps with fewer valid points are dropped
+  int max_pings = 600;         ///< pings: pings per submap; turns/length: upper bound too
+  double max_length = 260;     ///< [m] longest track of one submap (turns, length)
+  double turn_threshold = 25;  ///< [deg] heading change from the submap start that ends it
+  double max_time_gap = 10;    ///< [s] a gap between pings longer than this ends a submap
+  double min_length = 20;      ///< [m] shorter pieces are merged into the previous submap
+  int min_points = 500;        ///< submaps with fewer valid points are dropped
 };
 
 /// A contiguous range of pings [first_ping, last_ping] (indices into Survey::pings).
@@ -44,9 +46,9 @@ struct SubmapSpan {
 
 struct Submap {
   SubmapSpan span;
-  double anchor_time = 0;                                       ///< [s]
+  double anchor_time = 0;                                            ///< [s]
   Eigen::Isometry3d T_world_submap = Eigen::Isometry3d::Identity();  ///< from the nav used
-  PointCloud cloud;             ///< valid soundings in the submap frame [m]
+  PointCloud cloud;                          ///< valid soundings in the submap frame [m]
   std::vector<std::uint32_t> ping_of_point;  ///< ping index of every point
 };
 
@@ -61,6 +63,7 @@ Submap make_submap(const Survey& survey, const SubmapSpan& span, const std::vect
                    const std::function<bool(const Beam&)>& use_beam = nullptr);
 
 /// World-frame points of a submap placed at T_world_submap.
-std::vector<Eigen::Vector3d> world_points(const Submap& submap, const Eigen::Isometry3d& T_world_submap);
+std::vector<Eigen::Vector3d> world_points(const Submap& submap,
+                                          const Eigen::Isometry3d& T_world_submap);
 
 }  // namespace slam

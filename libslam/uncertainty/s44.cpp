@@ -7,9 +7,11 @@ namespace {
 struct Limits {
   double a, b, thu_const, thu_rel;
 };
-constexpr Limits kLimits[kS44Orders] = {
-    {0.15, 0.0075, 1.0, 0.0}, {0.25, 0.0075, 2.0, 0.0}, {0.5, 0.013, 5.0, 0.05},
-    {0.5, 0.013, 5.0, 0.05},  {1.0, 0.023, 20.0, 0.10}};
+constexpr Limits kLimits[kS44Orders] = {{0.15, 0.0075, 1.0, 0.0},
+                                        {0.25, 0.0075, 2.0, 0.0},
+                                        {0.5, 0.013, 5.0, 0.05},
+                                        {0.5, 0.013, 5.0, 0.05},
+                                        {1.0, 0.023, 20.0, 0.10}};
 }  // namespace
 
 const char* s44_name(S44Order o) {

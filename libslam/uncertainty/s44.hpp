@@ -13,7 +13,8 @@ namespace slam {
 
 enum class S44Order { kExclusive = 0, kSpecial, kOrder1a, kOrder1b, kOrder2, kNone };
 constexpr int kS44Orders = 5;  ///< orders above, kNone excluded
-const char* s44_name(S44Order order);  ///< "exclusive", "special", "order_1a", "order_1b", "order_2", "none"
+const char* s44_name(
+    S44Order order);  ///< "exclusive", "special", "order_1a", "order_1b", "order_2", "none"
 
 double s44_tvu_limit(S44Order order, double depth);  ///< [m] at depth [m]
 double s44_thu_limit(S44Order order, double depth);  ///< [m]

@@ -16,7 +16,7 @@ Eigen::Matrix3d sound_speed_covariance(const Eigen::Vector3d& p, const Uncertain
   const Eigen::Vector3d g(0, -u.z() * R, u.y() * R);  // d p / d theta
   const double cos_theta = std::max(0.05, std::abs(u.z()));
   const double tan_theta = std::sqrt(std::max(0.0, 1 - cos_theta * cos_theta)) / cos_theta;
-  const double s_range = R * c.sound_speed_sigma / c.sound_speed;                // [m]
+  const double s_range = R * c.sound_speed_sigma / c.sound_speed;                  // [m]
   const double s_angle = tan_theta * c.surface_sound_speed_sigma / c.sound_speed;  // [rad]
   C += s_range * s_range * u * u.transpose() + s_angle * s_angle * g * g.transpose();
   return C;
@@ -36,7 +36,8 @@ SoundingUncertainty sounding_uncertainty(const Submap& m, const Survey& survey,
   double var_z_extra = c.water_level_sigma * c.water_level_sigma;  // common vertical terms
   const double var_heave = c.platform == Platform::kShip ? c.heave_sigma * c.heave_sigma : 0.0;
   SoundingUncertainty u;
-  u.thu.resize(n), u.tvu.resize(n), u.var_z_shared.resize(n), u.var_z_own.resize(n), u.var_h.resize(n);
+  u.thu.resize(n), u.tvu.resize(n), u.var_z_shared.resize(n), u.var_z_own.resize(n),
+      u.var_h.resize(n);
   u.var_h_own.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const std::size_t k = m.ping_of_point[i];
@@ -60,7 +61,8 @@ SoundingUncertainty sounding_uncertainty(const Submap& m, const Survey& survey,
     Eigen::Matrix<double, 3, 6> J;
     J.leftCols<3>().setIdentity();
     J.rightCols<3>() << 0, r.z(), -r.y(), -r.z(), 0, r.x(), r.y(), -r.x(), 0;
-    const Eigen::Matrix3d C_shared = J * pose_cov * J.transpose() + R_ws * C_dr_s * R_ws.transpose();
+    const Eigen::Matrix3d C_shared =
+        J * pose_cov * J.transpose() + R_ws * C_dr_s * R_ws.transpose();
     const Eigen::Matrix3d C_own = R_ws * C_own_s * R_ws.transpose();
     const Eigen::Matrix3d C = C_shared + C_own;
     const double vz_shared = C_shared(2, 2) + var_z_extra, vz_own = C_own(2, 2) + var_heave;

@@ -23,18 +23,19 @@ namespace slam {
 /// reckoning: one error for a whole swath) and the part that is independent per sounding
 /// (sonar, sound speed, heave), which the grid needs to combine soundings correctly.
 struct SoundingUncertainty {
-  std::vector<float> thu, tvu;       ///< [m] at 95 %
-  std::vector<float> var_z_shared;   ///< [m^2] pose + dead reckoning since the anchor
-  std::vector<float> var_z_own;      ///< [m^2] sonar, sound speed, heave
-  std::vector<float> var_h;          ///< [m^2] horizontal variance per axis (trace / 2)
-  std::vector<float> var_h_own;      ///< [m^2] its sonar-only part
+  std::vector<float> thu, tvu;      ///< [m] at 95 %
+  std::vector<float> var_z_shared;  ///< [m^2] pose + dead reckoning since the anchor
+  std::vector<float> var_z_own;     ///< [m^2] sonar, sound speed, heave
+  std::vector<float> var_h;         ///< [m^2] horizontal variance per axis (trace / 2)
+  std::vector<float> var_h_own;     ///< [m^2] its sonar-only part
 };
 
 /// Covariance [m^2] of a vehicle-frame sounding p_vehicle (transducer at the origin) from
 /// sound-speed errors, first order: the mean-profile error scales the range (dR = R dc / c),
 /// the error at the transducer steers the beam of a flat array (Snell: d theta = tan(theta)
 /// dc_s / c, theta the beam angle from vertical).
-Eigen::Matrix3d sound_speed_covariance(const Eigen::Vector3d& p_vehicle, const UncertaintyConfig& config);
+Eigen::Matrix3d sound_speed_covariance(const Eigen::Vector3d& p_vehicle,
+                                       const UncertaintyConfig& config);
 
 /// The uncertainty of every sounding of `submap` (built with survey.nav, its ping_of_point
 /// set) placed at T_world_submap whose covariance is `pose_covariance` (posegraph/marginals).

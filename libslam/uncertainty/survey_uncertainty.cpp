@@ -17,14 +17,16 @@ double quantile(std::vector<double> v, double q) {
 }
 double median(std::vector<double> v) { return quantile(std::move(v), 0.5); }
 
-template <class T> double median_of(const std::vector<T>& v) {
+template <class T>
+double median_of(const std::vector<T>& v) {
   return median(std::vector<double>(v.begin(), v.end()));
 }
 
 // The graph of dead reckoning: the same nodes at their DR poses, only the odometry edges.
 PoseGraph dead_reckoning_graph(const PoseGraph& graph, const std::vector<Eigen::Isometry3d>& T_dr) {
   PoseGraph g = graph;
-  for (std::size_t i = 0; i < g.nodes.size() && i < T_dr.size(); ++i) g.nodes[i].T_world_node = T_dr[i];
+  for (std::size_t i = 0; i < g.nodes.size() && i < T_dr.size(); ++i)
+    g.nodes[i].T_world_node = T_dr[i];
   for (PoseGraphEdge& e : g.edges) e.enabled = e.enabled && !e.is_loop;
   return g;
 }
@@ -71,7 +73,8 @@ TruthErrors truth_errors(const Survey& survey, const std::vector<Submap>& submap
       const Eigen::Vector3d p_true = T_gauge_inv * p_raw;
       const Eigen::Vector3d p_est = T_est[s] * p;
       t.h[s][i] = static_cast<float>((p_est - p_true).head<2>().norm());
-      const double z_true = (seabed ? seabed(p_raw.x(), p_raw.y()) : p_raw.z()) + p_true.z() - p_raw.z();
+      const double z_true =
+          (seabed ? seabed(p_raw.x(), p_raw.y()) : p_raw.z()) + p_true.z() - p_raw.z();
       t.v[s][i] = static_cast<float>(std::abs(p_est.z() - z_true));
     }
   }
@@ -102,7 +105,8 @@ Coverage sounding_coverage(const std::vector<SoundingUncertainty>& u, const Trut
 }
 
 // Each cell centre (solution frame) against the true seabed where that point really is.
-Coverage grid_coverage(const UncertaintyGrid& g, const std::function<double(double, double)>& seabed,
+Coverage grid_coverage(const UncertaintyGrid& g,
+                       const std::function<double(double, double)>& seabed,
                        const Eigen::Isometry3d& T_world_gauge) {
   Coverage c;
   std::size_t in_v = 0;
@@ -184,7 +188,8 @@ UncertaintyResult estimate_uncertainty(const Survey& survey, const std::vector<S
   compute_map(r.optimized, survey, submaps, T_opt, in);
   r.computed = true;
   r.message = r.optimized.marginals.message;
-  if (!r.optimized.grid.refused.empty()) r.message += "; no uncertainty grid: " + r.optimized.grid.refused;
+  if (!r.optimized.grid.refused.empty())
+    r.message += "; no uncertainty grid: " + r.optimized.grid.refused;
 
   r.has_truth = survey.nav_truth.has_value() && !survey.nav_truth->empty();
   TruthErrors e_dr, e_opt;
@@ -210,8 +215,10 @@ UncertaintyResult estimate_uncertainty(const Survey& survey, const std::vector<S
     SubmapUncertainty u;
     u.id = submaps[s].span.id;
     u.track_from_start = track;
-    u.thu_dr = median_of(r.dr.soundings[s].thu), u.thu_opt = median_of(r.optimized.soundings[s].thu);
-    u.tvu_dr = median_of(r.dr.soundings[s].tvu), u.tvu_opt = median_of(r.optimized.soundings[s].tvu);
+    u.thu_dr = median_of(r.dr.soundings[s].thu),
+    u.thu_opt = median_of(r.optimized.soundings[s].thu);
+    u.tvu_dr = median_of(r.dr.soundings[s].tvu),
+    u.tvu_opt = median_of(r.optimized.soundings[s].tvu);
     if (r.has_truth) u.h_error_dr = median_of(e_dr.h[s]), u.h_error_opt = median_of(e_opt.h[s]);
     r.per_submap.push_back(u);
   }

@@ -33,9 +33,9 @@ struct Coverage {
 /// One submap: how far along the survey, and its soundings' median bounds, DR and optimised.
 struct SubmapUncertainty {
   int id = 0;
-  double track_from_start = 0;     ///< [m] of dead-reckoned track to the anchor ping
-  double thu_dr = 0, thu_opt = 0;  ///< [m] median THU of its soundings
-  double tvu_dr = 0, tvu_opt = 0;  ///< [m] median TVU
+  double track_from_start = 0;               ///< [m] of dead-reckoned track to the anchor ping
+  double thu_dr = 0, thu_opt = 0;            ///< [m] median THU of its soundings
+  double tvu_dr = 0, tvu_opt = 0;            ///< [m] median TVU
   double h_error_dr = -1, h_error_opt = -1;  ///< [m] median true horizontal error; -1 no truth
 };
 
@@ -50,30 +50,29 @@ struct MapUncertainty {
 
 struct UncertaintyResult {
   bool computed = false;
-  std::string message;             ///< why not computed, or a caveat (rank-deficient graph)
+  std::string message;  ///< why not computed, or a caveat (rank-deficient graph)
   MapUncertainty dr, optimized;
   bool has_truth = false;
   std::vector<SubmapUncertainty> per_submap;
-  double time_s = 0;               ///< [s]
+  double time_s = 0;  ///< [s]
 };
 
 struct UncertaintyInputs {
-  PoseGraphOptions graph;          ///< the solver's DOF, objective and loss
-  PointNoiseConfig sonar;          ///< range, beam angle, attitude, DR within a submap
+  PoseGraphOptions graph;  ///< the solver's DOF, objective and loss
+  PointNoiseConfig sonar;  ///< range, beam angle, attitude, DR within a submap
   UncertaintyConfig config;
-  double cell_size = 1.0;          ///< [m] the grid (output.dem_cell_size)
-  int num_threads = 1;             ///< submaps in parallel; answers do not depend on it
+  double cell_size = 1.0;  ///< [m] the grid (output.dem_cell_size)
+  int num_threads = 1;     ///< submaps in parallel; answers do not depend on it
 };
 
 /// `graph` is the final pose graph (nodes at the optimised poses, the enabled edges those the
 /// solution kept); T_opt the poses the map is placed at (T_dr when the solution check fell
 /// back to dead reckoning, `solution_used` false: then both maps get the DR uncertainty).
 /// `seabed` (optional) is the true seabed height z(x, y) for the vertical calibration.
-UncertaintyResult estimate_uncertainty(const Survey& survey, const std::vector<Submap>& submaps,
-                                       const PoseGraph& graph,
-                                       const std::vector<Eigen::Isometry3d>& T_dr,
-                                       const std::vector<Eigen::Isometry3d>& T_opt,
-                                       bool solution_used, const UncertaintyInputs& inputs,
-                                       const std::function<double(double, double)>& seabed = nullptr);
+UncertaintyResult estimate_uncertainty(
+    const Survey& survey, const std::vector<Submap>& submaps, const PoseGraph& graph,
+    const std::vector<Eigen::Isometry3d>& T_dr, const std::vector<Eigen::Isometry3d>& T_opt,
+    bool solution_used, const UncertaintyInputs& inputs,
+    const std::function<double(double, double)>& seabed = nullptr);
 
 }  // namespace slam

@@ -17,7 +17,7 @@ template <>
 struct EnumNames<Platform> {
   static const std::vector<std::pair<Platform, const char*>>& list() {
     static const std::vector<std::pair<Platform, const char*>> l = {{Platform::kAuv, "auv"},
-                                                                     {Platform::kShip, "ship"}};
+                                                                    {Platform::kShip, "ship"}};
     return l;
   }
 };
@@ -33,10 +33,11 @@ struct UncertaintyConfig {
   /// offset; ship: tide and draft), a prior on every node's z for the pose covariances: the
   /// odometry factors alone let z walk along the chain, which pressure depth does not.
   double vertical_reference_sigma = 0.01;
-  double water_level_sigma = 0.0;          ///< [m] tide / vertical datum, common to the survey
-  double grid_outlier_gate = 3.0;          ///< [sigma] grid: soundings farther from the cell median are outliers
-  bool write_soundings = true;             ///< soundings.csv (x, y, z, thu, tvu per sounding)
-  bool write_bag = true;                   ///< dem.bag (BAG 2 via GDAL; georeferenced surveys only)
+  double water_level_sigma = 0.0;  ///< [m] tide / vertical datum, common to the survey
+  double grid_outlier_gate =
+      3.0;  ///< [sigma] grid: soundings farther from the cell median are outliers
+  bool write_soundings = true;  ///< soundings.csv (x, y, z, thu, tvu per sounding)
+  bool write_bag = true;        ///< dem.bag (BAG 2 via GDAL; georeferenced surveys only)
 };
 
 /// Throws ConfigError naming the key (prefix "uncertainty.") on a bad value.

@@ -33,7 +33,8 @@ double median_of(std::vector<double>& v) {
 }  // namespace
 
 std::size_t UncertaintyGrid::filled() const {
-  return static_cast<std::size_t>(std::count_if(count.begin(), count.end(), [](int c) { return c > 0; }));
+  return static_cast<std::size_t>(
+      std::count_if(count.begin(), count.end(), [](int c) { return c > 0; }));
 }
 
 long UncertaintyGrid::cell_of(double x, double y) const {
@@ -57,7 +58,8 @@ UncertaintyGrid grid_with_uncertainty(const std::vector<std::vector<Eigen::Vecto
   if (xmin > xmax || !(cell > 0)) return g;
   g.x_min = std::floor(xmin / cell) * cell;
   g.y_max = std::ceil(ymax / cell) * cell;
-  const double w = std::floor((xmax - g.x_min) / cell) + 1, h = std::floor((g.y_max - ymin) / cell) + 1;
+  const double w = std::floor((xmax - g.x_min) / cell) + 1,
+               h = std::floor((g.y_max - ymin) / cell) + 1;
   if (!(w * h <= kMaxDemCells)) {  // dem.tif's writer reports the same grid as the error
     g.refused = "grid of " + fixed(w, 0) + " x " + fixed(h, 0) + " cells exceeds the limit of " +
                 fixed(kMaxDemCells, 0) + " (raise output.dem_cell_size)";
@@ -90,7 +92,8 @@ UncertaintyGrid grid_with_uncertainty(const std::vector<std::vector<Eigen::Vecto
   // Pass 1: gate, weighted mean, and per cell the variance without the slope term plus the
   // groups that the slope term needs (kept in flat arrays, one run per cell).
   std::vector<double> var_no_slope(N, 0.0);
-  std::vector<Eigen::Vector2d> centroid_offset(N, Eigen::Vector2d::Zero());  // weighted, from the centre
+  std::vector<Eigen::Vector2d> centroid_offset(
+      N, Eigen::Vector2d::Zero());  // weighted, from the centre
   std::vector<std::uint32_t> group_start(N + 1, 0);
   std::vector<Group> groups;
   std::vector<double> z, dev;
@@ -123,7 +126,8 @@ UncertaintyGrid grid_with_uncertainty(const std::vector<std::vector<Eigen::Vecto
       W += wi, Wz += wi * zi, Wthu += wi * u.thu[r.index], ++kept;
       Wxy += wi * maps[r.submap][r.index].head<2>();
       own += wi * wi * u.var_z_own[r.index];
-      if (r.submap != current) groups.push_back({}), current = r.submap;  // refs are by submap within a cell
+      if (r.submap != current)
+        groups.push_back({}), current = r.submap;  // refs are by submap within a cell
       Group& gr = groups.back();
       gr.weight += wi;
       gr.v_shared += wi * u.var_z_shared[r.index];

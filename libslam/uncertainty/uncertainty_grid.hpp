@@ -18,19 +18,19 @@ namespace slam {
 
 struct UncertaintyGrid {
   int width = 0, height = 0;
-  double cell_size = 0;             ///< [m]
-  double x_min = 0, y_max = 0;      ///< [m] local frame of the upper-left corner (as dem.tif)
+  double cell_size = 0;         ///< [m]
+  double x_min = 0, y_max = 0;  ///< [m] local frame of the upper-left corner (as dem.tif)
   static constexpr float kNoData = -9999.0f;
-  std::vector<float> depth;         ///< [m, positive down] at the cell centre
-  std::vector<float> uncertainty;   ///< [m] 95 % vertical uncertainty of depth
-  std::vector<float> thu;           ///< [m] 95 % horizontal: weighted mean of the soundings'
-  std::vector<float> stddev;        ///< [m] of the kept soundings about depth
-  std::vector<float> slope;         ///< [m/m] magnitude of the depth gradient (neighbour cells)
-  std::vector<std::int32_t> count;  ///< kept soundings
+  std::vector<float> depth;            ///< [m, positive down] at the cell centre
+  std::vector<float> uncertainty;      ///< [m] 95 % vertical uncertainty of depth
+  std::vector<float> thu;              ///< [m] 95 % horizontal: weighted mean of the soundings'
+  std::vector<float> stddev;           ///< [m] of the kept soundings about depth
+  std::vector<float> slope;            ///< [m/m] magnitude of the depth gradient (neighbour cells)
+  std::vector<std::int32_t> count;     ///< kept soundings
   std::vector<std::int32_t> outliers;  ///< soundings rejected by the gate
-  std::vector<S44Order> order;      ///< best IHO S-44 order met (kNone where empty)
-  std::string refused;              ///< why there is no grid (0 x 0), e.g. too many cells
-  std::size_t filled() const;       ///< cells with a depth
+  std::vector<S44Order> order;         ///< best IHO S-44 order met (kNone where empty)
+  std::string refused;                 ///< why there is no grid (0 x 0), e.g. too many cells
+  std::size_t filled() const;          ///< cells with a depth
   /// Cell of a world point, or -1 outside the grid.
   long cell_of(double x, double y) const;
 };

@@ -20,7 +20,8 @@ TEST(Cli, RunOnBadSurveyFailsAndWritesNothing) {
   TempDir d;
   write_file(d / "nav.csv", "time,x,y,depth,heading\n1,0,0,0,0\n0.5,1,0,0,0\n");
   write_file(d / "pings.csv", "ping,time,beam,along,across,depth\n1,0.7,0,0,1,20\n");
-  const auto r = run_bathyslam("run --survey " + d.path().string() + " --out " + (d / "out").string());
+  const auto r =
+      run_bathyslam("run --survey " + d.path().string() + " --out " + (d / "out").string());
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find("nav.csv:3: time"), std::string::npos) << r.output;
   EXPECT_TRUE(empty_dir(d / "out"));
@@ -39,14 +40,16 @@ TEST(Cli, RunNamesTheUnknownConfigKey) {
 TEST(Cli, UnwritableOutputDirectoryIsReportedBeforeAnyWork) {
   TempDir d;
   write_file(d / "file", "x");
-  const auto r = run_bathyslam("run --survey " + d.path().string() + " --out " + (d / "file" / "sub").string());
+  const auto r = run_bathyslam("run --survey " + d.path().string() + " --out " +
+                               (d / "file" / "sub").string());
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find("cannot create output directory"), std::string::npos) << r.output;
 }
 
 TEST(Cli, MissingSurveyIsNamed) {
   TempDir d;
-  const auto r = run_bathyslam("run --survey " + (d / "nope").string() + " --out " + (d / "out").string());
+  const auto r =
+      run_bathyslam("run --survey " + (d / "nope").string() + " --out " + (d / "out").string());
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find("nope: no such file or directory"), std::string::npos) << r.output;
 }
@@ -55,14 +58,15 @@ TEST(Cli, SimulateThenRunProducesEveryOutput) {
   TempDir d;
   auto r = run_bathyslam("simulate --scene pipeline --seed 2 --out " + (d / "s").string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  r = run_bathyslam("run --survey " + (d / "s").string() + " --config " BATHYSLAM_SOURCE_DIR
-                    "/configs/pipeline.yaml --out " + (d / "o").string());
+  r = run_bathyslam("run --survey " + (d / "s").string() +
+                    " --config " BATHYSLAM_SOURCE_DIR "/configs/pipeline.yaml --out " +
+                    (d / "o").string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("| optimized |"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("QC report: "), std::string::npos) << r.output;
   for (const char* f : {"nav_corrected.csv", "submaps.csv", "pairs.csv", "map.ply", "dem.tif",
-                        "metrics.json", "config.yaml", "report.html", "dem_dr.tif", "consistency.tif",
-                        "consistency_dr.tif", "tracks.csv", "run.json"})
+                        "metrics.json", "config.yaml", "report.html", "dem_dr.tif",
+                        "consistency.tif", "consistency_dr.tif", "tracks.csv", "run.json"})
     EXPECT_TRUE(std::filesystem::exists(d / "o" / f)) << f;
   for (const auto& e : std::filesystem::directory_iterator(d / "o"))
     EXPECT_EQ(e.path().string().find(".tmp-"), std::string::npos) << e.path();
@@ -77,8 +81,10 @@ TEST(Cli, ReportOnADirectoryThatIsNoRunIsNamedAndWritesNothing) {
   write_file(d / "config.yaml", "num_threads: 1\n");
   const auto r = run_bathyslam("report --run " + d.path().string());
   EXPECT_NE(r.exit_code, 0);
-  EXPECT_NE(r.output.find("run.json: missing: not the output directory of a complete `bathyslam run`"),
-            std::string::npos) << r.output;
+  EXPECT_NE(
+      r.output.find("run.json: missing: not the output directory of a complete `bathyslam run`"),
+      std::string::npos)
+      << r.output;
   EXPECT_FALSE(std::filesystem::exists(d / "report.html"));
   const auto none = run_bathyslam("report --run " + (d / "nope").string());
   EXPECT_NE(none.exit_code, 0);
@@ -91,15 +97,19 @@ namespace {
 
 TEST(Cli, EvaluateScoresANavigationAndRejectsAMismatchedOne) {
   TempDir d;
-  ASSERT_EQ(run_bathyslam("simulate --scene pockmarks --seed 4 --out " + (d / "s").string()).exit_code, 0);
+  ASSERT_EQ(
+      run_bathyslam("simulate --scene pockmarks --seed 4 --out " + (d / "s").string()).exit_code,
+      0);
   auto r = run_bathyslam("evaluate --survey " + (d / "s").string() + " --nav " +
                          (d / "s" / "nav_truth.csv").string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   // Scoring the true navigation: its row has zero ATE.
   EXPECT_NE(r.output.find("| evaluated | "), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("| 0.0000 | 0.0000 |"), std::string::npos) << r.output;
-  write_file(d / "short.csv", "time,x,y,depth,heading\n1767225600,0,0,40,90\n1767225601,1,0,40,90\n");
-  r = run_bathyslam("evaluate --survey " + (d / "s").string() + " --nav " + (d / "short.csv").string());
+  write_file(d / "short.csv",
+             "time,x,y,depth,heading\n1767225600,0,0,40,90\n1767225601,1,0,40,90\n");
+  r = run_bathyslam("evaluate --survey " + (d / "s").string() + " --nav " +
+                    (d / "short.csv").string());
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find("short.csv: has 2 rows"), std::string::npos) << r.output;
 }
@@ -109,9 +119,13 @@ TEST(Cli, EvaluateScoresANavigationAndRejectsAMismatchedOne) {
 // stage alone, and the true navigation still scores zero ATE.
 TEST(Cli, EvaluateAppliesTheConfiguredFilters) {
   TempDir d;
-  ASSERT_EQ(run_bathyslam("simulate --scene pockmarks --seed 4 --noise noisy --out " + (d / "s").string()).exit_code, 0);
+  ASSERT_EQ(
+      run_bathyslam("simulate --scene pockmarks --seed 4 --noise noisy --out " + (d / "s").string())
+          .exit_code,
+      0);
   const auto consistency_of_dr = [&](const std::string& order) {
-    const auto r = run_bathyslam("evaluate --survey " + (d / "s").string() + " --set \"filters.order=" + order + "\"");
+    const auto r = run_bathyslam("evaluate --survey " + (d / "s").string() +
+                                 " --set \"filters.order=" + order + "\"");
     EXPECT_EQ(r.exit_code, 0) << r.output;
     const auto at = r.output.find("| dead reckoning | ");
     EXPECT_NE(at, std::string::npos) << r.output;
@@ -121,7 +135,8 @@ TEST(Cli, EvaluateAppliesTheConfiguredFilters) {
   const double chain = consistency_of_dr("[gates, spike, sor, time]");
   EXPECT_GT(spike_only, 0);
   EXPECT_LT(chain, 0.95 * spike_only) << "spike only " << spike_only << ", chain " << chain;
-  const auto bad = run_bathyslam("evaluate --survey " + (d / "s").string() + " --set \"filters.order=[gates, fft]\"");
+  const auto bad = run_bathyslam("evaluate --survey " + (d / "s").string() +
+                                 " --set \"filters.order=[gates, fft]\"");
   EXPECT_NE(bad.exit_code, 0);
   EXPECT_NE(bad.output.find("filters.order"), std::string::npos) << bad.output;
 }

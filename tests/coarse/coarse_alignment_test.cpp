@@ -1,6 +1,8 @@
 // Coarse alignment on simulated submap pairs with known truth: a large offset (tens of
 // metres, 10-15 deg) of the prediction is recovered to within the fine registration's
 // basin, featureless seabed is reported as a failure, and bad input never crashes.
+#include "coarse/coarse_alignment.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,7 +11,6 @@
 #include <map>
 #include <random>
 
-#include "coarse/coarse_alignment.hpp"
 #include "coarse/landmarks.hpp"
 #include "config/config_yaml.hpp"
 #include "overlap/footprint.hpp"
@@ -54,8 +55,8 @@ const SceneData& scene(const std::string& name) {
     if (p.overlap < 0.3) continue;
     const Eigen::Isometry3d T = d.set.truth_submaps[p.target].T_world_submap.inverse() *
                                 d.set.truth_submaps[p.source].T_world_submap;
-    d.pairs.push_back({&d.set.submaps[p.target].cloud, &d.set.submaps[p.source].cloud, T,
-                       p.target, p.source, p.overlap});
+    d.pairs.push_back({&d.set.submaps[p.target].cloud, &d.set.submaps[p.source].cloud, T, p.target,
+                       p.source, p.overlap});
   }
   return d;
 }
@@ -111,10 +112,10 @@ TEST_P(CoarseRecovery, LargeOffsetWithinBasinOrReportedFailure) {
     const Eigen::Isometry3d T_init = perturbed(c, shifts[tried], yaws[tried]);
     const CoarseResult r = coarse_align(*c.target, *c.source, T_init, cfg);
     const auto [et, er] = error(c.T_true, r.T_target_source);
-    std::cout << GetParam().scene << " " << enum_name(r.method) << " pair " << c.a << "-" << c.b << " overlap "
-              << c.overlap << ": " << (r.success ? "ok" : r.failure) << ", error " << et << " m "
-              << er << " deg, score " << r.score << " ambiguity " << r.ambiguity << ", "
-              << r.time_s << " s\n";
+    std::cout << GetParam().scene << " " << enum_name(r.method) << " pair " << c.a << "-" << c.b
+              << " overlap " << c.overlap << ": " << (r.success ? "ok" : r.failure) << ", error "
+              << et << " m " << er << " deg, score " << r.score << " ambiguity " << r.ambiguity
+              << ", " << r.time_s << " s\n";
     if (!r.success) {
       EXPECT_TRUE(r.T_target_source.isApprox(T_init)) << "a failure returns the prediction";
       continue;
@@ -133,9 +134,9 @@ INSTANTIATE_TEST_SUITE_P(
     // pockmarks 3 (was 4): the stricter distinctness (refined hypotheses, plateau) calls
     // two 30-40 m / 8-15 deg cases ambiguous; on real large-drift pairs it removed every
     // wrong answer but one (large_drift_pairs_test.cpp).
-    ::testing::Values(Case{"pockmarks", "heightfield", 3, 2.5}, Case{"pockmarks", "landmark", 0, 2.5},
-                      Case{"pockmarks", "auto", 3, 2.5}, Case{"pipeline", "heightfield", 3, 4.0},
-                      Case{"pipeline", "auto", 3, 4.0}),
+    ::testing::Values(Case{"pockmarks", "heightfield", 3, 2.5},
+                      Case{"pockmarks", "landmark", 0, 2.5}, Case{"pockmarks", "auto", 3, 2.5},
+                      Case{"pipeline", "heightfield", 3, 4.0}, Case{"pipeline", "auto", 3, 4.0}),
     [](const auto& info) { return std::string(info.param.scene) + "_" + info.param.method; });
 
 // A swath over a plane with 5 cm noise: nothing to align on.
@@ -145,7 +146,8 @@ PointCloud flat_swath(double x0, double y0, double yaw, std::uint64_t seed) {
   PointCloud c;
   for (double u = -120; u <= 120; u += 0.7)
     for (double v = -40; v <= 40; v += 0.7) {
-      const double x = x0 + std::cos(yaw) * u - std::sin(yaw) * v, y = y0 + std::sin(yaw) * u + std::cos(yaw) * v;
+      const double x = x0 + std::cos(yaw) * u - std::sin(yaw) * v,
+                   y = y0 + std::sin(yaw) * u + std::cos(yaw) * v;
       c.points.emplace_back(x, y, -40 + 0.01 * x + noise(rng));
     }
   return c;
@@ -245,7 +247,8 @@ PointCloud swath(const std::function<double(double, double)>& h, double x0, doub
   std::normal_distribution<double> noise(0, 0.02);
   PointCloud c;
   for (double u = -100; u <= 100; u += 0.7)
-    for (double v = -40; v <= 40; v += 0.7) c.points.emplace_back(u, v, h(x0 + u, y0 + v) + noise(rng));
+    for (double v = -40; v <= 40; v += 0.7)
+      c.points.emplace_back(u, v, h(x0 + u, y0 + v) + noise(rng));
   return c;
 }
 
@@ -259,7 +262,8 @@ double bumps(double x, double y) {
     return c;
   }();
   double z = -40;
-  for (const auto& c : centres) z += 0.8 * std::exp(-((x - c.x()) * (x - c.x()) + (y - c.y()) * (y - c.y())) / (c.z() * c.z()));
+  for (const auto& c : centres)
+    z += 0.8 * std::exp(-((x - c.x()) * (x - c.x()) + (y - c.y()) * (y - c.y())) / (c.z() * c.z()));
   return z;
 }
 
@@ -270,7 +274,8 @@ TEST(CoarseAmbiguity, UniqueSeabedIsAnswered) {
   // Control for the two tests below: same grid, same search, a correct answer.
   const PointCloud target = swath(bumps, 0, 0, 1), source = swath(bumps, 20, 10, 2);
   const Eigen::Isometry3d T_true = make_pose(20, 10, 0, 0, 0, 0);
-  const CoarseResult r = coarse_align(target, source, make_pose(0, 0, 0, 0, 0, 0), config("heightfield"));
+  const CoarseResult r =
+      coarse_align(target, source, make_pose(0, 0, 0, 0, 0, 0), config("heightfield"));
   ASSERT_TRUE(r.success) << r.failure;
   EXPECT_LT((T_true.inverse() * r.T_target_source).translation().head<2>().norm(), 1.0);
 }
@@ -279,7 +284,8 @@ TEST(CoarseAmbiguity, StraightRidgeIsAmbiguousNotAnAnswer) {
   // Source 25 m further along the pipe, prediction at zero: every along-line shift fits
   // equally; the across-line one is sharp. No along-line answer may be claimed.
   const PointCloud target = swath(pipe_along_x, 0, 0, 1), source = swath(pipe_along_x, 25, 0, 2);
-  const CoarseResult r = coarse_align(target, source, make_pose(0, 3, 0, 0, 0, 0), config("heightfield"));
+  const CoarseResult r =
+      coarse_align(target, source, make_pose(0, 3, 0, 0, 0, 0), config("heightfield"));
   EXPECT_FALSE(r.success);
   EXPECT_NE(r.failure.find("ambiguous"), std::string::npos) << r.failure;
   EXPECT_TRUE(r.T_target_source.isApprox(make_pose(0, 3, 0, 0, 0, 0)));
@@ -289,14 +295,16 @@ TEST(CoarseAmbiguity, AnswerAtTheWindowEdgeIsAFailure) {
   // The truth lies 50 m away, outside the 45 m window: the best in-window score sits at
   // the edge, still rising; it must not be reported as an answer.
   const PointCloud target = swath(bumps, 0, 0, 1), source = swath(bumps, 50, 0, 2);
-  const CoarseResult r = coarse_align(target, source, make_pose(0, 0, 0, 0, 0, 0), config("heightfield"));
-  if (r.success)
-    ADD_FAILURE() << "answered " << r.shift << " m (window 45 m, truth 50 m)";
+  const CoarseResult r =
+      coarse_align(target, source, make_pose(0, 0, 0, 0, 0, 0), config("heightfield"));
+  if (r.success) ADD_FAILURE() << "answered " << r.shift << " m (window 45 m, truth 50 m)";
   CoarseConfig off = config("heightfield");
   off.reject_window_edge = false;
   const CoarseResult o = coarse_align(target, source, make_pose(0, 0, 0, 0, 0, 0), off);
   std::cout << "window edge: with the check " << (r.success ? "answered" : r.failure)
-            << "; without: " << (o.success ? "answered, shift " + std::to_string(o.shift) + " m" : o.failure) << "\n";
+            << "; without: "
+            << (o.success ? "answered, shift " + std::to_string(o.shift) + " m" : o.failure)
+            << "\n";
 }
 
 }  // namespace

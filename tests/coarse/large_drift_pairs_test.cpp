@@ -42,7 +42,8 @@ TEST_P(LargeDriftPairs, NoWrongAnswerFromTheDeadReckoningPrediction) {
   const SubmapSet set = build_submaps(sim.survey, cfg);
   std::vector<Footprint> dr, truth;
   for (std::size_t i = 0; i < set.submaps.size(); ++i) {
-    dr.push_back(make_footprint(world_points(set.submaps[i], set.submaps[i].T_world_submap), cfg.overlap));
+    dr.push_back(
+        make_footprint(world_points(set.submaps[i], set.submaps[i].T_world_submap), cfg.overlap));
     const Submap& t = set.truth_submaps[i];
     truth.push_back(make_footprint(world_points(t, t.T_world_submap), cfg.overlap));
   }
@@ -51,23 +52,26 @@ TEST_P(LargeDriftPairs, NoWrongAnswerFromTheDeadReckoningPrediction) {
   int wrong = 0, answered = 0, overlapping = 0, tried = 0;
   for (std::size_t a = 0; a < set.submaps.size(); ++a)
     for (std::size_t b = a + 1; b < set.submaps.size(); ++b) {
-      const double smaller = static_cast<double>(std::min(truth[a].cells.size(), truth[b].cells.size()));
+      const double smaller =
+          static_cast<double>(std::min(truth[a].cells.size(), truth[b].cells.size()));
       const double true_overlap = shared_cells(truth[a], truth[b]) / std::max(1.0, smaller);
       const double dr_overlap = shared_cells(dr[a], dr[b]) / std::max(1.0, smaller);
       if (true_overlap < 0.02 && dr_overlap < 0.02) continue;  // a candidate in no sense
       ++tried;
-      const Eigen::Isometry3d T_init = set.submaps[a].T_world_submap.inverse() * set.submaps[b].T_world_submap;
+      const Eigen::Isometry3d T_init =
+          set.submaps[a].T_world_submap.inverse() * set.submaps[b].T_world_submap;
       const Eigen::Isometry3d T_true =
           set.truth_submaps[a].T_world_submap.inverse() * set.truth_submaps[b].T_world_submap;
-      const CoarseResult r = coarse_align(set.submaps[a].cloud, set.submaps[b].cloud, T_init, coarse);
+      const CoarseResult r =
+          coarse_align(set.submaps[a].cloud, set.submaps[b].cloud, T_init, coarse);
       const Eigen::Isometry3d E = T_true.inverse() * r.T_target_source;
       const double et = E.translation().head<2>().norm();
       const double er = rad2deg(Eigen::AngleAxisd(E.linear()).angle());
       const double start = (T_true.inverse() * T_init).translation().head<2>().norm();
-      std::cout << sc.scene << " " << a << "-" << b << " true overlap " << true_overlap << ", start "
-                << start << " m: " << (r.success ? "ok" : r.failure) << ", error " << et << " m " << er
-                << " deg (score " << r.score << ", ambiguity " << r.ambiguity << ", overlap "
-                << r.overlap << ")\n";
+      std::cout << sc.scene << " " << a << "-" << b << " true overlap " << true_overlap
+                << ", start " << start << " m: " << (r.success ? "ok" : r.failure) << ", error "
+                << et << " m " << er << " deg (score " << r.score << ", ambiguity " << r.ambiguity
+                << ", overlap " << r.overlap << ")\n";
       if (true_overlap >= 0.3) ++overlapping;
       if (!r.success) continue;
       // Wrong: far outside the fine registration's basin (a few metres on this seabed).
@@ -97,7 +101,8 @@ struct PresetScene {
 };
 PresetScene pockmarks_large_drift_scene() {
   PresetScene s;
-  s.cfg = load_pipeline_config(std::string(BATHYSLAM_SOURCE_DIR) + "/configs/pockmarks-large-drift.yaml");
+  s.cfg = load_pipeline_config(std::string(BATHYSLAM_SOURCE_DIR) +
+                               "/configs/pockmarks-large-drift.yaml");
   s.set = build_submaps(simulate(SimulationConfig()).survey, s.cfg);
   for (const Submap& t : s.set.truth_submaps)
     s.truth.push_back(make_footprint(world_points(t, t.T_world_submap), s.cfg.overlap));
@@ -123,15 +128,17 @@ TEST(PairRegistration, CoarseOnlyWhenThePredictionFails) {
   int recovered = 0;
   for (std::size_t k = 0; k < 2; ++k) {
     const SubmapPair& p = pairs[k];
-    const Eigen::Isometry3d T_true =
-        set.truth_submaps[p.target].T_world_submap.inverse() * set.truth_submaps[p.source].T_world_submap;
+    const Eigen::Isometry3d T_true = set.truth_submaps[p.target].T_world_submap.inverse() *
+                                     set.truth_submaps[p.source].T_world_submap;
     const PairReport near = register_pair(set, p, T_true, p.overlap, cfg);
     EXPECT_TRUE(near.accepted) << near.verdict;
-    EXPECT_EQ(near.coarse.method, CoarseMethod::kNone) << "a good prediction needs no coarse search";
+    EXPECT_EQ(near.coarse.method, CoarseMethod::kNone)
+        << "a good prediction needs no coarse search";
     Eigen::Isometry3d far = T_true;
     far.pretranslate(Eigen::Vector3d(22, -20, 0));
     const PairReport r = register_pair(set, p, far, p.overlap, cfg);
-    EXPECT_NE(r.coarse.method, CoarseMethod::kNone) << "a failed prediction must try the coarse search";
+    EXPECT_NE(r.coarse.method, CoarseMethod::kNone)
+        << "a failed prediction must try the coarse search";
     if (r.accepted) {
       EXPECT_LT(r.truth_translation_error, 2.0);
       recovered += r.coarse.success;
@@ -139,7 +146,6 @@ TEST(PairRegistration, CoarseOnlyWhenThePredictionFails) {
   }
   EXPECT_GE(recovered, 1);
 }
-
 
 // After a coarse move the prediction's overlap says nothing: a coarse-started registration
 // must show the full validation.min_inlier_ratio of the source (at full scale wrong coarse
@@ -156,8 +162,8 @@ TEST(PairRegistration, CoarseAnswersNeedTheFullInlierRatio) {
   int coarse_tried = 0, below = 0;
   for (const SubmapPair& p : find_overlapping_pairs(truth, loose)) {
     if (p.overlap > 0.3) continue;
-    const Eigen::Isometry3d T_true =
-        set.truth_submaps[p.target].T_world_submap.inverse() * set.truth_submaps[p.source].T_world_submap;
+    const Eigen::Isometry3d T_true = set.truth_submaps[p.target].T_world_submap.inverse() *
+                                     set.truth_submaps[p.source].T_world_submap;
     Eigen::Isometry3d far = T_true;
     far.pretranslate(Eigen::Vector3d(-18, 20, 0));
     const PairReport r = register_pair(set, p, far, p.overlap, cfg);
@@ -165,7 +171,8 @@ TEST(PairRegistration, CoarseAnswersNeedTheFullInlierRatio) {
     ++coarse_tried;
     below += r.registration.inlier_ratio < cfg.validation.min_inlier_ratio;
     if (r.registration.inlier_ratio < cfg.validation.min_inlier_ratio) {
-      EXPECT_FALSE(r.accepted) << p.target << "-" << p.source << " inliers " << r.registration.inlier_ratio;
+      EXPECT_FALSE(r.accepted) << p.target << "-" << p.source << " inliers "
+                               << r.registration.inlier_ratio;
     }
     if (r.accepted) {
       EXPECT_LT(r.truth_translation_error, 2.0) << p.target << "-" << p.source;

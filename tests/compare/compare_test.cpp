@@ -80,7 +80,8 @@ TEST(Compare, GicpBeatsDeadReckoningOnTruthAndConsistency) {
   const std::string csv = comparison_csv(r);
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 4);
   const std::string pairs = comparison_pairs_csv(r);
-  EXPECT_EQ(std::count(pairs.begin(), pairs.end(), '\n'), 1 + 3 * static_cast<long>(r.pairs.size()));
+  EXPECT_EQ(std::count(pairs.begin(), pairs.end(), '\n'),
+            1 + 3 * static_cast<long>(r.pairs.size()));
 }
 
 TEST(Compare, UnknownMethodIsAConfigErrorNamingIt) {
@@ -106,13 +107,14 @@ TEST(Compare, CommandWritesTheTablesOrNothing) {
   EXPECT_NE(bad.exit_code, 0);
   EXPECT_NE(bad.output.find("'nope'"), std::string::npos) << bad.output;
   EXPECT_FALSE(std::filesystem::exists(d / "bad"));
-  const auto ok = slam_test::run_bathyslam(base + (d / "ok").string() +
-                                           " --methods point-to-plane --set validation.basin_offset=0");
+  const auto ok = slam_test::run_bathyslam(
+      base + (d / "ok").string() + " --methods point-to-plane --set validation.basin_offset=0");
   ASSERT_EQ(ok.exit_code, 0) << ok.output;
   EXPECT_NE(ok.output.find("| point-to-plane |"), std::string::npos) << ok.output;
   for (const char* f : {"compare.md", "compare.csv", "compare_pairs.csv"})
     EXPECT_TRUE(std::filesystem::is_regular_file(d / "ok" / f)) << f;
-  EXPECT_NE(slam_test::read_file(d / "ok" / "compare.md").find("| initial (DR) |"), std::string::npos);
+  EXPECT_NE(slam_test::read_file(d / "ok" / "compare.md").find("| initial (DR) |"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -37,8 +37,8 @@ TEST(Config, ShippedConfigsLoad) {
 TEST(Config, ReadsValuesAndOverrides) {
   TempDir d;
   write_file(d / "c.yaml", "registration:\n  method: icp\n  max_iterations: 7\ngraph:\n  dof: 6\n");
-  const PipelineConfig c = load_pipeline_config(d / "c.yaml", {"registration.max_iterations=9",
-                                                               "submaps.split=pings"});
+  const PipelineConfig c =
+      load_pipeline_config(d / "c.yaml", {"registration.max_iterations=9", "submaps.split=pings"});
   EXPECT_EQ(c.registration.method, RegistrationMethod::kIcp);
   EXPECT_EQ(c.registration.max_iterations, 9);
   EXPECT_EQ(c.submaps.split, SubmapSplit::kPings);
@@ -102,7 +102,8 @@ std::set<std::string> documented_keys(const std::string& text) {
     if (line.empty() || line[0] != '|') in_table = false;
     if (!in_table) {
       std::smatch m;
-      if (!section.empty() && std::regex_search(line, m, std::regex("^`(" + section + "\\.[a-z0-9_]+)`")))
+      if (!section.empty() &&
+          std::regex_search(line, m, std::regex("^`(" + section + "\\.[a-z0-9_]+)`")))
         block = m[1];
       continue;
     }
@@ -126,12 +127,15 @@ TEST(Config, DocumentationListsExactlyTheKeysTheLoaderKnows) {
   const std::vector<std::string> known_list = pipeline_config_keys();
   const std::set<std::string> known(known_list.begin(), known_list.end());
   EXPECT_GT(known.size(), 150u);
-  for (const std::string& k : known) EXPECT_TRUE(documented.count(k)) << k << " is not in docs/configuration.md";
-  for (const std::string& k : documented) EXPECT_TRUE(known.count(k)) << k << " is documented but not read";
+  for (const std::string& k : known)
+    EXPECT_TRUE(documented.count(k)) << k << " is not in docs/configuration.md";
+  for (const std::string& k : documented)
+    EXPECT_TRUE(known.count(k)) << k << " is documented but not read";
   // Every key round-trips through the loader (so the list is the loader's, not a copy).
   for (const std::string& k : known_list)
-    EXPECT_NE(pipeline_config_yaml(load_pipeline_config("", {})).find(k.substr(k.rfind('.') + 1) + ":"),
-              std::string::npos)
+    EXPECT_NE(
+        pipeline_config_yaml(load_pipeline_config("", {})).find(k.substr(k.rfind('.') + 1) + ":"),
+        std::string::npos)
         << k;
 }
 

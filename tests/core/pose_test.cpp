@@ -1,6 +1,7 @@
+#include "core/pose.hpp"
+
 #include <gtest/gtest.h>
 
-#include "core/pose.hpp"
 #include "core/survey.hpp"
 
 namespace slam {
@@ -10,8 +11,8 @@ TEST(Pose, HeadingYawRoundTrip) {
   for (double h : {0.0, 45.0, 90.0, 179.0, 181.0, 270.0, 359.5}) {
     EXPECT_NEAR(yaw_to_heading(heading_to_yaw(h)), h, 1e-9) << h;
   }
-  EXPECT_NEAR(heading_to_yaw(0), kPi / 2, 1e-12);   // north is +y
-  EXPECT_NEAR(heading_to_yaw(90), 0, 1e-12);        // east is +x
+  EXPECT_NEAR(heading_to_yaw(0), kPi / 2, 1e-12);  // north is +y
+  EXPECT_NEAR(heading_to_yaw(90), 0, 1e-12);       // east is +x
 }
 
 TEST(Pose, SoundingFollowsTheInterchangeFormula) {

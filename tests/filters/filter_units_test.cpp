@@ -162,8 +162,8 @@ TEST(FiltersConfig, BadValuesNameTheKey) {
 }
 
 TEST(FiltersConfig, ReadsTheOrderAndRoundTrips) {
-  const PipelineConfig c =
-      load_pipeline_config("", {"filters.order=[gates, spike, sor, time, mls]", "filters.sor.k=12"});
+  const PipelineConfig c = load_pipeline_config(
+      "", {"filters.order=[gates, spike, sor, time, mls]", "filters.sor.k=12"});
   EXPECT_EQ(c.filters.order, (std::vector<std::string>{"gates", "spike", "sor", "time", "mls"}));
   EXPECT_EQ(c.filters.sor.k, 12);
   const PipelineConfig d = load_pipeline_config("", {});

@@ -55,7 +55,8 @@ std::vector<bool> chain_mask(const LabelledCloud& c, const FiltersConfig& cfg) {
     // The gates act on beams: applied here the same way the submap builder does.
     no_gates.order.erase(no_gates.order.begin());
     std::vector<bool> pass(c.cloud.size());
-    for (std::size_t i = 0; i < pass.size(); ++i) pass[i] = beam_passes_gates(*c.beam[i], cfg.gates);
+    for (std::size_t i = 0; i < pass.size(); ++i)
+      pass[i] = beam_passes_gates(*c.beam[i], cfg.gates);
     gated = apply_mask(pass, m.cloud, &m.ping_of_point);
     apply_mask(pass, idx.cloud, &idx.ping_of_point);
   }
@@ -92,7 +93,8 @@ std::vector<Case> cases() {
       {"gates (sonar flags)",
        [](const LabelledCloud& c) { return chain_mask(c, chain({"gates"})); }, 0.99, 0.15, 0.15},
       {"spike (median/MAD)",
-       [](const LabelledCloud& c) { return spike_mask(c.cloud, SpikeFilterConfig{}); }, 0.95, 0.4, 0.4},
+       [](const LabelledCloud& c) { return spike_mask(c.cloud, SpikeFilterConfig{}); }, 0.95, 0.4,
+       0.4},
       {"sor",
        [](const LabelledCloud& c) {
          return statistical_outlier_mask(c.cloud, StatisticalOutlierConfig{}, 2);
@@ -104,7 +106,9 @@ std::vector<Case> cases() {
        },
        0.85, 0.95, 0.95},
       {"chain gates,spike,sor,time",
-       [](const LabelledCloud& c) { return chain_mask(c, chain({"gates", "spike", "sor", "time"})); },
+       [](const LabelledCloud& c) {
+         return chain_mask(c, chain({"gates", "spike", "sor", "time"}));
+       },
        0.85, 0.99, 0.99},
   };
 }
@@ -121,7 +125,8 @@ TEST_P(SpikeRemoval, PrecisionAndRecallAgainstTheLabels) {
     score.print(k.name);
     EXPECT_GT(score.outliers, 100u);
     EXPECT_GE(score.precision(), k.min_precision) << k.name;
-    EXPECT_GE(score.recall(), noise == "noisy" ? k.min_recall_noisy : k.min_recall_default) << k.name;
+    EXPECT_GE(score.recall(), noise == "noisy" ? k.min_recall_noisy : k.min_recall_default)
+        << k.name;
     EXPECT_LE(score.seabed_loss(), 0.01) << k.name;
   }
 }
@@ -150,8 +155,8 @@ TEST_P(SpikeRemoval, TheChainDoesNotEatPipelinesOrPockmarkRims) {
     }
   }
   const double loss = static_cast<double>(near_removed) / near;
-  std::printf("%s, %s: %zu seabed soundings within 2 m of features, %.4f %% removed\n", name.c_str(),
-              noise.c_str(), near, 100 * loss);
+  std::printf("%s, %s: %zu seabed soundings within 2 m of features, %.4f %% removed\n",
+              name.c_str(), noise.c_str(), near, 100 * loss);
   EXPECT_GT(near, 1000u);
   EXPECT_LT(loss, 0.01);
 }

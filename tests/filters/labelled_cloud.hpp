@@ -17,10 +17,10 @@
 namespace slam::test {
 
 struct LabelledCloud {
-  PointCloud cloud;                     ///< submap frame
-  std::vector<std::uint32_t> ping;      ///< ping index per point
-  std::vector<char> label;              ///< 0 seabed, 1 spike, 2 clutter
-  std::vector<const Beam*> beam;        ///< the beam of every point
+  PointCloud cloud;                 ///< submap frame
+  std::vector<std::uint32_t> ping;  ///< ping index per point
+  std::vector<char> label;          ///< 0 seabed, 1 spike, 2 clutter
+  std::vector<const Beam*> beam;    ///< the beam of every point
   Eigen::Isometry3d T_world_submap = Eigen::Isometry3d::Identity();
 };
 
@@ -33,7 +33,8 @@ inline std::vector<LabelledCloud> labelled_submaps(const SimulatedSurvey& sim) {
     c.T_world_submap = vehicle_pose(interpolate_nav(nav, s.pings[span.anchor_ping].time));
     const Eigen::Isometry3d T_submap_world = c.T_world_submap.inverse();
     for (std::size_t i = span.first_ping; i <= span.last_ping; ++i) {
-      const Eigen::Isometry3d T = T_submap_world * vehicle_pose(interpolate_nav(nav, s.pings[i].time));
+      const Eigen::Isometry3d T =
+          T_submap_world * vehicle_pose(interpolate_nav(nav, s.pings[i].time));
       for (std::size_t j = 0; j < s.pings[i].beams.size(); ++j) {
         const Beam& b = s.pings[i].beams[j];
         if (!beam_has_value(b)) continue;
@@ -62,15 +63,16 @@ struct Score {
     }
   }
   void print(const std::string& name) const {
-    std::printf("| %-26s | %8zu | %8zu | %7.4f | %7.4f | %8.5f |\n", name.c_str(), outliers, removed,
-                precision(), recall(), seabed_loss());
+    std::printf("| %-26s | %8zu | %8zu | %7.4f | %7.4f | %8.5f |\n", name.c_str(), outliers,
+                removed, precision(), recall(), seabed_loss());
   }
 };
 
 /// Horizontal distance [m] of (x, y) to the nearest pipeline axis or pockmark rim.
 inline double distance_to_feature(const Terrain& t, double x, double y) {
   double d = 1e9;
-  for (const Pockmark& p : t.pockmarks) d = std::min(d, std::abs(std::hypot(x - p.x, y - p.y) - p.radius));
+  for (const Pockmark& p : t.pockmarks)
+    d = std::min(d, std::abs(std::hypot(x - p.x, y - p.y) - p.radius));
   for (const Pipeline& p : t.pipelines) {
     const Eigen::Vector2d a(p.x0, p.y0), b(p.x1, p.y1), q(x, y);
     const double s = std::clamp((q - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);

@@ -37,7 +37,8 @@ MlsOutcome run_mls(const std::string& scene_name, const MlsConfig& cfg) {
     const std::vector<Eigen::Vector3d> raw = c.cloud.points;
     mls_smooth(c.cloud, cfg, 2);
     for (std::size_t i = 0; i < raw.size(); ++i) {
-      const Eigen::Vector3d w0 = c.T_world_submap * raw[i], w1 = c.T_world_submap * c.cloud.points[i];
+      const Eigen::Vector3d w0 = c.T_world_submap * raw[i],
+                            w1 = c.T_world_submap * c.cloud.points[i];
       const double e0 = w0.z() - sim.terrain.height(w0.x(), w0.y());
       const double e1 = w1.z() - sim.terrain.height(w1.x(), w1.y());
       o.before.add(e0), o.after.add(e1);
@@ -66,10 +67,11 @@ TEST(Mls, MovesSeabedLessThanItsNoiseAndTowardsTheTruth) {
 
 TEST(Mls, DoesNotFlattenThePipeline) {
   const MlsOutcome o = run_mls("pipeline", MlsConfig{});
-  std::printf("pipeline: height error RMS %.4f -> %.4f m; crest (%zu soundings): mean %.4f -> %.4f m, "
-              "RMS %.4f -> %.4f m; mean shift %.4f m\n",
-              o.before.rms(), o.after.rms(), o.crest_before.n, o.crest_before.mean(),
-              o.crest_after.mean(), o.crest_before.rms(), o.crest_after.rms(), o.mean_shift);
+  std::printf(
+      "pipeline: height error RMS %.4f -> %.4f m; crest (%zu soundings): mean %.4f -> %.4f m, "
+      "RMS %.4f -> %.4f m; mean shift %.4f m\n",
+      o.before.rms(), o.after.rms(), o.crest_before.n, o.crest_before.mean(), o.crest_after.mean(),
+      o.crest_before.rms(), o.crest_after.rms(), o.mean_shift);
   ASSERT_GT(o.crest_before.n, 200u);
   EXPECT_LT(o.mean_shift, o.before.rms());
   EXPECT_LT(o.after.rms(), o.before.rms());

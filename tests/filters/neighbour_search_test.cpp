@@ -114,7 +114,8 @@ TEST(NeighbourSearch, GridAndKdTreeAgreeOnANoisySubmapForAnyThreadCount) {
   const MlsResult rb = mls_smooth(b, MlsConfig{}, 2, NeighbourSearch::kdtree);
   EXPECT_EQ(ra.moved, rb.moved);
   EXPECT_GT(ra.moved, c.cloud.size() / 2);
-  for (std::size_t i = 0; i < a.size(); ++i) ASSERT_LT((a.points[i] - b.points[i]).norm(), 1e-9) << i;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    ASSERT_LT((a.points[i] - b.points[i]).norm(), 1e-9) << i;
 }
 
 }  // namespace

@@ -141,7 +141,8 @@ TEST(HostileVendor, ImplausibleTimesDepthAndAcrossDistanceAreDroppedWithOffsets)
     return std::size_t{v};
   };
   const std::size_t body = clean.pings[2].offset + 24, pinfo = u16(body);
-  const std::size_t rx = pinfo + u16(body + pinfo) + u16(body + pinfo + 92) * u16(body + pinfo + 94);
+  const std::size_t rx =
+      pinfo + u16(body + pinfo) + u16(body + pinfo + 92) * u16(body + pinfo + 94);
   const std::size_t snd = rx + u16(body + rx) + u16(body + rx + 28) * u16(body + rx + 30);
   const float far = 4.5e19f;
   std::memcpy(&b[body + snd + 100], &far, 4);
@@ -154,8 +155,9 @@ TEST(HostileVendor, ImplausibleTimesDepthAndAcrossDistanceAreDroppedWithOffsets)
                           ", beam 0): across-track distance impossible at its depth"),
             std::string::npos)
       << r.output;
-  EXPECT_NE(r.output.find(std::to_string(clean.gates.total() + 4) + " implausible value(s) rejected"),
-            std::string::npos)
+  EXPECT_NE(
+      r.output.find(std::to_string(clean.gates.total() + 4) + " implausible value(s) rejected"),
+      std::string::npos)
       << r.output;
   EXPECT_NE(r.output.find("byte " + std::to_string(clean.pings[1].offset) +
                           ": ping time before 1980 or after 2100"),
@@ -304,8 +306,8 @@ TempDir* HostileRun::dir_ = nullptr;
 
 TEST_F(HostileRun, FailedRunLeavesNoOutputDirectory) {
   const fs::path s = damaged("huge_dem", 100, "-3.5");
-  const auto r = run_bathyslam("run --survey " + q(s) + " --set output.dem_cell_size=0.0001 --out " +
-                               q(*dir_ / "out_fail"));
+  const auto r = run_bathyslam("run --survey " + q(s) +
+                               " --set output.dem_cell_size=0.0001 --out " + q(*dir_ / "out_fail"));
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("dem.tif: DEM of"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(*dir_ / "out_fail"));
@@ -360,7 +362,8 @@ TEST(HostileRoundTrip, ImportRunEvaluateReadTheirOwnFiles) {
   const std::string metrics = read_file(d / "o" / "metrics.json");
   for (const char* bad : {": nan", ": -nan", ": inf", ": -inf"})
     EXPECT_EQ(metrics.find(bad), std::string::npos) << metrics;
-  r = run_bathyslam("evaluate --survey " + q(d / "s") + " --nav " + q(d / "o" / "nav_corrected.csv"));
+  r = run_bathyslam("evaluate --survey " + q(d / "s") + " --nav " +
+                    q(d / "o" / "nav_corrected.csv"));
   EXPECT_EQ(r.exit_code, 0) << r.output;
   // run's resolved configuration is a configuration run accepts.
   r = run_bathyslam("run --survey " + q(d / "s") + " --config " + q(d / "o" / "config.yaml") +

@@ -59,7 +59,7 @@ TEST(HostileWriters, PingRowsWithHugeValuesStayWholeAndReadBack) {
   write_survey_dir(s, d.path());
   const std::string text = read_file(d / "pings.csv");
   EXPECT_EQ(text.find('\0'), std::string::npos);
-  EXPECT_EQ(count_lines(text), 5);  // header + one line per beam, none merged
+  EXPECT_EQ(count_lines(text), 5);                // header + one line per beam, none merged
   const Survey back = read_survey_dir(d.path());  // its own reader takes it
   ASSERT_EQ(back.pings.size(), 1u);
   EXPECT_EQ(back.pings[0].beams.size(), 2u);  // the two impossible beams are gated out
@@ -105,9 +105,9 @@ TEST(HostileWriters, OversizedDemIsRefusedBeforeAllocation) {
 TEST(HostileCsv, ImplausibleBeamsAreDroppedWithTheirLineNotFatal) {
   TempDir d;
   write_file(d / "nav.csv", kNav);
-  write_file(d / "pings.csv",
-             std::string(kPings) + "3,101.7,0,0,1e300,20,0\n3,101.7,1,1e6,0,20,0\n"
-                                   "3,101.7,2,0,1,1e30,0\n3,101.7,3,0,4,22,0\n");
+  write_file(d / "pings.csv", std::string(kPings) +
+                                  "3,101.7,0,0,1e300,20,0\n3,101.7,1,1e6,0,20,0\n"
+                                  "3,101.7,2,0,1,1e30,0\n3,101.7,3,0,4,22,0\n");
   std::ostringstream log;
   const Survey s = read_survey_dir(d.path(), &log);
   ASSERT_EQ(s.pings.size(), 3u);
@@ -154,8 +154,8 @@ TEST(HostileCsv, BinaryFileIsNamedNotEchoed) {
 TEST(HostileCsv, LongTextFieldIsEchoedCapped) {
   TempDir d;
   write_file(d / "nav.csv", kNav);
-  write_file(d / "pings.csv", std::string(kPings) + "3,101.7,0,0," + std::string(50000, 'x') +
-                                  ",20,0\n");
+  write_file(d / "pings.csv",
+             std::string(kPings) + "3,101.7,0,0," + std::string(50000, 'x') + ",20,0\n");
   const std::string e = error_of([&] { read_survey_dir(d.path()); });
   EXPECT_NE(e.find("pings.csv:5: column 'across': not a number"), std::string::npos)
       << e.substr(0, 300);
@@ -245,8 +245,9 @@ TEST(HostileG2o, IndefiniteCrossTermsWithDefiniteBlocksAreRepaired) {
 }
 
 TEST(HostileG2o, IndefiniteBlockIsStillRefused) {
-  std::istringstream in(std::string(kVertices) +
-                        "EDGE_SE3:QUAT 0 1 1 0 0 0 0 0 1 1 0 0 0 0 0 1 0 0 0 0 1 0 0 0 -1 0 0 1 0 1\n");
+  std::istringstream in(
+      std::string(kVertices) +
+      "EDGE_SE3:QUAT 0 1 1 0 0 0 0 0 1 1 0 0 0 0 0 1 0 0 0 0 1 0 0 0 -1 0 0 1 0 1\n");
   const std::string e = error_of([&] { parse_g2o(in, "bad.g2o"); });
   EXPECT_NE(e.find("bad.g2o:3: information matrix is not positive definite, nor are its "
                    "translation and rotation blocks"),

@@ -1,7 +1,8 @@
+#include "io/survey_csv.hpp"
+
 #include <gtest/gtest.h>
 
 #include "core/error.hpp"
-#include "io/survey_csv.hpp"
 #include "test_util.hpp"
 
 namespace slam {
@@ -22,7 +23,8 @@ const char* kPings =
     "1,100.5,1,0,10,20,0\n"
     "2,101.5,0,0,-10,21,1\n";
 
-void make_survey(const TempDir& d, const std::string& nav = kNav, const std::string& pings = kPings) {
+void make_survey(const TempDir& d, const std::string& nav = kNav,
+                 const std::string& pings = kPings) {
   write_file(d / "nav.csv", nav);
   write_file(d / "pings.csv", pings);
 }
@@ -67,8 +69,7 @@ TEST(SurveyCsv, RoundTripKeepsEverything) {
 
 TEST(SurveyCsv, LatLonIsProjectedToUtmAndWrittenBack) {
   TempDir d, out;
-  make_survey(d,
-              "time,lat,lon,depth,heading\n0,51.368,3.139,0,0\n10,51.369,3.139,0,0\n",
+  make_survey(d, "time,lat,lon,depth,heading\n0,51.368,3.139,0,0\n10,51.369,3.139,0,0\n",
               "ping,time,beam,along,across,depth\n0,5,0,0,0,10\n");
   const Survey s = read_survey_dir(d.path());
   ASSERT_TRUE(s.geo.valid);

@@ -1,11 +1,11 @@
-#include <gtest/gtest.h>
+#include "mapping/map_writers.hpp"
 
+#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include "core/error.hpp"
 #include "core/georef.hpp"
 #include "io/load_survey.hpp"
-#include "mapping/map_writers.hpp"
 #include "test_util.hpp"
 
 namespace slam {

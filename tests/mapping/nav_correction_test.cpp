@@ -1,7 +1,8 @@
+#include "mapping/nav_correction.hpp"
+
 #include <gtest/gtest.h>
 
 #include "core/pose.hpp"
-#include "mapping/nav_correction.hpp"
 
 namespace slam {
 namespace {
@@ -14,7 +15,8 @@ NavSample sample(double t, double x, double y, double heading) {
 
 // Rotation by yaw about a world point p: moves nothing at p.
 Eigen::Isometry3d rotation_about(const Eigen::Vector3d& p, double yaw_deg) {
-  return Eigen::Translation3d(p) * make_pose(0, 0, 0, 0, 0, deg2rad(yaw_deg)) * Eigen::Translation3d(-p);
+  return Eigen::Translation3d(p) * make_pose(0, 0, 0, 0, 0, deg2rad(yaw_deg)) *
+         Eigen::Translation3d(-p);
 }
 
 TEST(NavCorrection, InsideASubmapItsRigidCorrectionIsApplied) {
@@ -29,7 +31,8 @@ TEST(NavCorrection, InsideASubmapItsRigidCorrectionIsApplied) {
   EXPECT_NEAR(out.x, expect.x(), 1e-9);
   EXPECT_NEAR(out.y, expect.y(), 1e-9);
   EXPECT_NEAR(out.depth, 40, 1e-9);
-  EXPECT_NEAR(wrap_angle(deg2rad(out.heading_deg - 10) + 0.02), 0.0, 1e-9);  // yaw +0.02 rad = heading -1.15 deg
+  EXPECT_NEAR(wrap_angle(deg2rad(out.heading_deg - 10) + 0.02), 0.0,
+              1e-9);  // yaw +0.02 rad = heading -1.15 deg
 }
 
 // A transit sample far from the world origin between a submap left as it was and one

@@ -1,6 +1,6 @@
-#include <gtest/gtest.h>
-
 #include "overlap/footprint.hpp"
+
+#include <gtest/gtest.h>
 
 namespace slam {
 namespace {
@@ -45,7 +45,8 @@ TEST(Footprint, DisjointFootprintsInsideOneBoundingBoxDoNotOverlap) {
   auto L = strip(0, 200, 0, 20);
   const auto leg = strip(0, 20, 0, 200);
   L.insert(L.end(), leg.begin(), leg.end());
-  const std::vector<Footprint> f = {make_footprint(L, c), make_footprint(strip(100, 180, 100, 180), c)};
+  const std::vector<Footprint> f = {make_footprint(L, c),
+                                    make_footprint(strip(100, 180, 100, 180), c)};
   EXPECT_TRUE(find_overlapping_pairs(f, c).empty());
 }
 

@@ -1,8 +1,8 @@
 // Candidate pairs widened by the pose uncertainty: two parallel swaths 30 m apart do not
 // overlap as dead reckoning places them, but do within 3 sigma of a 12 m relative sigma.
-#include <gtest/gtest.h>
-
 #include "overlap/uncertain_pairs.hpp"
+
+#include <gtest/gtest.h>
 
 namespace slam {
 namespace {
@@ -38,7 +38,8 @@ TEST(UncertainPairs, PairsFoundAsTheyAreAreKept) {
   OverlapConfig c;
   c.uncertainty_sigmas = 3;
   const std::vector<Footprint> fp = {make_footprint(strip(0), c), make_footprint(strip(20), c)};
-  const std::vector<SubmapPair> a = find_overlapping_pairs(fp, c), b = find_candidate_pairs(fp, {0, 1}, c);
+  const std::vector<SubmapPair> a = find_overlapping_pairs(fp, c),
+                                b = find_candidate_pairs(fp, {0, 1}, c);
   ASSERT_EQ(a.size(), 1u);
   ASSERT_EQ(b.size(), 1u);
   EXPECT_EQ(b[0].shared_cells, a[0].shared_cells);

@@ -1,10 +1,11 @@
 // Factors from registrations: the checks' verdicts (codes and their order) and the transport
 // of the registration's left-perturbation covariance into the graph's right error.
+#include "pipeline/factor_builder.hpp"
+
 #include <gtest/gtest.h>
 
 #include <random>
 
-#include "pipeline/factor_builder.hpp"
 #include "posegraph/pose_graph.hpp"
 
 namespace slam {

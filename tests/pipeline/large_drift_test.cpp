@@ -48,7 +48,8 @@ TEST_P(SystematicDrift, LargeDriftPresetComesWithinTwiceTheSmallDriftAte) {
   double dr = 0;
   const double plain = submap_ate(sim, scene + ".yaml", {}, &dr);
   const double preset = submap_ate(sim, scene + "-large-drift.yaml", {});
-  const double no_vote = submap_ate(sim, scene + "-large-drift.yaml", {"validation.pose_vote=false"});
+  const double no_vote =
+      submap_ate(sim, scene + "-large-drift.yaml", {"validation.pose_vote=false"});
   std::cout << scene << " submap ATE: small drift " << reference << " m; bias x8: DR " << dr
             << " m, " << scene << ".yaml " << plain << " m, large-drift preset " << preset
             << " m, without the pose vote " << no_vote << " m\n";
@@ -70,7 +71,8 @@ TEST(LargeDrift, PairsAreAlsoFoundAtThePosesSolvedSoFar) {
   cfg.overlap.predicted_poses = false;
   const PipelineResult without = run_pipeline(sim.survey, cfg, nullptr);
   auto has = [](const PipelineResult& r, int a, int b) {
-    for (const PairReport& p : r.pairs) if (p.pair.target == a && p.pair.source == b) return true;
+    for (const PairReport& p : r.pairs)
+      if (p.pair.target == a && p.pair.source == b) return true;
     return false;
   };
   int found = 0, right = 0;
@@ -98,7 +100,8 @@ TEST(LargeDrift, RefinementPassImprovesOnTheFirstPass) {
   refine.push_back("refine_passes=1");
   const double first = submap_ate(sim, "pockmarks-large-drift.yaml", cfg);
   const double refined = submap_ate(sim, "pockmarks-large-drift.yaml", refine);
-  std::cout << "pockmarks drift x2, 130 m submaps: first pass " << first << " m, refined " << refined << " m\n";
+  std::cout << "pockmarks drift x2, 130 m submaps: first pass " << first << " m, refined "
+            << refined << " m\n";
   EXPECT_LT(refined, first);
 }
 

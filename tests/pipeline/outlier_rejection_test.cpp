@@ -49,8 +49,8 @@ TEST(OutlierRejection, TwentyPercentWrongLoopsChangeAteByLessThanTenPercent) {
       "clean ATE %.4f m (%d real loops rejected as pairwise inconsistent); with %d injected: "
       "%.4f m (%+.1f %%), %d of them rejected (recall %.2f)\n"
       "without the consistency check: clean %.4f m, injected %.4f m (%+.1f %%), %d rejected\n",
-      clean.ate, clean.real_rejected_by_consistency, injected.injected, injected.ate,
-      100 * change, injected.injected_rejected,
+      clean.ate, clean.real_rejected_by_consistency, injected.injected, injected.ate, 100 * change,
+      injected.injected_rejected,
       double(injected.injected_rejected) / std::max(1, injected.injected), clean_no_pcm.ate,
       no_pcm.ate, 100 * change_no_pcm, no_pcm.injected_rejected);
   ASSERT_GE(injected.injected, 2) << "the scene must have enough loops for 20 %";

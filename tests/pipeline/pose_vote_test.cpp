@@ -1,16 +1,17 @@
 // The pose vote between disagreeing registrations of one submap, with a stand-in for the
 // registration whose basins are known: the right pose must win a 2-2 split, an agreeing
 // set must be left alone, and a far answer needs a second witness.
+#include "pipeline/pose_vote.hpp"
+
 #include <gtest/gtest.h>
 
 #include "core/pose.hpp"
-#include "pipeline/pose_vote.hpp"
 
 namespace slam {
 namespace {
 
-const Eigen::Isometry3d kTruth = make_pose(100, 40, -30, 0, 0, 0.2);     // world pose of the source
-const Eigen::Isometry3d kWrong = make_pose(117, 41, -30, 0, 0, 0.23);    // a neighbouring minimum
+const Eigen::Isometry3d kTruth = make_pose(100, 40, -30, 0, 0, 0.2);   // world pose of the source
+const Eigen::Isometry3d kWrong = make_pose(117, 41, -30, 0, 0, 0.23);  // a neighbouring minimum
 
 Eigen::Isometry3d target_pose(int k) { return make_pose(60.0 * k, -20.0 * k, -30, 0, 0, 0.1 * k); }
 
@@ -18,7 +19,8 @@ double distance(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
   return (a.translation() - b.translation()).norm();
 }
 
-PairReport report(int k, const Eigen::Isometry3d& T_world_source, bool accepted, double inliers = 0.5) {
+PairReport report(int k, const Eigen::Isometry3d& T_world_source, bool accepted,
+                  double inliers = 0.5) {
   PairReport r;
   r.accepted = accepted;
   r.outcome = accepted ? Verdict::kAccepted : Verdict::kTranslationJump;
@@ -33,8 +35,10 @@ PairReport report(int k, const Eigen::Isometry3d& T_world_source, bool accepted,
 RegisterFrom registration_with_basins(std::vector<int> trapped, int* calls) {
   return [trapped, calls](std::size_t k, const Eigen::Isometry3d& start) {
     ++*calls;
-    const bool has_trap = std::find(trapped.begin(), trapped.end(), static_cast<int>(k)) != trapped.end();
-    if (has_trap && distance(start, kWrong) < 3) return report(static_cast<int>(k), kWrong, true, 0.45);
+    const bool has_trap =
+        std::find(trapped.begin(), trapped.end(), static_cast<int>(k)) != trapped.end();
+    if (has_trap && distance(start, kWrong) < 3)
+      return report(static_cast<int>(k), kWrong, true, 0.45);
     if (distance(start, kTruth) < 12) return report(static_cast<int>(k), kTruth, true, 0.5);
     return report(static_cast<int>(k), start, false);
   };
@@ -42,7 +46,8 @@ RegisterFrom registration_with_basins(std::vector<int> trapped, int* calls) {
 
 std::vector<VotePair> pairs_from(const std::vector<PairReport>& reports) {
   std::vector<VotePair> v;
-  for (std::size_t k = 0; k < reports.size(); ++k) v.push_back({reports[k], target_pose(static_cast<int>(k))});
+  for (std::size_t k = 0; k < reports.size(); ++k)
+    v.push_back({reports[k], target_pose(static_cast<int>(k))});
   return v;
 }
 
@@ -54,12 +59,15 @@ TEST(PoseVote, TheRightPoseWinsATwoTwoSplit) {
   ASSERT_TRUE(v.contested);
   ASSERT_EQ(v.hypotheses.size(), 2u);
   ASSERT_EQ(v.winner, 0);
-  EXPECT_EQ(v.hypotheses[0].confirmed_by.size(), 4u);  // from the truth even the trapped pairs find it
+  EXPECT_EQ(v.hypotheses[0].confirmed_by.size(),
+            4u);  // from the truth even the trapped pairs find it
   EXPECT_EQ(v.hypotheses[1].confirmed_by.size(), 2u);  // from the trap only the trapped pairs stay
   EXPECT_EQ(calls, 8);
   for (std::size_t k = 0; k < 4; ++k) {
     EXPECT_TRUE(v.reports[k].accepted) << k;
-    EXPECT_LT(distance(implied_source_pose({v.reports[k], target_pose(static_cast<int>(k))}), kTruth), 1e-9);
+    EXPECT_LT(
+        distance(implied_source_pose({v.reports[k], target_pose(static_cast<int>(k))}), kTruth),
+        1e-9);
   }
 }
 
@@ -75,7 +83,8 @@ TEST(PoseVote, RegistrationsThatDoNotConfirmTheWinnerAreRejected) {
     }
     return registration_with_basins({}, &calls)(k, start);
   };
-  const auto pairs = pairs_from({report(0, kTruth, true), report(1, kTruth, true), report(2, kWrong, true, 0.45)});
+  const auto pairs =
+      pairs_from({report(0, kTruth, true), report(1, kTruth, true), report(2, kWrong, true, 0.45)});
   const PoseVoteResult v = vote_submap_pose(pairs, reg, {});
   ASSERT_EQ(v.winner, 0);
   EXPECT_TRUE(v.reports[0].accepted);
@@ -90,10 +99,14 @@ TEST(PoseVote, AnAnswerThatDoesNotDependOnTheStartIsLeftToTheGraph) {
   // graph has its target so far (here 17 m off), not a local minimum.
   int calls = 0;
   auto reg = [&](std::size_t k, const Eigen::Isometry3d& start) {
-    if (k == 2) { ++calls; return report(2, kWrong, true, 0.45); }
+    if (k == 2) {
+      ++calls;
+      return report(2, kWrong, true, 0.45);
+    }
     return registration_with_basins({}, &calls)(k, start);
   };
-  const auto pairs = pairs_from({report(0, kTruth, true), report(1, kTruth, true), report(2, kWrong, true, 0.45)});
+  const auto pairs =
+      pairs_from({report(0, kTruth, true), report(1, kTruth, true), report(2, kWrong, true, 0.45)});
   const PoseVoteResult v = vote_submap_pose(pairs, reg, {});
   ASSERT_EQ(v.winner, 0);
   EXPECT_EQ(v.hypotheses[0].confirmed_by.size(), 2u);
@@ -103,7 +116,8 @@ TEST(PoseVote, AnAnswerThatDoesNotDependOnTheStartIsLeftToTheGraph) {
 
 TEST(PoseVote, AgreeingRegistrationsAreLeftAlone) {
   int calls = 0;
-  const auto pairs = pairs_from({report(0, kTruth, true), report(1, kTruth * make_pose(0.5, 0.3, 0, 0, 0, 0.01), true),
+  const auto pairs = pairs_from({report(0, kTruth, true),
+                                 report(1, kTruth * make_pose(0.5, 0.3, 0, 0, 0, 0.01), true),
                                  report(2, kTruth, false)});
   const PoseVoteResult v = vote_submap_pose(pairs, registration_with_basins({}, &calls), {});
   EXPECT_FALSE(v.contested);
@@ -128,7 +142,8 @@ TEST(PoseVote, AFarAnswerNeedsASecondWitness) {
   EXPECT_FALSE(v.reports[0].accepted);
   EXPECT_FALSE(v.reports[1].accepted);
   // Pair 1, registered from the far answer, confirms it: adopted.
-  v = vote_submap_pose(pairs_from({far, report(1, kTruth, false)}), registration_with_basins({}, &calls), {});
+  v = vote_submap_pose(pairs_from({far, report(1, kTruth, false)}),
+                       registration_with_basins({}, &calls), {});
   ASSERT_EQ(v.winner, 0);
   EXPECT_TRUE(v.reports[0].accepted);
   EXPECT_TRUE(v.reports[1].accepted);

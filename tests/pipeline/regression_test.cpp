@@ -24,8 +24,8 @@ TEST_P(PipelineRegression, HalvesDeadReckoningAteAndImprovesConsistency) {
   sc.scale = "small";
   sc.seed = 3;
   const SimulatedSurvey sim = simulate(sc);
-  const PipelineConfig cfg = load_pipeline_config(std::string(BATHYSLAM_SOURCE_DIR) + "/configs/" +
-                                                  GetParam().config);
+  const PipelineConfig cfg =
+      load_pipeline_config(std::string(BATHYSLAM_SOURCE_DIR) + "/configs/" + GetParam().config);
   const Terrain& terrain = sim.terrain;
   const PipelineResult r = run_pipeline(sim.survey, cfg, nullptr,
                                         [&](double x, double y) { return terrain.height(x, y); });
@@ -71,8 +71,10 @@ TEST(PipelineDeterminism, SameInputSameAnswerAnyThreadCount) {
   ASSERT_EQ(a.T_world_submap_opt.size(), c.T_world_submap_opt.size());
   for (std::size_t i = 0; i < a.T_world_submap_opt.size(); ++i) {
     EXPECT_TRUE(a.T_world_submap_opt[i].isApprox(b.T_world_submap_opt[i], 1e-12)) << i;
-    EXPECT_LT((a.T_world_submap_opt[i].translation() - c.T_world_submap_opt[i].translation()).norm(),
-              1e-4) << i;
+    EXPECT_LT(
+        (a.T_world_submap_opt[i].translation() - c.T_world_submap_opt[i].translation()).norm(),
+        1e-4)
+        << i;
   }
   EXPECT_EQ(a.metrics_optimized.consistency.rms, b.metrics_optimized.consistency.rms);
 }
@@ -100,7 +102,10 @@ TEST(Simulator, SoundingsLieOnTheTrueSeabedWithTrueNavigation) {
     const Ping& p = sim.survey.pings[i];
     const Eigen::Isometry3d T = vehicle_pose(interpolate_nav(*sim.survey.nav_truth, p.time));
     for (std::size_t j = 0; j < p.beams.size(); ++j) {
-      if (sim.spike_truth[i][j]) { ++spikes; continue; }
+      if (sim.spike_truth[i][j]) {
+        ++spikes;
+        continue;
+      }
       const Eigen::Vector3d w = T * beam_point(p.beams[j]);
       const double e = w.z() - sim.terrain.height(w.x(), w.y());
       ss += e * e;
@@ -129,9 +134,10 @@ TEST(PipelineSafety, BadRegistrationsNeverMakeTheMapWorseThanDeadReckoning) {
       std::string(BATHYSLAM_SOURCE_DIR) + "/configs/pockmarks.yaml", {"registration.method=icp"});
   const PipelineResult r = run_pipeline(sim.survey, cfg, nullptr);
   int basin_rejections = 0;
-  for (const auto& p : r.pairs) basin_rejections += p.outcome == Verdict::kBasinMismatch ||
-                                            p.outcome == Verdict::kBasinNoConvergence ||
-                                            p.outcome == Verdict::kNoHorizontalBasin;
+  for (const auto& p : r.pairs)
+    basin_rejections += p.outcome == Verdict::kBasinMismatch ||
+                        p.outcome == Verdict::kBasinNoConvergence ||
+                        p.outcome == Verdict::kNoHorizontalBasin;
   std::cout << "icp: " << basin_rejections << " of " << r.pairs.size()
             << " pairs failed the basin test; submap ATE DR " << r.metrics_dr.submap_ate.ate_rms
             << " -> " << r.metrics_optimized.submap_ate.ate_rms << " m\n";

@@ -26,8 +26,8 @@ const SimulatedSurvey& small_pockmarks() {
 }
 
 PipelineResult run(const std::vector<std::string>& overrides) {
-  const PipelineConfig cfg =
-      load_pipeline_config(std::string(BATHYSLAM_SOURCE_DIR) + "/configs/pockmarks.yaml", overrides);
+  const PipelineConfig cfg = load_pipeline_config(
+      std::string(BATHYSLAM_SOURCE_DIR) + "/configs/pockmarks.yaml", overrides);
   return run_pipeline(small_pockmarks().survey, cfg, nullptr);
 }
 
@@ -94,13 +94,16 @@ TruthGraph truth_graph(const PipelineConfig& cfg, double error_scale) {
 double anchor_error(const TruthGraph& t) {
   double s = 0;
   for (std::size_t i = 0; i < t.graph.nodes.size(); ++i)
-    s += (t.graph.nodes[i].T_world_node.translation() - t.set.truth_submaps[i].T_world_submap.translation()).squaredNorm();
+    s += (t.graph.nodes[i].T_world_node.translation() -
+          t.set.truth_submaps[i].T_world_submap.translation())
+             .squaredNorm();
   return std::sqrt(s / static_cast<double>(t.graph.nodes.size()));
 }
 double dr_anchor_error(const TruthGraph& t) {
   double s = 0;
   for (std::size_t i = 0; i < t.T_dr.size(); ++i)
-    s += (t.T_dr[i].translation() - t.set.truth_submaps[i].T_world_submap.translation()).squaredNorm();
+    s += (t.T_dr[i].translation() - t.set.truth_submaps[i].T_world_submap.translation())
+             .squaredNorm();
   return std::sqrt(s / static_cast<double>(t.T_dr.size()));
 }
 
@@ -116,7 +119,8 @@ TEST(SolutionCheck, JudgesRightAndWrongLoopsWithoutTheTruth) {
   EXPECT_LT(good.consistency_held_out, good.consistency_dr);
 
   const TruthGraph wrong = truth_graph(cfg, 2.0);
-  ASSERT_GT(anchor_error(wrong), dr_anchor_error(wrong)) << "the wrong loops must make it worse than DR";
+  ASSERT_GT(anchor_error(wrong), dr_anchor_error(wrong))
+      << "the wrong loops must make it worse than DR";
   const SolutionCheck bad = check_solution(wrong.graph, wrong.T_dr, wrong.set.submaps, cfg);
   ASSERT_TRUE(bad.ran);
   EXPECT_FALSE(bad.passed);

@@ -1,11 +1,12 @@
 // The configuration `run` derives from the survey when --config is omitted.
+#include "pipeline/survey_defaults.hpp"
+
 #include <gtest/gtest.h>
 
 #include <map>
 
 #include "config/config_yaml.hpp"
 #include "pipeline/pipeline.hpp"
-#include "pipeline/survey_defaults.hpp"
 #include "sim/simulator.hpp"
 
 namespace slam {
@@ -44,7 +45,10 @@ TEST(SurveyGeometry, DerivedSettingsAreValidConfigurationAndScaleWithTheSurvey) 
   std::map<std::string, double> v;
   for (const DerivedSetting& d : s) {
     EXPECT_FALSE(d.reason.empty()) << d.key;
-    try { v[d.key] = std::stod(d.value); } catch (...) {}
+    try {
+      v[d.key] = std::stod(d.value);
+    } catch (...) {
+    }
   }
   const PipelineConfig cfg = load_pipeline_config("", as_overrides(s));  // every key is known
   EXPECT_DOUBLE_EQ(cfg.registration.voxel_size, v["registration.voxel_size"]);
@@ -57,8 +61,10 @@ TEST(SurveyGeometry, DerivedSettingsAreValidConfigurationAndScaleWithTheSurvey) 
   SurveyGeometry wide = g;
   wide.swath_width *= 2;
   double cell = 0, cell_wide = 0;
-  for (const DerivedSetting& d : derive_settings(wide)) if (d.key == "overlap.cell_size") cell_wide = std::stod(d.value);
-  for (const DerivedSetting& d : s) if (d.key == "overlap.cell_size") cell = std::stod(d.value);
+  for (const DerivedSetting& d : derive_settings(wide))
+    if (d.key == "overlap.cell_size") cell_wide = std::stod(d.value);
+  for (const DerivedSetting& d : s)
+    if (d.key == "overlap.cell_size") cell = std::stod(d.value);
   EXPECT_NEAR(cell_wide / cell, 2.0, 0.3);
   EXPECT_TRUE(derive_settings(SurveyGeometry{}).empty());  // nothing measured: library defaults
   EXPECT_NE(as_comment(g, s).find("registration.voxel_size = "), std::string::npos);
@@ -72,8 +78,8 @@ TEST(SurveyGeometry, DerivedConfigurationBeatsDeadReckoningOnARandomScene) {
   const PipelineConfig cfg = load_pipeline_config("", as_overrides(s));
   const PipelineResult r = run_pipeline(sim.survey, cfg, nullptr);
   std::cout << "random 21: DR nav ATE " << r.metrics_dr.nav_ate.ate_rms << " m -> "
-            << r.metrics_optimized.nav_ate.ate_rms << " m, " << r.pairs.size() << " pairs, check: "
-            << r.solution_check.reason << "\n";
+            << r.metrics_optimized.nav_ate.ate_rms << " m, " << r.pairs.size()
+            << " pairs, check: " << r.solution_check.reason << "\n";
   EXPECT_LE(r.metrics_optimized.nav_ate.ate_rms, r.metrics_dr.nav_ate.ate_rms);
 }
 

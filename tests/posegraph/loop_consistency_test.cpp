@@ -1,11 +1,12 @@
 // Pairwise consistency of loop closures (posegraph/loop_consistency.hpp) and the wrong-loop
 // injection used to test it (posegraph/loop_injection.hpp), on synthetic graphs with truth.
+#include "posegraph/loop_consistency.hpp"
+
 #include <gtest/gtest.h>
 
 #include <random>
 #include <set>
 
-#include "posegraph/loop_consistency.hpp"
 #include "posegraph/loop_injection.hpp"
 #include "synthetic_graph.hpp"
 
@@ -166,9 +167,10 @@ TEST_P(InjectedLoops, AreRejectedAndRealLoopsKept) {
       EXPECT_GT(v.conflicts_in_clique, 0);
       EXPECT_GT(v.worst_chi2, chi2_bound_999(dof));
     }
-  std::printf("seed %d dof %d: %zu loops + %zu injected, rejected %zu, precision %.2f recall %.2f\n",
-              seed, dof == Dof::kFour ? 4 : 6, static_cast<std::size_t>(loops), injected.size(),
-              r.rejected.size(), s.precision, s.recall);
+  std::printf(
+      "seed %d dof %d: %zu loops + %zu injected, rejected %zu, precision %.2f recall %.2f\n", seed,
+      dof == Dof::kFour ? 4 : 6, static_cast<std::size_t>(loops), injected.size(),
+      r.rejected.size(), s.precision, s.recall);
 }
 
 INSTANTIATE_TEST_SUITE_P(Seeds, InjectedLoops,
@@ -182,8 +184,8 @@ TEST(LoopConsistency, MutuallyConsistentOutliersLoseToTheLargerSet) {
   int loops = 0;
   for (const PoseGraphEdge& e : g.edges) loops += e.is_loop;
   // Two copies of the same wrong measurement between nodes 0 and 11.
-  const Eigen::Isometry3d T = g.nodes[0].T_world_node.inverse() * g.nodes[11].T_world_node *
-                              make_pose(5, 0, 0, 0, 0, 0.1);
+  const Eigen::Isometry3d T =
+      g.nodes[0].T_world_node.inverse() * g.nodes[11].T_world_node * make_pose(5, 0, 0, 0, 0, 0.1);
   std::vector<int> wrong;
   for (int k = 0; k < 2; ++k) {
     wrong.push_back(static_cast<int>(g.edges.size()));

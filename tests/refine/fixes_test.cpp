@@ -25,7 +25,8 @@ std::string read_error(const std::filesystem::path& file) {
 
 TEST(FixesCsv, ReadsBackWhatItWrites) {
   TempDir tmp;
-  std::vector<PositionFix> fixes{{10, 1.5, -2.25, std::nan(""), 0.5, 1.0}, {15, 3, 4, 41.5, 0.7, 0.2}};
+  std::vector<PositionFix> fixes{{10, 1.5, -2.25, std::nan(""), 0.5, 1.0},
+                                 {15, 3, 4, 41.5, 0.7, 0.2}};
   write_fixes_csv(tmp / "fixes.csv", fixes);
   const std::vector<PositionFix> back = read_fixes_csv(tmp / "fixes.csv");
   ASSERT_EQ(back.size(), 2u);

@@ -35,7 +35,8 @@ TEST(PipelineRefinement, RefinedNavigationBeatsTheSubmapGraph) {
   const double dr = nav_ate(sim.survey.nav, *sim.survey.nav_truth);
   const double graph = nav_ate(g.nav_corrected, *sim.survey.nav_truth);
   const double refined = nav_ate(r.nav_corrected, *sim.survey.nav_truth);
-  EXPECT_LT(refined, 0.75 * graph) << "DR " << dr << " m, graph " << graph << " m, refined " << refined << " m";
+  EXPECT_LT(refined, 0.75 * graph)
+      << "DR " << dr << " m, graph " << graph << " m, refined " << refined << " m";
   EXPECT_NEAR(r.metrics_optimized.nav_ate.ate_rms, refined, 1e-9);  // the metrics use it
   // Every submap point placed by its own ping: the refined map has as many points.
   ASSERT_EQ(r.refinement.world_points.size(), r.submaps.size());
@@ -44,7 +45,8 @@ TEST(PipelineRefinement, RefinedNavigationBeatsTheSubmapGraph) {
 }
 
 TEST(RefinementConfig, LossIsParsedIntoItsEnumWithTheAllowedValuesInTheError) {
-  EXPECT_EQ(load_pipeline_config("", {"refinement.loss=huber"}).refinement.loss, RefineLoss::kHuber);
+  EXPECT_EQ(load_pipeline_config("", {"refinement.loss=huber"}).refinement.loss,
+            RefineLoss::kHuber);
   try {
     load_pipeline_config("", {"refinement.loss=tukey"});
     FAIL() << "accepted an unknown loss";
@@ -57,7 +59,8 @@ TEST(RefinementConfig, LossIsParsedIntoItsEnumWithTheAllowedValuesInTheError) {
   EXPECT_THROW(load_pipeline_config("", {"refinement.min_correspondence=5"}), ConfigError);
   EXPECT_THROW(load_pipeline_config("", {"refinement.knots=3"}), ConfigError);
   // Written back as it was read.
-  const PipelineConfig c = load_pipeline_config("", {"refinement.enabled=true", "refinement.loss=huber"});
+  const PipelineConfig c =
+      load_pipeline_config("", {"refinement.enabled=true", "refinement.loss=huber"});
   const std::string yaml = pipeline_config_yaml(c);
   EXPECT_NE(yaml.find("loss: huber"), std::string::npos);
 }

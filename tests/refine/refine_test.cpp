@@ -18,14 +18,16 @@ namespace {
 using namespace refine_detail;
 
 // Jacobians of `cost` at `params` against central differences of its residuals.
-void expect_jacobians_match(const ceres::CostFunction& cost, std::vector<std::vector<double>> params) {
+void expect_jacobians_match(const ceres::CostFunction& cost,
+                            std::vector<std::vector<double>> params) {
   const int m = cost.num_residuals();
   const std::vector<int32_t>& sizes = cost.parameter_block_sizes();
   std::vector<double*> ptr;
   for (auto& p : params) ptr.push_back(p.data());
   std::vector<std::vector<double>> J(sizes.size());
   std::vector<double*> jptr;
-  for (std::size_t b = 0; b < sizes.size(); ++b) J[b].resize(m * sizes[b]), jptr.push_back(J[b].data());
+  for (std::size_t b = 0; b < sizes.size(); ++b)
+    J[b].resize(m * sizes[b]), jptr.push_back(J[b].data());
   std::vector<double> r(m), rp(m), rm(m);
   ASSERT_TRUE(cost.Evaluate(ptr.data(), r.data(), jptr.data()));
   for (std::size_t b = 0; b < sizes.size(); ++b) {
@@ -79,8 +81,9 @@ TEST(RefineFactors, SurfaceResidualJacobiansMatchNumeric) {
     s.offset = {0.3, -0.2, 0.05};
     s.inv_sigma = 20;
     std::unique_ptr<ceres::CostFunction> cost(SurfaceResidual::Create(s));
-    expect_jacobians_match(*cost, {random_vec(rng, 4, 50), random_vec(rng, 4, 50), random_vec(rng, 4, 50),
-                                   random_vec(rng, 4, 50), random_vec(rng, 2, 0.01)});
+    expect_jacobians_match(*cost,
+                           {random_vec(rng, 4, 50), random_vec(rng, 4, 50), random_vec(rng, 4, 50),
+                            random_vec(rng, 4, 50), random_vec(rng, 2, 0.01)});
   }
 }
 
@@ -93,14 +96,19 @@ TEST(RefineFactors, DeadReckoningAndFixJacobiansMatchNumeric) {
   iv.a_sin = {-4, 7};
   iv.M << 6, -7, 7, 6;
   std::unique_ptr<ceres::CostFunction> dr(DeadReckoningResidual::Create(iv, 0.05));
-  expect_jacobians_match(*dr, {random_vec(rng, 4, 20), random_vec(rng, 4, 20), random_vec(rng, 2, 0.01),
-                               random_vec(rng, 2, 0.01), {1.002}, random_vec(rng, 2, 0.01)});
+  expect_jacobians_match(*dr, {random_vec(rng, 4, 20),
+                               random_vec(rng, 4, 20),
+                               random_vec(rng, 2, 0.01),
+                               random_vec(rng, 2, 0.01),
+                               {1.002},
+                               random_vec(rng, 2, 0.01)});
   FixResidual f;
   f.w = random_interp(rng);
   f.fix = {3, 4, -40};
   f.inv_sigma_h = 2, f.inv_sigma_v = 5;
   std::unique_ptr<ceres::CostFunction> fix(FixResidual::Create(f));
-  expect_jacobians_match(*fix, {random_vec(rng, 4, 20), random_vec(rng, 4, 20), random_vec(rng, 2, 0.01)});
+  expect_jacobians_match(
+      *fix, {random_vec(rng, 4, 20), random_vec(rng, 4, 20), random_vec(rng, 2, 0.01)});
 }
 
 TEST(TrajectoryModel, ReproducesDeadReckoningAtItsStates) {
@@ -163,8 +171,8 @@ TEST(TrajectoryRefinement, RecoversDvlScaleErrorFromOverlapsAlone) {
   RefinementConfig cfg;  // the synthetic DVL has no velocity-bias walk: tell the model so
   cfg.outer_iterations = 5;
   cfg.velocity_random_walk = 1e-5;
-  const RefinementResult r = refine_trajectory(s.sim.survey, s.submaps, s.overlaps, s.sim.survey.nav, {},
-                                               cfg, PointNoiseConfig{}, 2);
+  const RefinementResult r = refine_trajectory(s.sim.survey, s.submaps, s.overlaps,
+                                               s.sim.survey.nav, {}, cfg, PointNoiseConfig{}, 2);
   ASSERT_TRUE(r.ran);
   EXPECT_GT(r.surface_residuals, 1000u);
   EXPECT_NEAR(r.estimate.dvl_scale_error, 0.004, 0.0008) << r.message;
@@ -188,8 +196,8 @@ TEST(TrajectoryRefinement, RecoversScaleAndHeadingBiasWithFixes) {
   RefinementConfig cfg;  // the synthetic DVL has no velocity-bias walk: tell the model so
   cfg.outer_iterations = 5;
   cfg.velocity_random_walk = 1e-5;
-  const RefinementResult r = refine_trajectory(s.sim.survey, s.submaps, s.overlaps, s.sim.survey.nav, fixes,
-                                               cfg, PointNoiseConfig{}, 2);
+  const RefinementResult r = refine_trajectory(s.sim.survey, s.submaps, s.overlaps,
+                                               s.sim.survey.nav, fixes, cfg, PointNoiseConfig{}, 2);
   ASSERT_TRUE(r.ran);
   EXPECT_NEAR(r.estimate.dvl_scale_error, 0.003, 0.0008) << r.message;
   EXPECT_NEAR(r.estimate.heading_bias_deg, 0.4, 0.05);
@@ -201,10 +209,10 @@ TEST(TrajectoryRefinement, SameAnswerForAnyThreadCount) {
   RefinementConfig cfg;
   cfg.outer_iterations = 2;
   cfg.max_iterations = 10;
-  const RefinementResult a = refine_trajectory(s.sim.survey, s.submaps, s.overlaps, s.sim.survey.nav, {}, cfg,
-                                               PointNoiseConfig{}, 1);
-  const RefinementResult b = refine_trajectory(s.sim.survey, s.submaps, s.overlaps, s.sim.survey.nav, {}, cfg,
-                                               PointNoiseConfig{}, 3);
+  const RefinementResult a = refine_trajectory(s.sim.survey, s.submaps, s.overlaps,
+                                               s.sim.survey.nav, {}, cfg, PointNoiseConfig{}, 1);
+  const RefinementResult b = refine_trajectory(s.sim.survey, s.submaps, s.overlaps,
+                                               s.sim.survey.nav, {}, cfg, PointNoiseConfig{}, 3);
   ASSERT_EQ(a.nav.size(), b.nav.size());
   for (std::size_t i = 0; i < a.nav.size(); ++i) {
     ASSERT_EQ(a.nav[i].x, b.nav[i].x);

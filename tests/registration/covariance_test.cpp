@@ -30,9 +30,8 @@ TEST_P(CovarianceCalibration, AverageNeesWithinHalfToTwiceDof) {
     std::uniform_real_distribution<double> u(-1, 1);
     const double roll = c.four_dof ? 0 : deg2rad(1.5 * u(rng));
     const double pitch = c.four_dof ? 0 : deg2rad(1.5 * u(rng));
-    const Eigen::Isometry3d T_true =
-        make_pose(60 + 2 * u(rng), 20 + 2 * u(rng), -20 + 0.5 * u(rng), roll, pitch,
-                  deg2rad(30 + 2 * u(rng)));
+    const Eigen::Isometry3d T_true = make_pose(60 + 2 * u(rng), 20 + 2 * u(rng), -20 + 0.5 * u(rng),
+                                               roll, pitch, deg2rad(30 + 2 * u(rng)));
     const Eigen::Isometry3d T_init = make_pose(60, 20, -20, 0, 0, deg2rad(30));
     const PointCloud target = test::sample_seabed(bed, 0, 60, 0, 40, 0.5, 0.05, rng);
     const PointCloud source = test::sample_seabed(bed, 25, 95, 0, 40, 0.5, 0.05, rng, T_true);
@@ -62,7 +61,8 @@ INSTANTIATE_TEST_SUITE_P(Methods, CovarianceCalibration,
                          ::testing::Values(NeesCase{"gicp", false}, NeesCase{"gicp", true},
                                            NeesCase{"point-to-plane", false}),
                          [](const auto& info) {
-                           std::string n = info.param.method + (info.param.four_dof ? "_4dof" : "_6dof");
+                           std::string n =
+                               info.param.method + (info.param.four_dof ? "_4dof" : "_6dof");
                            for (char& ch : n)
                              if (ch == '-') ch = '_';
                            return n;

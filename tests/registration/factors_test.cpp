@@ -1,10 +1,10 @@
 // Analytic Jacobians of the ICP-family factors against central differences of the
 // residual under the same perturbation (pivot_update).
+#include "registration/factors.hpp"
+
 #include <gtest/gtest.h>
 
 #include <random>
-
-#include "registration/factors.hpp"
 
 namespace slam {
 namespace {
@@ -42,10 +42,11 @@ TEST(Factors, PointToPointJacobianMatchesNumeric) {
     const Eigen::Isometry3d T = r.pose();
     const Eigen::Vector3d ps = r.vec(30), pt = r.vec(30), pivot = r.vec(10);
     const Matrix36d analytic = PointToPointFactor::jacobian(T, ps, pivot);
-    const auto numeric = numeric_jacobian<3>(
-        T, pivot, [&](const Eigen::Isometry3d& X) { return PointToPointFactor::residual(X, ps, pt); });
+    const auto numeric = numeric_jacobian<3>(T, pivot, [&](const Eigen::Isometry3d& X) {
+      return PointToPointFactor::residual(X, ps, pt);
+    });
     EXPECT_LT((analytic - numeric).norm(), 1e-6 * (1 + analytic.norm())) << analytic << "\n"
-                                                                          << numeric;
+                                                                         << numeric;
   }
 }
 

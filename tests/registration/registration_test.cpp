@@ -1,5 +1,7 @@
 // register_clouds on synthetic seabed with known truth: recovery per method, 4-DOF,
 // determinism across thread counts, degeneracy on a flat seabed, bad inputs.
+#include "registration/registration.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -7,7 +9,6 @@
 #include <limits>
 #include <random>
 
-#include "registration/registration.hpp"
 #include "synthetic_seabed.hpp"
 
 namespace slam {
@@ -214,8 +215,8 @@ TEST(Registration, FlatSeabedIsReportedDegenerateInXYAndYaw) {
   // The well-constrained part is right: the plane z = 0 maps onto itself.
   const Vector6d e = pose_error(p.T_true, r.T_target_source);
   EXPECT_LT(std::abs(e[2]), 0.05);  // z of the error at the target origin (on the plane)
-  const Eigen::Vector3d n = r.T_target_source.linear() * (p.T_true.linear().transpose() *
-                                                          Eigen::Vector3d::UnitZ());
+  const Eigen::Vector3d n =
+      r.T_target_source.linear() * (p.T_true.linear().transpose() * Eigen::Vector3d::UnitZ());
   EXPECT_GT(n.z(), std::cos(deg2rad(0.05)));
 }
 

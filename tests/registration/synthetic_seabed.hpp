@@ -36,10 +36,9 @@ struct Seabed {
 
 /// Points of [x0,x1] x [y0,y1] (world frame) on a jittered grid of `spacing` [m] with
 /// Gaussian noise `noise` [m] on every axis, returned in the frame F given T_world_F.
-inline PointCloud sample_seabed(const Seabed& bed, double x0, double x1, double y0, double y1,
-                                double spacing, double noise, std::mt19937& rng,
-                                const Eigen::Isometry3d& T_world_frame =
-                                    Eigen::Isometry3d::Identity()) {
+inline PointCloud sample_seabed(
+    const Seabed& bed, double x0, double x1, double y0, double y1, double spacing, double noise,
+    std::mt19937& rng, const Eigen::Isometry3d& T_world_frame = Eigen::Isometry3d::Identity()) {
   std::uniform_real_distribution<double> jitter(-0.5 * spacing, 0.5 * spacing);
   std::normal_distribution<double> n(0.0, noise);
   const Eigen::Isometry3d T_frame_world = T_world_frame.inverse();

@@ -1,5 +1,7 @@
 // The simulator's breadth: random scenes drawn reproducibly from realistic ranges, real
 // seabed grids, the new seabed features and the DVL velocity random walk.
+#include "sim/simulator.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -8,7 +10,6 @@
 #include "core/survey.hpp"
 #include "sim/dem_grid.hpp"
 #include "sim/random_scene.hpp"
-#include "sim/simulator.hpp"
 #include "test_util.hpp"
 
 namespace slam {
@@ -18,7 +19,8 @@ TEST(RandomScene, SameSeedSameDraw) {
   const SceneDraw a = draw_scene("random", 7), b = draw_scene("random", 7);
   ASSERT_EQ(a.facts, b.facts);
   for (double x : {-100.0, 0.0, 55.5, 240.0})
-    for (double y : {-80.0, 0.0, 13.0, 190.0}) EXPECT_EQ(a.terrain.height(x, y), b.terrain.height(x, y));
+    for (double y : {-80.0, 0.0, 13.0, 190.0})
+      EXPECT_EQ(a.terrain.height(x, y), b.terrain.height(x, y));
   EXPECT_NE(draw_scene("random", 8).facts, a.facts);
 }
 
@@ -154,7 +156,8 @@ TEST(DemScene, RealGridIsReadAndSurveyedOver) {
   const Ping& p = sim.survey.pings[sim.survey.pings.size() / 2];
   const NavSample n = interpolate_nav(*sim.survey.nav_truth, p.time);
   double nadir = 1e9;
-  for (const Beam& b : p.beams) if (std::abs(b.across) < std::abs(nadir)) nadir = b.across;
+  for (const Beam& b : p.beams)
+    if (std::abs(b.across) < std::abs(nadir)) nadir = b.across;
   for (const Beam& b : p.beams) {
     if (b.across == nadir) {
       EXPECT_NEAR(-n.depth - b.depth, sim.terrain.height(n.x, n.y), 0.5);

@@ -1,5 +1,7 @@
 // Per-point covariances (submap/point_noise): the closed forms against Monte Carlo, and
 // the whole model against the simulator's own sonar and dead-reckoning errors.
+#include "submap/point_noise.hpp"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
@@ -8,12 +10,11 @@
 #include <random>
 
 #include "config/config_yaml.hpp"
+#include "config/pipeline_config.hpp"
 #include "core/error.hpp"
 #include "core/pose.hpp"
-#include "pipeline/pipeline_config.hpp"
 #include "pipeline/submap_builder.hpp"
 #include "sim/simulator.hpp"
-#include "submap/point_noise.hpp"
 
 namespace slam {
 namespace {
@@ -35,15 +36,18 @@ TEST(SonarCovariance, MatchesMonteCarloOfRangeAndAngleNoise) {
       const double r = R + (c.range_sigma + c.range_sigma_rel * R) * N(rng);
       const double a = th + deg2rad(c.beam_angle_sigma) * N(rng);
       Eigen::Vector3d p(c.along_sigma * N(rng), -r * std::sin(a), -r * std::cos(a));
-      const Eigen::Matrix3d att = (Eigen::AngleAxisd(deg2rad(c.attitude_sigma) * N(rng), Eigen::Vector3d::UnitX()) *
-                                   Eigen::AngleAxisd(deg2rad(c.attitude_sigma) * N(rng), Eigen::Vector3d::UnitY()))
-                                      .toRotationMatrix();
+      const Eigen::Matrix3d att =
+          (Eigen::AngleAxisd(deg2rad(c.attitude_sigma) * N(rng), Eigen::Vector3d::UnitX()) *
+           Eigen::AngleAxisd(deg2rad(c.attitude_sigma) * N(rng), Eigen::Vector3d::UnitY()))
+              .toRotationMatrix();
       p = att * p;
       S += (p - p0) * (p - p0).transpose();
     }
     S /= n;
     const Eigen::Matrix3d C = sonar_covariance(p0, c);
-    EXPECT_LT((S - C).norm(), 0.02 * C.norm()) << "theta " << theta_deg << "\nMC\n" << S << "\nmodel\n" << C;
+    EXPECT_LT((S - C).norm(), 0.02 * C.norm()) << "theta " << theta_deg << "\nMC\n"
+                                               << S << "\nmodel\n"
+                                               << C;
   }
 }
 
@@ -148,11 +152,15 @@ TEST_P(PointNoiseCalibration, MatchesTheSimulatorsErrors) {
       const Eigen::Isometry3d T_world_vehicle =
           vehicle_pose(interpolate_nav(*survey.nav_truth, survey.pings[k].time));
       const Eigen::Matrix3d Rw = T_world_vehicle.linear();
-      const Eigen::Matrix3d Cw = Rw * sonar_covariance(T_world_vehicle.inverse() * pw, model) * Rw.transpose();
+      const Eigen::Matrix3d Cw =
+          Rw * sonar_covariance(T_world_vehicle.inverse() * pw, model) * Rw.transpose();
       const double eps = 0.05;
-      const Eigen::Vector3d g(-(sim.terrain.height(pw.x() + eps, pw.y()) - sim.terrain.height(pw.x() - eps, pw.y())) / (2 * eps),
-                              -(sim.terrain.height(pw.x(), pw.y() + eps) - sim.terrain.height(pw.x(), pw.y() - eps)) / (2 * eps),
-                              1.0);
+      const Eigen::Vector3d g(
+          -(sim.terrain.height(pw.x() + eps, pw.y()) - sim.terrain.height(pw.x() - eps, pw.y())) /
+              (2 * eps),
+          -(sim.terrain.height(pw.x(), pw.y() + eps) - sim.terrain.height(pw.x(), pw.y() - eps)) /
+              (2 * eps),
+          1.0);
       e2_sum += dz * dz;
       v_sum += g.dot(Cw * g);
       ++n_sonar;

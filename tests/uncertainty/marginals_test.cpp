@@ -108,7 +108,9 @@ TEST_P(Marginals, NodeWithoutEdgesIsNotEstimated) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Dofs, Marginals, ::testing::Values(Dof::kFour, Dof::kSix),
-                         [](const auto& info) { return info.param == Dof::kFour ? "FourDof" : "SixDof"; });
+                         [](const auto& info) {
+                           return info.param == Dof::kFour ? "FourDof" : "SixDof";
+                         });
 
 }  // namespace
 }  // namespace slam

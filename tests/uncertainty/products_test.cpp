@@ -38,9 +38,9 @@ const SmallRun& small_run() {
     sc.seed = 104;
     r.sim = simulate(sc);
     // The simulator has no sound-speed error (as its vessel file would say).
-    r.cfg = load_pipeline_config(std::string(BATHYSLAM_SOURCE_DIR) + "/configs/pockmarks.yaml",
-                                 {"uncertainty.sound_speed_sigma=0",
-                                  "uncertainty.surface_sound_speed_sigma=0"});
+    r.cfg = load_pipeline_config(
+        std::string(BATHYSLAM_SOURCE_DIR) + "/configs/pockmarks.yaml",
+        {"uncertainty.sound_speed_sigma=0", "uncertainty.surface_sound_speed_sigma=0"});
     const Terrain& terrain = r.sim.terrain;
     r.result = run_pipeline(r.sim.survey, r.cfg, nullptr,
                             [&](double x, double y) { return terrain.height(x, y); });
@@ -57,8 +57,8 @@ TEST(UncertaintyCalibration, TrueErrorsLieWithinTheStatedBounds) {
   const Coverage& g = u.optimized.grid_coverage;
   std::cout << "soundings " << s.samples << ": within THU " << s.within_thu << ", TVU "
             << s.within_tvu << "; grid cells " << g.samples << " within U " << g.within_tvu
-            << "; DR within THU " << u.dr.coverage.within_thu << ", TVU " << u.dr.coverage.within_tvu
-            << "\n";
+            << "; DR within THU " << u.dr.coverage.within_thu << ", TVU "
+            << u.dr.coverage.within_tvu << "\n";
   EXPECT_GT(s.samples, 100000u);
   // Vertical: calibrated (sonar, pressure depth and the graph's vertical).
   EXPECT_GE(s.within_tvu, 0.93);
@@ -171,10 +171,12 @@ TEST(BagWriter, TwoBandsElevationUpAndTheCrs) {
   GDALDataset* ds = static_cast<GDALDataset*>(GDALOpen(file.c_str(), GA_ReadOnly));
   ASSERT_NE(ds, nullptr);
   float v[6];
-  ASSERT_EQ(ds->GetRasterBand(1)->RasterIO(GF_Read, 0, 0, 3, 2, v, 3, 2, GDT_Float32, 0, 0), CE_None);
+  ASSERT_EQ(ds->GetRasterBand(1)->RasterIO(GF_Read, 0, 0, 3, 2, v, 3, 2, GDT_Float32, 0, 0),
+            CE_None);
   EXPECT_FLOAT_EQ(v[0], -35.0f);  // elevation, positive up
   EXPECT_FLOAT_EQ(v[4], kBagNoData);
-  ASSERT_EQ(ds->GetRasterBand(2)->RasterIO(GF_Read, 0, 0, 3, 2, v, 3, 2, GDT_Float32, 0, 0), CE_None);
+  ASSERT_EQ(ds->GetRasterBand(2)->RasterIO(GF_Read, 0, 0, 3, 2, v, 3, 2, GDT_Float32, 0, 0),
+            CE_None);
   EXPECT_FLOAT_EQ(v[0], 0.4f);
   GDALClose(ds);
   fs::remove(file);
@@ -205,13 +207,16 @@ std::string config_error(const std::vector<std::string>& overrides) {
 }
 
 TEST(UncertaintyConfig, PlatformIsAnEnumWithTheAllowedValuesInTheError) {
-  EXPECT_EQ(load_pipeline_config("", {"uncertainty.platform=ship"}).uncertainty.platform, Platform::kShip);
+  EXPECT_EQ(load_pipeline_config("", {"uncertainty.platform=ship"}).uncertainty.platform,
+            Platform::kShip);
   EXPECT_EQ(load_pipeline_config("").uncertainty.platform, Platform::kAuv);
   const std::string e = config_error({"uncertainty.platform=boat"});
   EXPECT_NE(e.find("uncertainty.platform"), std::string::npos) << e;
   EXPECT_NE(e.find("allowed: auv, ship"), std::string::npos) << e;
-  EXPECT_NE(config_error({"uncertainty.heave_sigma=-1"}).find("uncertainty.heave_sigma"), std::string::npos);
-  EXPECT_NE(config_error({"uncertainty.sound_speed=300"}).find("uncertainty.sound_speed"), std::string::npos);
+  EXPECT_NE(config_error({"uncertainty.heave_sigma=-1"}).find("uncertainty.heave_sigma"),
+            std::string::npos);
+  EXPECT_NE(config_error({"uncertainty.sound_speed=300"}).find("uncertainty.sound_speed"),
+            std::string::npos);
   EXPECT_NE(config_error({"uncertainty.colour=red"}).find("unknown key"), std::string::npos);
   // The resolved configuration writes the enum by name and reads back.
   const PipelineConfig ship = load_pipeline_config("", {"uncertainty.platform=ship"});

@@ -47,7 +47,8 @@ TEST(SoundingUncertainty, YawOfThePoseActsOnTheBeamsLeverArm) {
   Matrix6d P = Matrix6d::Zero();
   const double sy = 0.01;  // [rad]
   P(5, 5) = sy * sy;
-  const SoundingUncertainty u = sounding_uncertainty(m, s, m.T_world_submap, P, silent_sonar(), silent_rest());
+  const SoundingUncertainty u =
+      sounding_uncertainty(m, s, m.T_world_submap, P, silent_sonar(), silent_rest());
   // The outer beam moves sideways... of its 50 m lever: a flat error of 0.5 m sigma.
   EXPECT_NEAR(u.thu[0], 1.95996 * 50 * sy, 2e-3);
   EXPECT_NEAR(u.tvu[0], 0.0, 1e-6);
@@ -59,7 +60,8 @@ TEST(SoundingUncertainty, PositionAndDepthOfThePoseAddDirectly) {
   const Submap m = one_ping_submap(s);
   Matrix6d P = Matrix6d::Zero();
   P(0, 0) = P(1, 1) = 0.04, P(2, 2) = 0.01;
-  const SoundingUncertainty u = sounding_uncertainty(m, s, m.T_world_submap, P, silent_sonar(), silent_rest());
+  const SoundingUncertainty u =
+      sounding_uncertainty(m, s, m.T_world_submap, P, silent_sonar(), silent_rest());
   EXPECT_NEAR(u.thu[1], 2.4477 * 0.2, 1e-3);  // round: 2.448 sigma
   EXPECT_NEAR(u.tvu[1], 1.95996 * 0.1, 1e-4);
   EXPECT_NEAR(u.var_z_shared[1], 0.01, 1e-7);
@@ -73,7 +75,8 @@ TEST(SoundingUncertainty, RangeNoiseAndSoundSpeedAtNadirAreVertical) {
   sonar.range_sigma = 0.05;
   UncertaintyConfig c = silent_rest();
   c.sound_speed_sigma = 3.0;  // 0.2 % of 1500 m/s: 6 cm over the 30 m range
-  const SoundingUncertainty u = sounding_uncertainty(m, s, m.T_world_submap, Matrix6d::Zero(), sonar, c);
+  const SoundingUncertainty u =
+      sounding_uncertainty(m, s, m.T_world_submap, Matrix6d::Zero(), sonar, c);
   EXPECT_NEAR(u.tvu[1], 1.95996 * std::hypot(0.05, 0.06), 1e-4);
   EXPECT_NEAR(u.thu[1], 0.0, 1e-4);
   // The transducer's sound speed steers a flat array's beams: nothing at nadir, tan(theta) off it.
@@ -91,10 +94,13 @@ TEST(SoundingUncertainty, ShipHeaveAddsToEverySounding) {
   UncertaintyConfig c = silent_rest();
   c.platform = Platform::kShip;
   c.heave_sigma = 0.1;
-  const SoundingUncertainty u = sounding_uncertainty(m, s, m.T_world_submap, Matrix6d::Zero(), silent_sonar(), c);
+  const SoundingUncertainty u =
+      sounding_uncertainty(m, s, m.T_world_submap, Matrix6d::Zero(), silent_sonar(), c);
   EXPECT_NEAR(u.tvu[0], 0.196, 1e-3);
   c.platform = Platform::kAuv;
-  EXPECT_NEAR(sounding_uncertainty(m, s, m.T_world_submap, Matrix6d::Zero(), silent_sonar(), c).tvu[0], 0.0, 1e-6);
+  EXPECT_NEAR(
+      sounding_uncertainty(m, s, m.T_world_submap, Matrix6d::Zero(), silent_sonar(), c).tvu[0], 0.0,
+      1e-6);
 }
 
 // n soundings per submap in one cell, each with shared variance S and own variance O.

@@ -1,11 +1,12 @@
 // IHO S-44 Ed. 6 limits and grades, and the exact 95 % horizontal radius.
+#include "uncertainty/s44.hpp"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
 #include <random>
 
 #include "uncertainty/horizontal_95.hpp"
-#include "uncertainty/s44.hpp"
 
 namespace slam {
 namespace {
@@ -14,7 +15,8 @@ TEST(S44, LimitsOfEdition6) {
   EXPECT_NEAR(s44_tvu_limit(S44Order::kExclusive, 0), 0.15, 1e-12);
   EXPECT_NEAR(s44_tvu_limit(S44Order::kSpecial, 40), std::hypot(0.25, 0.3), 1e-12);
   EXPECT_NEAR(s44_tvu_limit(S44Order::kOrder1a, 100), std::hypot(0.5, 1.3), 1e-12);
-  EXPECT_NEAR(s44_tvu_limit(S44Order::kOrder1b, 100), s44_tvu_limit(S44Order::kOrder1a, 100), 1e-12);
+  EXPECT_NEAR(s44_tvu_limit(S44Order::kOrder1b, 100), s44_tvu_limit(S44Order::kOrder1a, 100),
+              1e-12);
   EXPECT_NEAR(s44_tvu_limit(S44Order::kOrder2, 100), std::hypot(1.0, 2.3), 1e-12);
   EXPECT_NEAR(s44_thu_limit(S44Order::kExclusive, 100), 1.0, 1e-12);
   EXPECT_NEAR(s44_thu_limit(S44Order::kSpecial, 100), 2.0, 1e-12);
@@ -33,8 +35,8 @@ TEST(S44, BestOrderNeedsBothLimits) {
 }
 
 TEST(S44, SharesAreCumulative) {
-  const S44Shares s = s44_shares({S44Order::kExclusive, S44Order::kSpecial, S44Order::kOrder2,
-                                  S44Order::kNone});
+  const S44Shares s =
+      s44_shares({S44Order::kExclusive, S44Order::kSpecial, S44Order::kOrder2, S44Order::kNone});
   EXPECT_EQ(s.cells, 4u);
   EXPECT_DOUBLE_EQ(s.meets[0], 0.25);
   EXPECT_DOUBLE_EQ(s.meets[1], 0.5);

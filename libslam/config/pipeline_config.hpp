@@ -19,9 +19,9 @@ namespace slam {
 
 /// Dead-reckoning factor between consecutive submaps; sigmas grow with distance.
 struct OdometryConfig {
-  double sigma_xy_per_m = 0.01;        ///< [m/m] horizontal sigma per metre travelled
-  double sigma_xy_min = 0.05;          ///< [m]
-  double sigma_z = 0.1;                ///< [m] pressure depth is absolute and good
+  double sigma_xy_per_m = 0.01;  ///< [m/m] horizontal sigma per metre travelled
+  double sigma_xy_min = 0.05;    ///< [m]
+  double sigma_z = 0.1;          ///< [m] pressure depth is absolute and good
   /// [m/h] water-level change between submaps (surface vessels: tide), times the time from
   /// the last ping of one submap to the first of the next, added in quadrature to sigma_z.
   /// 0 for an AUV (pressure depth); a surface survey with passes hours apart needs the
@@ -41,15 +41,15 @@ struct ValidationConfig {
   /// Floors on the factor's sigmas, added in quadrature to the registration's own
   /// covariance. They stand for what a rigid registration cannot see: each submap is
   /// itself bent by the dead-reckoning drift along its track (tens of cm over 250 m).
-  double min_sigma_xy = 0.2;           ///< [m] horizontal
-  double min_sigma_z = 0.05;           ///< [m]
-  double min_sigma_rot = 0.05;         ///< [deg]
+  double min_sigma_xy = 0.2;    ///< [m] horizontal
+  double min_sigma_z = 0.05;    ///< [m]
+  double min_sigma_rot = 0.05;  ///< [deg]
   /// Basin test: the pair is registered again from two starts this far from the guess
   /// (diagonals in x, y of the target frame); a registration that does not return to
   /// the same answer (chi2 of the difference under the factor's covariance above
   /// basin_max_chi2) sat in a local minimum and is rejected. 0 = off.
-  double basin_offset = 1.0;           ///< [m]
-  double basin_max_chi2 = 9.0;         ///< [-]
+  double basin_offset = 1.0;    ///< [m]
+  double basin_max_chi2 = 9.0;  ///< [-]
   /// The basin test's answers as a measured covariance: their spread about the answer
   /// (1/2 sum of e e^T over the two starts, x, y, z, yaw) is added to the registration's
   /// covariance, so that a direction the seabed does not constrain (along a pipeline or
@@ -66,19 +66,19 @@ struct ValidationConfig {
   /// imply poses further apart than vote_distance or vote_yaw, every pair of the submap is
   /// registered again from each implied pose and the best-confirmed pose wins.
   bool pose_vote = true;
-  double vote_distance = 2.0;          ///< [m]
-  double vote_yaw = 3.0;               ///< [deg]
+  double vote_distance = 2.0;  ///< [m]
+  double vote_yaw = 3.0;       ///< [deg]
   /// Truth-free check of the solution (pipeline/solution_check.hpp): cross-validation over
   /// the loop closures in check_folds folds; a solution whose held-out loop pairs do not fit
   /// the seabed better than at dead reckoning by at least check_min_gain (or whose solved
   /// loop pairs fit worse) is replaced by dead reckoning.
   bool solution_check = true;
-  int check_folds = 5;                 ///< [-]
-  double check_min_gain = 0.01;        ///< [-] relative
+  int check_folds = 5;           ///< [-]
+  double check_min_gain = 0.01;  ///< [-] relative
   /// Testing aid only (posegraph/loop_injection.hpp): after the real registrations, add this
   /// many wrong loop factors per accepted registration (3-8 m, 3-8 deg off, confident).
-  double inject_wrong_loops = 0.0;     ///< [-] fraction; 0 = off
-  int inject_seed = 1;                 ///< [-]
+  double inject_wrong_loops = 0.0;  ///< [-] fraction; 0 = off
+  int inject_seed = 1;              ///< [-]
 };
 
 struct ExportConfig {
@@ -96,7 +96,7 @@ struct PipelineConfig {
   FiltersConfig filters;
   OverlapConfig overlap;
   RegistrationSettings registration;
-  CoarseConfig coarse;  ///< coarse alignment before registration (off by default)
+  CoarseConfig coarse;           ///< coarse alignment before registration (off by default)
   PointNoiseConfig point_noise;  ///< per-point covariances for picp / semi-picp
   ValidationConfig validation;
   OdometryConfig odometry;

@@ -13,7 +13,8 @@ namespace slam {
 constexpr std::size_t kParallelChunk = 512;
 
 /// chunk(c) for c in [0, chunks), on at most `threads` threads.
-void parallel_chunks(std::size_t chunks, int threads, const std::function<void(std::size_t)>& chunk);
+void parallel_chunks(std::size_t chunks, int threads,
+                     const std::function<void(std::size_t)>& chunk);
 
 /// fn(i) for i in [0, n), in parallel.
 template <typename Fn>

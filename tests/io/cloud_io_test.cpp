@@ -1,17 +1,18 @@
 // Point-cloud readers (PLY ascii/binary, PCD ascii/binary, CSV) and `bathyslam register`.
+#include "io/cloud_io.hpp"
+
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <random>
-#include <unistd.h>
 
 #include "core/error.hpp"
 #include "core/pose.hpp"
-#include "registration/cloud_io.hpp"
-#include "synthetic_seabed.hpp"
+#include "registration/synthetic_seabed.hpp"
 
 namespace slam {
 namespace {
@@ -87,8 +88,9 @@ TEST_F(CloudIo, ReadsBinaryPlyAndPcd) {
 }
 
 TEST_F(CloudIo, CsvCarriesOptionalPointCovariances) {
-  const auto csv = write("cov.csv", "x,y,z,cxx,cxy,cxz,cyy,cyz,czz\n1,2,3,0.04,0.01,0,0.09,0,0.0004\n"
-                                    "4,5,6,1,0,0,1,0,1\n");
+  const auto csv = write("cov.csv",
+                         "x,y,z,cxx,cxy,cxz,cyy,cyz,czz\n1,2,3,0.04,0.01,0,0.09,0,0.0004\n"
+                         "4,5,6,1,0,0,1,0,1\n");
   const PointCloud c = read_point_cloud(csv);
   ASSERT_TRUE(c.has_sensor_covariances());
   EXPECT_DOUBLE_EQ(c.sensor_covariances[0](0, 1), 0.01);
@@ -96,9 +98,11 @@ TEST_F(CloudIo, CsvCarriesOptionalPointCovariances) {
   EXPECT_DOUBLE_EQ(c.sensor_covariances[0](2, 2), 0.0004);
   EXPECT_FALSE(read_point_cloud(write("plain.csv", "x,y,z\n1,2,3\n")).has_sensor_covariances());
   const auto partial = write("p.csv", "x,y,z,cxx,cyy,czz\n1,2,3,1,1,1\n");
-  EXPECT_EQ(expect_error(partial),
-            partial.string() + ":1: covariance columns need all six of cxx, cxy, cxz, cyy, cyz, czz");
-  const auto notpd = write("n.csv", "x,y,z,cxx,cxy,cxz,cyy,cyz,czz\n1,2,3,1,0,0,1,0,1\n1,2,3,1,2,0,1,0,1\n");
+  EXPECT_EQ(
+      expect_error(partial),
+      partial.string() + ":1: covariance columns need all six of cxx, cxy, cxz, cyy, cyz, czz");
+  const auto notpd =
+      write("n.csv", "x,y,z,cxx,cxy,cxz,cyy,cyz,czz\n1,2,3,1,0,0,1,0,1\n1,2,3,1,2,0,1,0,1\n");
   EXPECT_EQ(expect_error(notpd), notpd.string() + ":3: covariance is not positive definite");
   const auto bad = write("b.csv", "x,y,z,cxx,cxy,cxz,cyy,cyz,czz\n1,2,3,1,0,0,x,0,1\n");
   EXPECT_EQ(expect_error(bad), bad.string() + ":2: bad cyy in '1,2,3,1,0,0,x,0,1'");
@@ -128,10 +132,11 @@ TEST_F(CloudIo, RegisterCommandRecoversTransformBetweenFiles) {
   write_point_cloud_csv(dir_ / "t.csv", target);
   write_point_cloud_csv(dir_ / "s.csv", source);
   const fs::path out = dir_ / "out.txt";
-  const std::string cmd = std::string(BATHYSLAM_BIN) + " register --target " +
-                          (dir_ / "t.csv").string() + " --source " + (dir_ / "s.csv").string() +
-                          " --init 60,20,-20,0,0,30 --set registration.max_correspondence_distance=3 > " +
-                          out.string() + " 2>&1";
+  const std::string cmd =
+      std::string(BATHYSLAM_BIN) + " register --target " + (dir_ / "t.csv").string() +
+      " --source " + (dir_ / "s.csv").string() +
+      " --init 60,20,-20,0,0,30 --set registration.max_correspondence_distance=3 > " +
+      out.string() + " 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
   std::ifstream in(out);
   std::string text((std::istreambuf_iterator<char>(in)), {});

@@ -1,4 +1,4 @@
-#include "registration/kdtree.hpp"
+#include "spatial/kdtree.hpp"
 
 #include <cmath>
 #include <limits>
@@ -59,8 +59,7 @@ KdTree::~KdTree() = default;
 
 std::size_t KdTree::size() const { return impl_->adaptor.pts->size(); }
 
-int KdTree::nearest(const Eigen::Vector3d& q, double max_sq_dist, double* sq_dist,
-                    int hint) const {
+int KdTree::nearest(const Eigen::Vector3d& q, double max_sq_dist, double* sq_dist, int hint) const {
   if (size() == 0) return -1;
   double bound = max_sq_dist;
   int start = -1;

@@ -1,4 +1,4 @@
-#include "registration/parallel.hpp"
+#include "core/parallel.hpp"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>

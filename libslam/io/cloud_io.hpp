@@ -2,7 +2,8 @@
 // Point-cloud files for `bathyslam register`: PLY (ascii, binary little/big endian), PCD
 // (ascii, binary) and CSV/text with x, y, z columns (header optional). Only x, y, z are
 // read, and from CSV with a header optionally a per-point covariance [m^2] in columns
-// cxx, cxy, cxz, cyy, cyz, czz (PointCloud::sensor_covariances, used by picp/semi-picp). Bad input throws InputError naming the file and line or byte offset.
+// cxx, cxy, cxz, cyy, cyz, czz (PointCloud::sensor_covariances, used by picp/semi-picp). Bad input
+// throws InputError naming the file and line or byte offset.
 #include <filesystem>
 
 #include "core/point_cloud.hpp"

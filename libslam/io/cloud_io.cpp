@@ -1,7 +1,6 @@
-#include "registration/cloud_io.hpp"
+#include "io/cloud_io.hpp"
 
 #include <Eigen/Eigenvalues>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -68,10 +67,19 @@ double read_scalar(const unsigned char* p, const Field& f, bool big_endian) {
       }
     case 'i': {
       std::int64_t v = 0;
-      if (f.size == 1) v = static_cast<std::int8_t>(b[0]);
-      else if (f.size == 2) { std::int16_t t; std::memcpy(&t, b, 2); v = t; }
-      else if (f.size == 4) { std::int32_t t; std::memcpy(&t, b, 4); v = t; }
-      else { std::memcpy(&v, b, 8); }
+      if (f.size == 1)
+        v = static_cast<std::int8_t>(b[0]);
+      else if (f.size == 2) {
+        std::int16_t t;
+        std::memcpy(&t, b, 2);
+        v = t;
+      } else if (f.size == 4) {
+        std::int32_t t;
+        std::memcpy(&t, b, 4);
+        v = t;
+      } else {
+        std::memcpy(&v, b, 8);
+      }
       return static_cast<double>(v);
     }
     default: {
@@ -83,11 +91,14 @@ double read_scalar(const unsigned char* p, const Field& f, bool big_endian) {
 }
 
 bool ply_type(const std::string& t, Field* f) {
-  static const struct { const char* n; char k; int s; } kTypes[] = {
-      {"char", 'i', 1},   {"int8", 'i', 1},    {"uchar", 'u', 1},  {"uint8", 'u', 1},
-      {"short", 'i', 2},  {"int16", 'i', 2},   {"ushort", 'u', 2}, {"uint16", 'u', 2},
-      {"int", 'i', 4},    {"int32", 'i', 4},   {"uint", 'u', 4},   {"uint32", 'u', 4},
-      {"float", 'f', 4},  {"float32", 'f', 4}, {"double", 'f', 8}, {"float64", 'f', 8}};
+  static const struct {
+    const char* n;
+    char k;
+    int s;
+  } kTypes[] = {{"char", 'i', 1},  {"int8", 'i', 1},    {"uchar", 'u', 1},  {"uint8", 'u', 1},
+                {"short", 'i', 2}, {"int16", 'i', 2},   {"ushort", 'u', 2}, {"uint16", 'u', 2},
+                {"int", 'i', 4},   {"int32", 'i', 4},   {"uint", 'u', 4},   {"uint32", 'u', 4},
+                {"float", 'f', 4}, {"float32", 'f', 4}, {"double", 'f', 8}, {"float64", 'f', 8}};
   for (const auto& k : kTypes)
     if (t == k.n) {
       f->kind = k.k;
@@ -141,7 +152,8 @@ PointCloud read_ply(const std::filesystem::path& path) {
   for (std::size_t l = 1; l < lines.size(); ++l) {
     const auto t = tokens(lines[l]);
     if (t.empty() || t[0] == "comment" || t[0] == "obj_info") continue;
-    if (t[0] == "format" && t.size() >= 2) format = t[1];
+    if (t[0] == "format" && t.size() >= 2)
+      format = t[1];
     else if (t[0] == "element" && t.size() >= 3) {
       if (vertex_seen && !in_vertex) after_vertex_elements = true;
       in_vertex = t[1] == "vertex";
@@ -182,16 +194,18 @@ PointCloud read_ply(const std::filesystem::path& path) {
     while (c.size() < vertices) {
       ++line;
       if (pos >= data.size())
-        throw InputError::at_line(file, line, "file ends after " + std::to_string(c.size()) +
-                                                  " of " + std::to_string(vertices) + " vertices");
+        throw InputError::at_line(file, line,
+                                  "file ends after " + std::to_string(c.size()) + " of " +
+                                      std::to_string(vertices) + " vertices");
       std::size_t e = pos;
       while (e < data.size() && data[e] != '\n') ++e;
       const auto t = tokens(std::string(data.begin() + pos, data.begin() + e));
       pos = e + 1;
       if (t.empty()) continue;
       if (t.size() < props.size())
-        throw InputError::at_line(file, line, "expected " + std::to_string(props.size()) +
-                                                  " values, got " + std::to_string(t.size()));
+        throw InputError::at_line(file, line,
+                                  "expected " + std::to_string(props.size()) + " values, got " +
+                                      std::to_string(t.size()));
       double v[3];
       const int id[3] = {ix, iy, iz};
       for (int k = 0; k < 3; ++k)
@@ -239,15 +253,19 @@ PointCloud read_pcd(const std::filesystem::path& path) {
     t.erase(t.begin());
     if (key == "fields") {
       for (const auto& n : t) fields.push_back(Field{n});
-    } else if (key == "size") sizes = t;
-    else if (key == "type") types = t;
-    else if (key == "count") counts = t;
+    } else if (key == "size")
+      sizes = t;
+    else if (key == "type")
+      types = t;
+    else if (key == "count")
+      counts = t;
     else if (key == "points" && !t.empty()) {
       double n;
       if (!parse_double(t[0], &n) || n < 0)
         throw InputError::at_line(file, l + 1, "bad POINTS '" + t[0] + "'");
       points = static_cast<std::size_t>(n);
-    } else if (key == "data" && !t.empty()) kind = lower(t[0]);
+    } else if (key == "data" && !t.empty())
+      kind = lower(t[0]);
   }
   if (sizes.size() != fields.size() || types.size() != fields.size())
     throw InputError::in_file(file, "FIELDS, SIZE and TYPE disagree in length");
@@ -288,10 +306,15 @@ PointCloud read_pcd(const std::filesystem::path& path) {
       const int id[3] = {ix, iy, iz};
       for (int k = 0; k < 3; ++k) {
         const std::string& s = t[column[id[k]]];
-        if (lower(s) == "nan") v[k] = NAN;  // PCL marks invalid points with NaN: skipped
-        else if (!parse_double(s, &v[k])) throw InputError::at_line(file, line, "bad number '" + s + "'");
+        if (lower(s) == "nan")
+          v[k] = NAN;  // PCL marks invalid points with NaN: skipped
+        else if (!parse_double(s, &v[k]))
+          throw InputError::at_line(file, line, "bad number '" + s + "'");
       }
-      if (std::isnan(v[0]) || std::isnan(v[1]) || std::isnan(v[2])) { --points; continue; }
+      if (std::isnan(v[0]) || std::isnan(v[1]) || std::isnan(v[2])) {
+        --points;
+        continue;
+      }
       add_point(&c, v[0], v[1], v[2], file, line);
     }
   } else if (kind == "binary") {
@@ -348,7 +371,8 @@ PointCloud read_csv(const std::filesystem::path& path) {
         if (ix < 0 || iy < 0 || iz < 0)
           throw InputError::at_line(file, n, "header has no x, y, z columns");
         if (found > 0 && found < 6)
-          throw InputError::at_line(file, n, "covariance columns need all six of cxx, cxy, cxz, cyy, cyz, czz");
+          throw InputError::at_line(
+              file, n, "covariance columns need all six of cxx, cxy, cxz, cyy, cyz, czz");
         with_cov = found == 6;
         continue;
       }
@@ -368,7 +392,8 @@ PointCloud read_csv(const std::filesystem::path& path) {
           throw InputError::at_line(file, n, std::string("bad ") + kCov[k] + " in '" + line + "'");
       Eigen::Matrix3d C;
       C << e[0], e[1], e[2], e[1], e[3], e[4], e[2], e[4], e[5];
-      if (Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(C, Eigen::EigenvaluesOnly).eigenvalues()(0) <= 0)
+      if (Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(C, Eigen::EigenvaluesOnly)
+              .eigenvalues()(0) <= 0)
         throw InputError::at_line(file, n, "covariance is not positive definite");
       c.sensor_covariances.push_back(C);
     }
@@ -381,10 +406,14 @@ PointCloud read_csv(const std::filesystem::path& path) {
 PointCloud read_point_cloud(const std::filesystem::path& file) {
   const std::string ext = lower(file.extension().string());
   PointCloud c;
-  if (ext == ".ply") c = read_ply(file);
-  else if (ext == ".pcd") c = read_pcd(file);
-  else if (ext == ".csv" || ext == ".txt" || ext == ".xyz") c = read_csv(file);
-  else throw InputError::in_file(file.string(), "unknown point-cloud extension (ply, pcd, csv)");
+  if (ext == ".ply")
+    c = read_ply(file);
+  else if (ext == ".pcd")
+    c = read_pcd(file);
+  else if (ext == ".csv" || ext == ".txt" || ext == ".xyz")
+    c = read_csv(file);
+  else
+    throw InputError::in_file(file.string(), "unknown point-cloud extension (ply, pcd, csv)");
   if (c.empty()) throw InputError::in_file(file.string(), "no points");
   return c;
 }
