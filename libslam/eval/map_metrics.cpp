@@ -16,12 +16,7 @@ MapMetrics evaluate_map(const std::vector<std::vector<Eigen::Vector3d>>& maps,
   if (!truth_anchors.empty() && nav_truth) {
     m.has_truth = true;
     m.submap_ate = trajectory_error(anchors, truth_anchors);
-    std::vector<Eigen::Vector3d> a, b;
-    for (std::size_t i = 0; i < nav.size(); ++i) {
-      a.emplace_back(nav[i].x, nav[i].y, -nav[i].depth);
-      b.emplace_back((*nav_truth)[i].x, (*nav_truth)[i].y, -(*nav_truth)[i].depth);
-    }
-    m.nav_ate = trajectory_error(a, b);
+    m.nav_ate = nav_trajectory_error(nav, *nav_truth);
   }
   if (seabed) {
     m.has_height = true;

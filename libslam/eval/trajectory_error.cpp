@@ -38,4 +38,16 @@ TrajectoryError trajectory_error(const std::vector<Eigen::Vector3d>& est,
   return r;
 }
 
+TrajectoryError nav_trajectory_error(const std::vector<NavSample>& nav,
+                                     const std::vector<NavSample>& truth) {
+  std::vector<Eigen::Vector3d> a, b;
+  a.reserve(nav.size());
+  b.reserve(truth.size());
+  for (std::size_t i = 0; i < nav.size(); ++i) {
+    a.emplace_back(nav[i].x, nav[i].y, -nav[i].depth);
+    b.emplace_back(truth[i].x, truth[i].y, -truth[i].depth);
+  }
+  return trajectory_error(a, b);
+}
+
 }  // namespace slam

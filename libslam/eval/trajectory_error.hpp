@@ -5,6 +5,8 @@
 #include <Eigen/Core>
 #include <vector>
 
+#include "core/survey.hpp"
+
 namespace slam {
 
 struct TrajectoryError {
@@ -16,5 +18,10 @@ struct TrajectoryError {
 
 TrajectoryError trajectory_error(const std::vector<Eigen::Vector3d>& estimate,
                                  const std::vector<Eigen::Vector3d>& truth);
+
+/// The same over navigation samples (x, y, -depth), sample i against truth sample i.
+/// Precondition: nav.size() == truth.size().
+TrajectoryError nav_trajectory_error(const std::vector<NavSample>& nav,
+                                     const std::vector<NavSample>& truth);
 
 }  // namespace slam

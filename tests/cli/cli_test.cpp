@@ -4,7 +4,7 @@
 
 #include <filesystem>
 
-#include "test_util.hpp"
+#include "support/test_util.hpp"
 
 namespace {
 

@@ -10,21 +10,13 @@
 #include "config/config_yaml.hpp"
 #include "core/error.hpp"
 #include "sim/simulator.hpp"
-#include "test_util.hpp"
+#include "support/scenes.hpp"
+#include "support/test_util.hpp"
 
 namespace slam {
 namespace {
 
-const SimulatedSurvey& pockmarks() {
-  static const SimulatedSurvey sim = [] {
-    SimulationConfig sc;
-    sc.scene = "pockmarks";
-    sc.scale = "small";
-    sc.seed = 3;
-    return simulate(sc);
-  }();
-  return sim;
-}
+const SimulatedSurvey& pockmarks() { return slam_test::cached_survey("pockmarks", 3); }
 
 PipelineConfig pockmarks_config() {
   return load_pipeline_config(std::string(BATHYSLAM_SOURCE_DIR) + "/configs/pockmarks.yaml");

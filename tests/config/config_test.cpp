@@ -7,7 +7,7 @@
 
 #include "config/config_yaml.hpp"
 #include "core/error.hpp"
-#include "test_util.hpp"
+#include "support/test_util.hpp"
 
 namespace slam {
 namespace {

@@ -12,7 +12,7 @@
 #include "io/survey_csv.hpp"
 #include "io/vendor.hpp"
 #include "posegraph/g2o_io.hpp"
-#include "test_util.hpp"
+#include "support/test_util.hpp"
 
 namespace {
 

@@ -14,7 +14,8 @@
 #include "mapping/map_writers.hpp"
 #include "pipeline/run_outputs.hpp"
 #include "posegraph/g2o_io.hpp"
-#include "test_util.hpp"
+#include "support/scenes.hpp"
+#include "support/test_util.hpp"
 
 namespace slam {
 namespace {
@@ -23,16 +24,8 @@ using slam_test::read_file;
 using slam_test::TempDir;
 using slam_test::write_file;
 
-const char* kNav =
-    "time,x,y,depth,heading\n"
-    "100.0,0,0,40,90\n"
-    "101.0,1.5,0,40,90\n"
-    "102.0,3.0,0,40,90\n";
-const char* kPings =
-    "ping,time,beam,along,across,depth,flag\n"
-    "1,100.5,0,0,-10,20,0\n"
-    "1,100.5,1,0,10,20,0\n"
-    "2,101.5,0,0,-10,21,1\n";
+const char* const kNav = slam_test::kTinyNav;
+const char* const kPings = slam_test::kTinyPings;
 
 std::string error_of(const std::function<void()>& f) {
   try {

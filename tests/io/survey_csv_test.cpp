@@ -3,7 +3,8 @@
 #include <gtest/gtest.h>
 
 #include "core/error.hpp"
-#include "test_util.hpp"
+#include "support/scenes.hpp"
+#include "support/test_util.hpp"
 
 namespace slam {
 namespace {
@@ -17,11 +18,7 @@ const char* kNav =
     "100.0,0,0,40,90\n"
     "101.0,1.5,0,40,90\n"
     "102.0,3.0,0,40,90\n";
-const char* kPings =
-    "ping,time,beam,along,across,depth,flag\n"
-    "1,100.5,0,0,-10,20,0\n"
-    "1,100.5,1,0,10,20,0\n"
-    "2,101.5,0,0,-10,21,1\n";
+const char* const kPings = slam_test::kTinyPings;
 
 void make_survey(const TempDir& d, const std::string& nav = kNav,
                  const std::string& pings = kPings) {

@@ -6,7 +6,7 @@
 #include "core/error.hpp"
 #include "core/georef.hpp"
 #include "io/load_survey.hpp"
-#include "test_util.hpp"
+#include "support/test_util.hpp"
 
 namespace slam {
 namespace {

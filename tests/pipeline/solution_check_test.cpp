@@ -10,20 +10,12 @@
 #include "pipeline/pipeline.hpp"
 #include "pipeline/submap_builder.hpp"
 #include "sim/simulator.hpp"
+#include "support/scenes.hpp"
 
 namespace slam {
 namespace {
 
-const SimulatedSurvey& small_pockmarks() {
-  static const SimulatedSurvey sim = [] {
-    SimulationConfig sc;
-    sc.scene = "pockmarks";
-    sc.scale = "small";
-    sc.seed = 3;
-    return simulate(sc);
-  }();
-  return sim;
-}
+const SimulatedSurvey& small_pockmarks() { return slam_test::cached_survey("pockmarks", 3); }
 
 PipelineResult run(const std::vector<std::string>& overrides) {
   const PipelineConfig cfg = load_pipeline_config(

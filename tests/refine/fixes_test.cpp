@@ -6,7 +6,7 @@
 #include "io/fixes_csv.hpp"
 #include "sim/simulator.hpp"
 #include "sim/usbl_fixes.hpp"
-#include "test_util.hpp"
+#include "support/test_util.hpp"
 
 namespace slam {
 namespace {

@@ -12,12 +12,7 @@ namespace slam {
 namespace {
 
 double nav_ate(const std::vector<NavSample>& nav, const std::vector<NavSample>& truth) {
-  std::vector<Eigen::Vector3d> a, b;
-  for (std::size_t i = 0; i < nav.size(); ++i) {
-    a.emplace_back(nav[i].x, nav[i].y, -nav[i].depth);
-    b.emplace_back(truth[i].x, truth[i].y, -truth[i].depth);
-  }
-  return trajectory_error(a, b).ate_rms;
+  return nav_trajectory_error(nav, truth).ate_rms;
 }
 
 TEST(PipelineRefinement, RefinedNavigationBeatsTheSubmapGraph) {

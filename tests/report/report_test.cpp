@@ -16,7 +16,7 @@
 #include "mapping/raster_geotiff.hpp"
 #include "report/html_report.hpp"
 #include "report/map_images.hpp"
-#include "test_util.hpp"
+#include "support/test_util.hpp"
 
 namespace slam {
 namespace {

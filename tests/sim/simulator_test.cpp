@@ -10,7 +10,7 @@
 #include "core/survey.hpp"
 #include "sim/dem_grid.hpp"
 #include "sim/random_scene.hpp"
-#include "test_util.hpp"
+#include "support/test_util.hpp"
 
 namespace slam {
 namespace {
