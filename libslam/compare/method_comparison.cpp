@@ -130,6 +130,7 @@ ComparisonResult compare_methods(const Survey& survey, const PipelineConfig& cfg
     log(std::to_string(n) + " submaps, " + std::to_string(out.pairs.size()) + " overlapping pairs");
 
   const bool four_dof = cfg.registration.four_dof;
+  PreparedSubmaps prepared(set);  // each submap prepared once for all methods and pairs
   for (const SubmapPair& pair : out.pairs) {
     const Submap& A = set.submaps[pair.target];
     const Submap& B = set.submaps[pair.source];
@@ -155,7 +156,7 @@ ComparisonResult compare_methods(const Survey& survey, const PipelineConfig& cfg
       const std::string& method = methods[mi];
       PipelineConfig c = cfg;
       c.registration.method = parsed[mi];
-      const PairReport rep = register_pair(set, pair, T_init, source_overlap, c);
+      const PairReport rep = register_pair(set, prepared, pair, T_init, source_overlap, c);
       PairMethodResult r;
       r.pair = pair;
       r.method = method;

@@ -110,10 +110,9 @@ Check basin_chi2(const std::vector<Eigen::Vector4d>& diffs, const Matrix6d& cov,
 
 }  // namespace
 
-Check check_basin(const PointCloud& target, const PointCloud& source,
-                  const Eigen::Isometry3d& T_init, const RegistrationResult& reg,
-                  const RegistrationSettings& settings, const ValidationConfig& c,
-                  Matrix6d* spread_out) {
+Check check_basin(PreparedCloud& target, PreparedCloud& source, const Eigen::Isometry3d& T_init,
+                  const RegistrationResult& reg, const RegistrationSettings& settings,
+                  const ValidationConfig& c, Matrix6d* spread_out) {
   if (spread_out) spread_out->setZero();
   if (c.basin_offset <= 0) return {};
   const double d = c.basin_offset;
@@ -123,7 +122,7 @@ Check check_basin(const PointCloud& target, const PointCloud& source,
   for (const Eigen::Vector3d& shift : {Eigen::Vector3d(d, d, 0), Eigen::Vector3d(-d, d, 0)}) {
     Eigen::Isometry3d start = T_init;
     start.pretranslate(shift);
-    const RegistrationResult other = register_clouds(target, source, start, settings);
+    const RegistrationResult other = register_prepared(target, source, start, settings);
     if (!other.converged)
       return {Verdict::kBasinNoConvergence,
               "basin test: from a start " + std::to_string(d) + " m away it did not converge"};

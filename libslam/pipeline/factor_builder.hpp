@@ -8,6 +8,8 @@
 
 namespace slam {
 
+class PreparedCloud;
+
 /// Odometry factor i -> j from the DR anchor poses; sigmas grow with `distance` [m], the
 /// vertical one also with `time_gap` [s] between the submaps (OdometryConfig::sigma_z_per_hour).
 PoseGraphEdge odometry_edge(int i, int j, const Eigen::Isometry3d& T_world_i,
@@ -30,10 +32,9 @@ Matrix6d factor_covariance(const RegistrationResult& reg, const ValidationConfig
 /// basin_offset away from `T_init` come back to `reg`, else why not. With
 /// config.basin_covariance, `spread` (if given) receives the answers' spread about `reg`
 /// (left perturbation, x, y, z, yaw; see ValidationConfig::basin_covariance).
-Check check_basin(const PointCloud& target, const PointCloud& source,
-                  const Eigen::Isometry3d& T_init, const RegistrationResult& reg,
-                  const RegistrationSettings& settings, const ValidationConfig& config,
-                  Matrix6d* spread = nullptr);
+Check check_basin(PreparedCloud& target, PreparedCloud& source, const Eigen::Isometry3d& T_init,
+                  const RegistrationResult& reg, const RegistrationSettings& settings,
+                  const ValidationConfig& config, Matrix6d* spread = nullptr);
 
 /// Registration factor target -> source. The registration's covariance (left
 /// perturbation in the target frame) is scaled, floored and moved into the

@@ -77,6 +77,7 @@ void IncrementalMapper::say(const std::string& s) const {
 
 void IncrementalMapper::build_submaps() {
   set_ = slam::build_submaps(survey_, cfg_);
+  prepared_ = std::make_unique<PreparedSubmaps>(set_);
   out_.spikes_removed = set_.spikes_removed;
   out_.filters = set_.filters;
   n_ = static_cast<int>(set_.submaps.size());
@@ -160,7 +161,7 @@ PairReport IncrementalMapper::register_at(std::size_t k, const Eigen::Isometry3d
                                           const PipelineConfig& c) const {
   const Eigen::Isometry3d T_init =
       graph_.nodes[pairs_[k].target].T_world_node.inverse() * T_world_source;
-  return register_pair(set_, pairs_[k], T_init, source_overlap(k), c);
+  return register_pair(set_, *prepared_, pairs_[k], T_init, source_overlap(k), c);
 }
 
 // Pair k registered from the relative pose of its nodes in the graph as solved so far.

@@ -6,10 +6,12 @@
 // posegraph/, mapping/, eval/).
 #include <Eigen/Geometry>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "overlap/footprint.hpp"
+#include "pipeline/pair_registration.hpp"
 #include "pipeline/pipeline.hpp"
 #include "pipeline/submap_builder.hpp"
 #include "posegraph/pose_graph.hpp"
@@ -72,6 +74,8 @@ class IncrementalMapper {
   Log log_;
   PipelineResult out_;
   SubmapSet set_;
+  /// The submaps' clouds prepared once for all their registrations (after build_submaps).
+  std::unique_ptr<PreparedSubmaps> prepared_;
   int n_ = 0;
   std::vector<Eigen::Isometry3d> T_dr_;  ///< dead-reckoning submap poses
   std::vector<Footprint> footprints_;    ///< at dead reckoning

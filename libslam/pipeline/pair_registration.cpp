@@ -5,6 +5,7 @@
 
 #include "eval/nees.hpp"
 #include "pipeline/factor_builder.hpp"
+#include "registration/prepared_cloud.hpp"
 
 namespace slam {
 
@@ -17,21 +18,32 @@ std::pair<double, double> truth_error(const SubmapSet& set, int a, int b,
   return {E.translation().norm(), rad2deg(Eigen::AngleAxisd(E.linear()).angle())};
 }
 
-PairReport register_pair(const SubmapSet& set, const SubmapPair& pair,
+PreparedSubmaps::PreparedSubmaps(const SubmapSet& set) : set_(set), clouds_(set.submaps.size()) {}
+PreparedSubmaps::~PreparedSubmaps() = default;
+
+PreparedCloud& PreparedSubmaps::get(int submap, double voxel_size) {
+  std::unique_ptr<PreparedCloud>& c = clouds_.at(submap);
+  if (!c || c->voxel_size() != voxel_size)
+    c = std::make_unique<PreparedCloud>(set_.submaps[submap].cloud, voxel_size);
+  return *c;
+}
+
+PairReport register_pair(const SubmapSet& set, PreparedSubmaps& prepared, const SubmapPair& pair,
                          const Eigen::Isometry3d& T_init, double source_overlap,
                          const PipelineConfig& cfg) {
   PairReport rep;
   rep.pair = pair;
   rep.T_target_source_init = T_init;
-  const PointCloud& target = set.submaps[pair.target].cloud;
-  const PointCloud& source = set.submaps[pair.source].cloud;
+  const double voxel = cfg.registration.voxel_size;
+  PreparedCloud& target = prepared.get(pair.target, voxel);
+  PreparedCloud& source = prepared.get(pair.source, voxel);
   rep.coarse.method = CoarseMethod::kNone;
   rep.coarse.T_target_source = T_init;
   // Fine registration from the prediction, checked (jump and basin about its start).
   Check check;
   auto fine = [&](const Eigen::Isometry3d& T_start, double overlap) {
     rep.T_target_source_start = T_start;
-    rep.registration = register_clouds(target, source, T_start, cfg.registration);
+    rep.registration = register_prepared(target, source, T_start, cfg.registration);
     check = check_registration(rep.registration, T_start, overlap, cfg.validation);
     rep.beyond_jump_only = false;
     if (check.passed()) {
@@ -54,7 +66,8 @@ PairReport register_pair(const SubmapSet& set, const SubmapPair& pair,
   // error), the fine stage by max_translation_jump. A coarse answer is coarser than a
   // prediction the fine registration already accepts (docs/results.md, coarse alignment).
   if (!check.passed() && cfg.coarse.method != CoarseMethod::kNone) {
-    rep.coarse = coarse_align(target, source, T_init, cfg.coarse);
+    rep.coarse = coarse_align(set.submaps[pair.target].cloud, set.submaps[pair.source].cloud,
+                              T_init, cfg.coarse);
     // After a move of up to search_radius the footprint overlap of the prediction says
     // nothing; the pair must show the full min_inlier_ratio (docs/results.md: wrong coarse
     // answers keep fewer inliers than right ones).

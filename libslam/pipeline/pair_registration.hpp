@@ -3,7 +3,9 @@
 // target from a predicted relative pose, check the result, and score it against
 // the truth when the survey is simulated.
 #include <Eigen/Geometry>
+#include <memory>
 #include <string>
+#include <vector>
 
 #include "coarse/coarse_alignment.hpp"
 #include "config/pipeline_config.hpp"
@@ -12,6 +14,8 @@
 #include "pipeline/verdict.hpp"
 
 namespace slam {
+
+class PreparedCloud;
 
 /// One overlapping pair and what became of its registration.
 struct PairReport {
@@ -38,12 +42,26 @@ struct PairReport {
   double truth_nees = -1;
 };
 
+/// Each submap's cloud prepared for registration (registration/prepared_cloud.hpp), on first
+/// use, and kept for the submap's later registrations; prepared again if a registration asks
+/// for another voxel_size. Not thread-safe (nor are the prepared clouds).
+class PreparedSubmaps {
+ public:
+  explicit PreparedSubmaps(const SubmapSet& set);
+  ~PreparedSubmaps();
+  PreparedCloud& get(int submap, double voxel_size);
+
+ private:
+  const SubmapSet& set_;
+  std::vector<std::unique_ptr<PreparedCloud>> clouds_;
+};
+
 /// Registers pair.source onto pair.target from T_target_source_init and applies
 /// check_registration and check_basin about the start; only if that fails and a coarse
 /// method is configured, coarse-aligns and registers again from the coarse answer.
 /// `source_overlap`: fraction of the source footprint shared with the target.
 /// accepted/verdict are set; chi2_after is not.
-PairReport register_pair(const SubmapSet& set, const SubmapPair& pair,
+PairReport register_pair(const SubmapSet& set, PreparedSubmaps& prepared, const SubmapPair& pair,
                          const Eigen::Isometry3d& T_target_source_init, double source_overlap,
                          const PipelineConfig& config);
 

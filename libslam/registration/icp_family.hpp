@@ -20,7 +20,7 @@ enum class IcpFactorType {
   kNdt,           ///< "ndt": point-to-distribution, overlapping cells (target_surfaces' blocks)
 };
 
-/// Clouds and their search structures, prepared by register_clouds().
+/// Clouds and their search structures, from the PreparedClouds of register_prepared().
 struct IcpProblem {
   const std::vector<Eigen::Vector3d>* target = nullptr;
   const KdTree* target_tree = nullptr;

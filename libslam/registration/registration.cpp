@@ -7,18 +7,12 @@
 #include "registration/icp_family.hpp"
 #include "registration/pcl_baselines.hpp"
 #include "registration/point_features.hpp"
+#include "registration/prepared_cloud.hpp"
 #include "registration/robust_kernel.hpp"
 #include "spatial/kdtree.hpp"
 
 namespace slam {
 namespace {
-
-// Index of the first non-finite point, or -1.
-long first_non_finite(const PointCloud& c) {
-  for (std::size_t i = 0; i < c.size(); ++i)
-    if (!c.points[i].allFinite()) return static_cast<long>(i);
-  return -1;
-}
 
 std::string check_settings(const RegistrationSettings& s) {
   if (!(s.max_correspondence_distance > 0)) return "max_correspondence_distance must be > 0";
@@ -32,9 +26,9 @@ std::string check_settings(const RegistrationSettings& s) {
 // PCL reports neither inliers nor a distance on our terms: count, as our methods do, the
 // source points with a target point within max_correspondence_distance after alignment,
 // so that the pipeline's checks judge the baselines like every other method.
-void score_nearest_neighbours(const PointCloud& target, const PointCloud& source,
+void score_nearest_neighbours(const PreparedCloud& target, const PointCloud& source,
                               double max_distance, RegistrationResult& r) {
-  const KdTree tree(target.points);
+  const KdTree& tree = target.tree();
   const double max_sq = max_distance * max_distance;
   double sum_sq = 0;
   std::size_t inliers = 0;
@@ -50,13 +44,59 @@ void score_nearest_neighbours(const PointCloud& target, const PointCloud& source
 }
 #endif
 
-RegistrationResult run_method(const PointCloud& target, const PointCloud& source,
+IcpFactorType factor_type(RegistrationMethod m) {
+  switch (m) {
+    case RegistrationMethod::kIcp:
+      return IcpFactorType::kPointToPoint;
+    case RegistrationMethod::kPointToPlane:
+      return IcpFactorType::kPointToPlane;
+    case RegistrationMethod::kPicp:
+      return IcpFactorType::kPicp;
+    case RegistrationMethod::kSemiPicp:
+      return IcpFactorType::kSemiPicp;
+    case RegistrationMethod::kNdt:
+      return IcpFactorType::kNdt;
+    default:
+      return IcpFactorType::kGicp;  // gicp; pcl-* never get here
+  }
+}
+
+// The clouds' search structures for one method: the target's surfaces (NDT: cells of
+// ndt_resolution, each the 3x3x3 block of voxels a third of that size) and, for GICP, the
+// source's (block mode: the target's voxel edge, as the source comes from the same sonar).
+IcpProblem icp_problem(IcpFactorType type, PreparedCloud& target, PreparedCloud& source,
+                       const RegistrationSettings& s) {
+  SurfaceParams tp;
+  tp.num_neighbors = s.num_neighbors;
+  tp.plane_epsilon = s.plane_epsilon;
+  tp.voxel = type == IcpFactorType::kNdt ? s.ndt_resolution / 3.0 : s.surface_voxel;
+  tp.support_floor = s.surface_support_floor;
+  IcpProblem problem;
+  problem.target = &target.cloud().points;
+  problem.target_tree = &target.tree();
+  problem.target_surfaces = &target.surfaces(tp);
+  problem.source = &source.cloud().points;
+  if (type == IcpFactorType::kGicp) {
+    SurfaceParams sp = tp;
+    sp.voxel = problem.target_surfaces->voxel() > 0 ? problem.target_surfaces->voxel() : 0.0;
+    sp.support_floor = 0;
+    problem.source_surfaces = &source.surfaces(sp);
+  }
+  if ((type == IcpFactorType::kPicp || type == IcpFactorType::kSemiPicp) &&
+      target.cloud().has_sensor_covariances() && source.cloud().has_sensor_covariances()) {
+    problem.target_noise = &target.cloud().sensor_covariances;
+    problem.source_noise = &source.cloud().sensor_covariances;
+  }
+  return problem;
+}
+
+RegistrationResult run_method(PreparedCloud& target, PreparedCloud& source,
                               const Eigen::Isometry3d& init, const RegistrationSettings& s) {
   RegistrationResult r;
   if (is_pcl_method(s.method)) {
 #ifdef BATHYSLAM_WITH_PCL
-    r = register_pcl(target, source, init, s);
-    score_nearest_neighbours(target, source, s.max_correspondence_distance, r);
+    r = register_pcl(target.cloud(), source.cloud(), init, s);
+    score_nearest_neighbours(target, source.cloud(), s.max_correspondence_distance, r);
     return r;
 #else
     r.status = RegistrationStatus::kUnavailable;
@@ -65,59 +105,9 @@ RegistrationResult run_method(const PointCloud& target, const PointCloud& source
     return r;
 #endif
   }
-  IcpFactorType type = IcpFactorType::kGicp;
-  switch (s.method) {
-    case RegistrationMethod::kIcp:
-      type = IcpFactorType::kPointToPoint;
-      break;
-    case RegistrationMethod::kPointToPlane:
-      type = IcpFactorType::kPointToPlane;
-      break;
-    case RegistrationMethod::kGicp:
-      type = IcpFactorType::kGicp;
-      break;
-    case RegistrationMethod::kPicp:
-      type = IcpFactorType::kPicp;
-      break;
-    case RegistrationMethod::kSemiPicp:
-      type = IcpFactorType::kSemiPicp;
-      break;
-    case RegistrationMethod::kNdt:
-      type = IcpFactorType::kNdt;
-      break;
-    default:
-      break;  // pcl-* handled above
-  }
-  const KdTree target_tree(target.points);
-  // NDT: cells of ndt_resolution, each the 3x3x3 block of voxels a third of that size.
-  SurfaceModel target_surfaces(
-      target.points, target_tree, s.num_neighbors, s.plane_epsilon,
-      type == IcpFactorType::kNdt ? s.ndt_resolution / 3.0 : s.surface_voxel,
-      s.surface_support_floor);
-  std::unique_ptr<KdTree> source_tree;
-  std::unique_ptr<SurfaceModel> source_surfaces;
-  if (type == IcpFactorType::kGicp) {
-    if (target_surfaces.voxel() > 0) {
-      // Block mode: the source (same sonar) uses the target's voxel edge; no source tree.
-      source_surfaces = std::make_unique<SurfaceModel>(source.points, target_tree, s.num_neighbors,
-                                                       s.plane_epsilon, target_surfaces.voxel());
-    } else {
-      source_tree = std::make_unique<KdTree>(source.points);
-      source_surfaces = std::make_unique<SurfaceModel>(source.points, *source_tree, s.num_neighbors,
-                                                       s.plane_epsilon, 0.0);
-    }
-  }
-  IcpProblem problem;
-  problem.target = &target.points;
-  problem.target_tree = &target_tree;
-  problem.target_surfaces = &target_surfaces;
-  problem.source = &source.points;
-  problem.source_surfaces = source_surfaces.get();
+  const IcpFactorType type = factor_type(s.method);
+  const IcpProblem problem = icp_problem(type, target, source, s);
   if (type == IcpFactorType::kPicp || type == IcpFactorType::kSemiPicp) {
-    if (target.has_sensor_covariances() && source.has_sensor_covariances()) {
-      problem.target_noise = &target.sensor_covariances;
-      problem.source_noise = &source.sensor_covariances;
-    }
     // Coarse alignment first (the chi^2 gate only admits pairs that are already close):
     // point-to-plane on the same surfaces, then the probabilistic stage from its result.
     const RegistrationResult coarse =
@@ -172,9 +162,9 @@ std::vector<std::string> registration_methods() {
   return m;
 }
 
-RegistrationResult register_clouds(const PointCloud& target, const PointCloud& source,
-                                   const Eigen::Isometry3d& T_target_source_init,
-                                   const RegistrationSettings& settings) {
+RegistrationResult register_prepared(PreparedCloud& target, PreparedCloud& source,
+                                     const Eigen::Isometry3d& T_target_source_init,
+                                     const RegistrationSettings& settings) {
   const auto t0 = std::chrono::steady_clock::now();
   auto finish = [&](RegistrationResult r) {
     r.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -187,15 +177,22 @@ RegistrationResult register_clouds(const PointCloud& target, const PointCloud& s
   bad.covariance = Matrix6d::Identity() * settings.degenerate_variance;
   bad.failure = check_settings(settings);
   if (!bad.failure.empty()) return finish(bad);
-  if (target.empty() || source.empty()) {
-    bad.failure = std::string(target.empty() ? "target" : "source") + " cloud is empty";
+  if (target.voxel_size() != settings.voxel_size || source.voxel_size() != settings.voxel_size) {
+    bad.failure = "clouds prepared with voxel_size " +
+                  std::to_string(target.voxel_size() != settings.voxel_size ? target.voxel_size()
+                                                                            : source.voxel_size()) +
+                  " m, registration asks for " + std::to_string(settings.voxel_size) + " m";
     return finish(bad);
   }
-  for (const auto* c : {&target, &source}) {
-    const long i = first_non_finite(*c);
-    if (i >= 0) {
+  if (target.input_size() == 0 || source.input_size() == 0) {
+    bad.failure = std::string(target.input_size() == 0 ? "target" : "source") + " cloud is empty";
+    return finish(bad);
+  }
+  for (const PreparedCloud* c : {&target, &source}) {
+    if (c->first_non_finite() >= 0) {
       bad.failure = std::string(c == &target ? "target" : "source") +
-                    " cloud has a non-finite point (index " + std::to_string(i) + ")";
+                    " cloud has a non-finite point (index " +
+                    std::to_string(c->first_non_finite()) + ")";
       return finish(bad);
     }
   }
@@ -203,27 +200,34 @@ RegistrationResult register_clouds(const PointCloud& target, const PointCloud& s
     bad.failure = "initial guess is not finite";
     return finish(bad);
   }
-  const PointCloud target_ds = voxel_downsample(target, settings.voxel_size);
-  const PointCloud source_ds = voxel_downsample(source, settings.voxel_size);
-  bad.target_points = target_ds.size();
-  bad.source_points = source_ds.size();
+  bad.target_points = target.size();
+  bad.source_points = source.size();
   const std::size_t min_points = static_cast<std::size_t>(std::max(settings.min_points, 3));
-  if (target_ds.size() < min_points || source_ds.size() < min_points) {
+  if (target.size() < min_points || source.size() < min_points) {
     bad.status = RegistrationStatus::kTooFewPoints;
-    bad.failure = "too few points (target " + std::to_string(target_ds.size()) + ", source " +
-                  std::to_string(source_ds.size()) + ", minimum " + std::to_string(min_points) +
-                  ")";
+    bad.failure = "too few points (target " + std::to_string(target.size()) + ", source " +
+                  std::to_string(source.size()) + ", minimum " + std::to_string(min_points) + ")";
     return finish(bad);
   }
-  RegistrationResult r = run_method(target_ds, source_ds, T_target_source_init, settings);
-  r.target_points = target_ds.size();
-  r.source_points = source_ds.size();
+  RegistrationResult r = run_method(target, source, T_target_source_init, settings);
+  r.target_points = target.size();
+  r.source_points = source.size();
   if (!r.converged && r.status != RegistrationStatus::kIterationLimit) {
     // Failed before a solution: report the initial guess, not a half-optimised pose.
     if (r.num_inliers == 0) r.T_target_source = T_target_source_init;
     r.covariance = bad.covariance;
   }
   return finish(r);
+}
+
+RegistrationResult register_clouds(const PointCloud& target, const PointCloud& source,
+                                   const Eigen::Isometry3d& T_target_source_init,
+                                   const RegistrationSettings& settings) {
+  const auto t0 = std::chrono::steady_clock::now();
+  PreparedCloud t(target, settings.voxel_size), s(source, settings.voxel_size);
+  RegistrationResult r = register_prepared(t, s, T_target_source_init, settings);
+  r.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
 }
 
 }  // namespace slam

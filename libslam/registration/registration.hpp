@@ -150,7 +150,7 @@ struct RegistrationResult {
   /// at the guess (they are among degenerate_directions).
   bool strip_degenerate = false;
   std::string failure;            ///< empty on success, else why it failed (human text)
-  double time_s = 0;              ///< wall time including preprocessing
+  double time_s = 0;              ///< [s] wall time (see register_clouds / register_prepared)
   double residual_variance = 0;   ///< variance that scaled the covariance (model units^2)
   std::size_t source_points = 0;  ///< after downsampling
   std::size_t target_points = 0;  ///< after downsampling
@@ -162,8 +162,20 @@ std::vector<std::string> registration_methods();
 /// Registers source onto target starting from T_target_source_init.
 /// Never throws for algorithmic failure: empty clouds, NaN points, too few points
 /// or zero overlap give converged = false with `failure` set.
+/// Prepares both clouds (registration/prepared_cloud.hpp) for this one call; time_s includes
+/// the preparation.
 RegistrationResult register_clouds(const PointCloud& target, const PointCloud& source,
                                    const Eigen::Isometry3d& T_target_source_init,
                                    const RegistrationSettings& settings);
+
+class PreparedCloud;
+
+/// The same on clouds prepared once (registration/prepared_cloud.hpp) with
+/// settings.voxel_size, reusing their trees and the surfaces earlier registrations fitted;
+/// the answer is the same as register_clouds'. Fills surfaces of both clouds in place: one
+/// registration at a time per cloud. time_s excludes the preparation.
+RegistrationResult register_prepared(PreparedCloud& target, PreparedCloud& source,
+                                     const Eigen::Isometry3d& T_target_source_init,
+                                     const RegistrationSettings& settings);
 
 }  // namespace slam

@@ -121,6 +121,7 @@ TEST(PairRegistration, CoarseOnlyWhenThePredictionFails) {
   const PipelineConfig& cfg = scene.cfg;
   const SubmapSet& set = scene.set;
   const std::vector<Footprint>& truth = scene.truth;
+  PreparedSubmaps prepared(set);
   std::vector<SubmapPair> pairs;
   for (const SubmapPair& p : find_overlapping_pairs(truth, cfg.overlap))
     if (p.overlap > 0.4) pairs.push_back(p);
@@ -130,13 +131,13 @@ TEST(PairRegistration, CoarseOnlyWhenThePredictionFails) {
     const SubmapPair& p = pairs[k];
     const Eigen::Isometry3d T_true = set.truth_submaps[p.target].T_world_submap.inverse() *
                                      set.truth_submaps[p.source].T_world_submap;
-    const PairReport near = register_pair(set, p, T_true, p.overlap, cfg);
+    const PairReport near = register_pair(set, prepared, p, T_true, p.overlap, cfg);
     EXPECT_TRUE(near.accepted) << near.verdict;
     EXPECT_EQ(near.coarse.method, CoarseMethod::kNone)
         << "a good prediction needs no coarse search";
     Eigen::Isometry3d far = T_true;
     far.pretranslate(Eigen::Vector3d(22, -20, 0));
-    const PairReport r = register_pair(set, p, far, p.overlap, cfg);
+    const PairReport r = register_pair(set, prepared, p, far, p.overlap, cfg);
     EXPECT_NE(r.coarse.method, CoarseMethod::kNone)
         << "a failed prediction must try the coarse search";
     if (r.accepted) {
@@ -159,6 +160,7 @@ TEST(PairRegistration, CoarseAnswersNeedTheFullInlierRatio) {
   const std::vector<Footprint>& truth = scene.truth;
   OverlapConfig loose = cfg.overlap;
   loose.min_overlap = 0.0, loose.min_shared_cells = 1;
+  PreparedSubmaps prepared(set);
   int coarse_tried = 0, below = 0;
   for (const SubmapPair& p : find_overlapping_pairs(truth, loose)) {
     if (p.overlap > 0.3) continue;
@@ -166,7 +168,7 @@ TEST(PairRegistration, CoarseAnswersNeedTheFullInlierRatio) {
                                      set.truth_submaps[p.source].T_world_submap;
     Eigen::Isometry3d far = T_true;
     far.pretranslate(Eigen::Vector3d(-18, 20, 0));
-    const PairReport r = register_pair(set, p, far, p.overlap, cfg);
+    const PairReport r = register_pair(set, prepared, p, far, p.overlap, cfg);
     if (!r.coarse.success) continue;
     ++coarse_tried;
     below += r.registration.inlier_ratio < cfg.validation.min_inlier_ratio;

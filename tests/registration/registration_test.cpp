@@ -20,10 +20,7 @@ using test::Seabed;
 
 // Target: world x in [0,60]; source: x in [25,95] in a frame at its centre, so 35 of 70 m
 // overlap. The initial guess is the truth perturbed by 1.8 m and about 2.7 degrees.
-struct Pair {
-  PointCloud target, source;
-  Eigen::Isometry3d T_true, T_init;
-};
+using Pair = test::CloudPair;
 
 Pair make_pair(unsigned seed, bool four_dof_truth = false, const Seabed& bed = Seabed()) {
   std::mt19937 rng(seed);

@@ -63,4 +63,12 @@ inline Eigen::Matrix<double, 6, 1> pose_error(const Eigen::Isometry3d& T_true,
   return d;
 }
 
+/// Two overlapping clouds of one seabed: the source sampled in its own frame, T_true the
+/// target-from-source truth and T_init the registration's start.
+struct CloudPair {
+  PointCloud target, source;
+  Eigen::Isometry3d T_true = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d T_init = Eigen::Isometry3d::Identity();
+};
+
 }  // namespace slam::test
