@@ -1,17 +1,22 @@
 // Registration speed and accuracy on simulated MBES submap pairs with known truth:
 // crossing and parallel swaths over a seabed with +-2 m relief, points ~0.5 m apart.
-// Prints time (preprocessing included) and error of each method side by side.
-//   bench_registration [--threads N] [--methods a,b,...] [--points-scale S]
+// Prints time (preprocessing included) and error of each method side by side, then "prepare
+// once, align many": a pair registered 5 times (the pipeline's prediction, the basin test's
+// two restarts, a pose-vote restart, a refinement pass) with register_clouds each time
+// against PreparedClouds built once, CPU and wall time side by side, answers compared.
+//   bench_registration [--threads N] [--methods a,b,...] [--points-scale S] [--repeats R]
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <random>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "core/pose.hpp"
+#include "registration/prepared_cloud.hpp"
 #include "registration/registration.hpp"
 
 using namespace slam;
@@ -109,6 +114,50 @@ std::vector<std::string> split(const std::string& s) {
   return out;
 }
 
+double cpu_seconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
+double wall_seconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// One pair registered from 5 starts (the prediction, two basin restarts 1.5 m away, a vote
+// restart, a refinement pass from the first answer), each way; gicp, 0.5 m voxels as the
+// pipeline's defaults.
+void reuse_table(int threads, double scale) {
+  std::printf("\nprepare once, align many (gicp, voxel 0.5 m, 5 registrations of one pair)\n");
+  std::printf("%-9s %-10s %8s %8s %8s %s\n", "scene", "way", "cpu_s", "wall_s", "per_reg",
+              "same answers");
+  for (const std::string kind : {"crossing", "parallel", "100k"}) {
+    const Scene sc = make_scene(kind, scale, 42);
+    RegistrationSettings s;
+    s.num_threads = threads;
+    s.max_correspondence_distance = 3.0;
+    s.voxel_size = 0.5;
+    std::vector<Eigen::Isometry3d> starts(4, sc.T_init);
+    starts[1].pretranslate(Eigen::Vector3d(1.5, 1.5, 0));
+    starts[2].pretranslate(Eigen::Vector3d(-1.5, 1.5, 0));
+    starts[3].pretranslate(Eigen::Vector3d(0.5, -0.8, 0));
+    std::vector<RegistrationResult> each, once;
+    double c0 = cpu_seconds(), w0 = wall_seconds();
+    for (const Eigen::Isometry3d& T : starts)
+      each.push_back(register_clouds(sc.target, sc.source, T, s));
+    each.push_back(register_clouds(sc.target, sc.source, each[0].T_target_source, s));
+    const double cpu_each = cpu_seconds() - c0, wall_each = wall_seconds() - w0;
+    c0 = cpu_seconds(), w0 = wall_seconds();
+    PreparedCloud target(sc.target, s.voxel_size), source(sc.source, s.voxel_size);
+    for (const Eigen::Isometry3d& T : starts)
+      once.push_back(register_prepared(target, source, T, s));
+    once.push_back(register_prepared(target, source, once[0].T_target_source, s));
+    const double cpu_once = cpu_seconds() - c0, wall_once = wall_seconds() - w0;
+    bool same = true;
+    for (std::size_t k = 0; k < each.size(); ++k)
+      same = same && each[k].T_target_source.matrix() == once[k].T_target_source.matrix();
+    std::printf("%-9s %-10s %8.3f %8.3f %8.3f\n", kind.c_str(), "each", cpu_each, wall_each,
+                wall_each / each.size());
+    std::printf("%-9s %-10s %8.3f %8.3f %8.3f %s\n", kind.c_str(), "once", cpu_once, wall_once,
+                wall_once / once.size(), same ? "yes" : "NO");
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -154,5 +203,6 @@ int main(int argc, char** argv) {
                   best.degenerate_directions.size(), best.failure.c_str());
     }
   }
+  reuse_table(threads, scale);
   return 0;
 }
