@@ -1,8 +1,6 @@
 #include "posegraph/pose_graph.hpp"
 
 #include <ceres/loss_function.h>
-#include <ceres/manifold.h>
-#include <ceres/problem.h>
 #include <ceres/solver.h>
 
 #include <chrono>
@@ -10,50 +8,11 @@
 #include <stdexcept>
 
 #include "posegraph/edge_terms.hpp"
+#include "posegraph/graph_problem.hpp"
 #include "posegraph/information.hpp"
 #include "posegraph/solver_threads.hpp"
 
 namespace slam {
-namespace {
-
-// Parameter blocks of one node. kSix: t and q (Eigen order x, y, z, w) on the quaternion
-// manifold. kFour: p = (x, y, z, yaw); roll and pitch live in the constant q_rp, so that
-// R = Rz(yaw) * q_rp reproduces the initial rotation exactly before the first step.
-struct NodeBlocks {
-  double t[3];
-  double q[4];
-  double p4[4];
-  Eigen::Quaterniond q_rp;
-  bool used = false;
-  bool constant = false;  ///< gauge: pose left untouched, bit for bit
-};
-
-NodeBlocks blocks_of(const Eigen::Isometry3d& T) {
-  NodeBlocks b;
-  const Eigen::Quaterniond q(T.linear());
-  for (int i = 0; i < 3; ++i) b.t[i] = b.p4[i] = T.translation()[i];
-  for (int i = 0; i < 4; ++i) b.q[i] = q.coeffs()[i];
-  const double yaw = rpy_of(T.linear())[2];
-  b.p4[3] = yaw;
-  b.q_rp = (Eigen::Quaterniond(Eigen::AngleAxisd(-yaw, Eigen::Vector3d::UnitZ())) * q).normalized();
-  return b;
-}
-
-Eigen::Isometry3d pose_of(const NodeBlocks& b, PoseGraphOptions::Dof dof) {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  if (dof == PoseGraphOptions::Dof::kSix) {
-    T.linear() = Eigen::Quaterniond(b.q[3], b.q[0], b.q[1], b.q[2]).normalized().toRotationMatrix();
-    T.translation() = Eigen::Vector3d(b.t[0], b.t[1], b.t[2]);
-  } else {
-    const Eigen::Quaterniond qz(Eigen::AngleAxisd(b.p4[3], Eigen::Vector3d::UnitZ()));
-    T.linear() = (qz * b.q_rp).normalized().toRotationMatrix();
-    T.translation() = Eigen::Vector3d(b.p4[0], b.p4[1], b.p4[2]);
-  }
-  return T;
-}
-
-}  // namespace
-
 namespace posegraph_detail {
 ceres::LossFunction* make_loss(const PoseGraphOptions& o) {
   switch (o.loss) {
@@ -101,77 +60,9 @@ double edge_chi2(const PoseGraph& graph, const PoseGraphEdge& edge, PoseGraphOpt
   return e4.dot(four_dof_information(edge.information) * e4);
 }
 
-PoseGraphSummary optimize_pose_graph(PoseGraph& graph, const PoseGraphOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
-  PoseGraphSummary out;
-  const bool six = options.dof == PoseGraphOptions::Dof::kSix;
-  using Objective = PoseGraphOptions::Objective;
-  if (options.objective == Objective::kChordal && !six)
-    throw std::invalid_argument("pose graph: the chordal objective needs Dof::kSix");
+namespace {
 
-  std::vector<NodeBlocks> blocks;
-  blocks.reserve(graph.nodes.size());
-  for (const PoseGraphNode& n : graph.nodes) blocks.push_back(blocks_of(n.T_world_node));
-
-  ceres::Problem problem;
-  // Owned here until the problem takes them (Ceres deletes each shared object once).
-  std::unique_ptr<ceres::Manifold> manifold_owner(six ? new ceres::EigenQuaternionManifold
-                                                      : nullptr);
-  ceres::Manifold* quaternion_manifold = manifold_owner.get();
-  auto use_node = [&](int i) {
-    NodeBlocks& b = blocks[i];
-    if (b.used) return;
-    b.used = true;
-    if (six) {
-      problem.AddParameterBlock(b.t, 3);
-      problem.AddParameterBlock(b.q, 4, quaternion_manifold);
-      manifold_owner.release();
-    } else {
-      problem.AddParameterBlock(b.p4, 4);
-    }
-  };
-  std::unique_ptr<ceres::LossFunction> loss_owner(posegraph_detail::make_loss(options));
-  ceres::LossFunction* loss = loss_owner.get();
-  for (const PoseGraphEdge& e : graph.edges) {
-    if (!e.enabled) continue;
-    const int a = graph.index_of(e.from), b = graph.index_of(e.to);
-    if (a < 0 || b < 0)
-      throw std::invalid_argument("pose graph: edge " + std::to_string(e.from) + "-" +
-                                  std::to_string(e.to) + " refers to an unknown node");
-    use_node(a);
-    use_node(b);
-    ceres::LossFunction* edge_loss = e.is_loop ? loss : nullptr;
-    NodeBlocks &A = blocks[a], &B = blocks[b];
-    ceres::CostFunction* cost = posegraph_detail::make_edge_cost(e, options, A.q_rp, B.q_rp);
-    if (six)
-      problem.AddResidualBlock(cost, edge_loss, A.t, A.q, B.t, B.q);
-    else
-      problem.AddResidualBlock(cost, edge_loss, A.p4, B.p4);
-    if (edge_loss) loss_owner.release();
-  }
-
-  // Gauge: the fixed nodes, or the first node if none is fixed. Without it the problem is
-  // invariant to a global transform and the normal equations are singular.
-  bool any_fixed = false;
-  for (const PoseGraphNode& n : graph.nodes) any_fixed |= n.fixed;
-  for (size_t i = 0; i < graph.nodes.size(); ++i) {
-    if (!(graph.nodes[i].fixed || (!any_fixed && i == 0)) || !blocks[i].used) continue;
-    blocks[i].constant = true;
-    if (six) {
-      problem.SetParameterBlockConstant(blocks[i].t);
-      problem.SetParameterBlockConstant(blocks[i].q);
-    } else {
-      problem.SetParameterBlockConstant(blocks[i].p4);
-    }
-  }
-
-  if (problem.NumResidualBlocks() == 0) {
-    out.converged = true;
-    out.message = "no enabled edges";
-    out.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    return out;
-  }
-
+ceres::Solver::Options solver_options(const PoseGraphOptions& options) {
   ceres::Solver::Options so;
   so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
   so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
@@ -188,22 +79,42 @@ PoseGraphSummary optimize_pose_graph(PoseGraph& graph, const PoseGraphOptions& o
   so.num_threads = 1;
   so.logging_type = ceres::SILENT;
   so.minimizer_progress_to_stdout = false;
+  return so;
+}
+
+}  // namespace
+
+PoseGraphSummary optimize_pose_graph(PoseGraph& graph, const PoseGraphOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  PoseGraphSummary out;
+  auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  if (options.objective == PoseGraphOptions::Objective::kChordal &&
+      options.dof != PoseGraphOptions::Dof::kSix)
+    throw std::invalid_argument("pose graph: the chordal objective needs Dof::kSix");
+  posegraph_detail::GraphProblem gp(graph, options, "pose graph");
+  if (gp.problem().NumResidualBlocks() == 0) {
+    out.converged = true;
+    out.message = "no enabled edges";
+    out.time_s = elapsed();
+    return out;
+  }
   ceres::Solver::Summary summary;
   {
     const ScopedSolverThreads cholmod_threads(options.num_threads);
-    ceres::Solve(so, &problem, &summary);
+    ceres::Solve(solver_options(options), &gp.problem(), &summary);
   }
-
+  const std::vector<posegraph_detail::NodeBlocks>& blocks = gp.blocks();
   for (size_t i = 0; i < graph.nodes.size(); ++i)
     if (blocks[i].used && !blocks[i].constant)
-      graph.nodes[i].T_world_node = pose_of(blocks[i], options.dof);
-
+      graph.nodes[i].T_world_node = posegraph_detail::pose_of(blocks[i], options.dof);
   out.converged = summary.termination_type == ceres::CONVERGENCE;
   out.iterations = static_cast<int>(summary.iterations.size()) - 1;
   out.initial_cost = summary.initial_cost;
   out.final_cost = summary.final_cost;
   out.message = summary.message;
-  out.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  out.time_s = elapsed();
   return out;
 }
 
