@@ -67,6 +67,70 @@ std::vector<bool> choose_gauge(const PoseGraph& g, const std::vector<IndexedEdge
   return gauge;
 }
 
+using Triplet = Eigen::Triplet<double>;
+
+// Rotations. With X_i = R_i^T the edge residual is X_b - R_m^T X_a: the three columns of X
+// are independent problems sharing one 3m x 3m normal matrix (triplets) and right-hand side.
+void rotation_system(const PoseGraph& graph, const std::vector<IndexedEdge>& edges,
+                     const std::vector<int>& var, int m, std::vector<Triplet>* trip_out,
+                     Eigen::MatrixXd* rhs_out) {
+  std::vector<Triplet>& trip = *trip_out;
+  trip.reserve(edges.size() * 24);
+  Eigen::MatrixXd& rhs = *rhs_out;
+  rhs = Eigen::MatrixXd::Zero(3 * m, 3);
+  for (const IndexedEdge& e : edges) {
+    const Eigen::Matrix3d Rm = e.edge->T_from_to.linear();
+    const double k = e.w.kappa;
+    const int va = var[e.a], vb = var[e.b];
+    for (int d = 0; d < 3; ++d) {
+      if (va >= 0) trip.emplace_back(3 * va + d, 3 * va + d, k);
+      if (vb >= 0) trip.emplace_back(3 * vb + d, 3 * vb + d, k);
+    }
+    if (va >= 0 && vb >= 0) {
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) {
+          trip.emplace_back(3 * va + r, 3 * vb + c, -k * Rm(r, c));
+          trip.emplace_back(3 * vb + c, 3 * va + r, -k * Rm(r, c));
+        }
+    } else if (va < 0 && vb >= 0) {
+      rhs.middleRows<3>(3 * vb) +=
+          k * Rm.transpose() * graph.nodes[e.a].T_world_node.linear().transpose();
+    } else if (va >= 0 && vb < 0) {
+      rhs.middleRows<3>(3 * va) += k * Rm * graph.nodes[e.b].T_world_node.linear().transpose();
+    }
+  }
+}
+
+// Translations: residual t_b - t_a - R_a t_m, a weighted graph Laplacian with 3 columns.
+void translation_system(const PoseGraph& graph, const std::vector<IndexedEdge>& edges,
+                        const std::vector<int>& var, int m, const std::vector<Eigen::Matrix3d>& R,
+                        std::vector<Triplet>* trip_out, Eigen::MatrixXd* rhs_out) {
+  std::vector<Triplet>& trip = *trip_out;
+  Eigen::MatrixXd& rhs_t = *rhs_out;
+  rhs_t = Eigen::MatrixXd::Zero(m, 3);
+  for (const IndexedEdge& e : edges) {
+    const double tau = e.w.tau;
+    const Eigen::RowVector3d c = (R[e.a] * e.edge->T_from_to.translation()).transpose();
+    const int va = var[e.a], vb = var[e.b];
+    if (va >= 0) {
+      trip.emplace_back(va, va, tau);
+      rhs_t.row(va) -= tau * c;
+    }
+    if (vb >= 0) {
+      trip.emplace_back(vb, vb, tau);
+      rhs_t.row(vb) += tau * c;
+    }
+    if (va >= 0 && vb >= 0) {
+      trip.emplace_back(va, vb, -tau);
+      trip.emplace_back(vb, va, -tau);
+    } else if (va < 0 && vb >= 0) {
+      rhs_t.row(vb) += tau * graph.nodes[e.a].T_world_node.translation().transpose();
+    } else if (va >= 0 && vb < 0) {
+      rhs_t.row(va) += tau * graph.nodes[e.b].T_world_node.translation().transpose();
+    }
+  }
+}
+
 }  // namespace
 
 ChordalInitResult chordal_initialize(PoseGraph& graph) {
@@ -95,33 +159,9 @@ ChordalInitResult chordal_initialize(PoseGraph& graph) {
     return out;
   }
 
-  // Rotations. With X_i = R_i^T the edge residual is X_b - R_m^T X_a: the three columns of X
-  // are independent problems sharing one 3m x 3m normal matrix H.
-  using Triplet = Eigen::Triplet<double>;
   std::vector<Triplet> trip;
-  trip.reserve(edges.size() * 24);
-  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(3 * m, 3);
-  for (const IndexedEdge& e : edges) {
-    const Eigen::Matrix3d Rm = e.edge->T_from_to.linear();
-    const double k = e.w.kappa;
-    const int va = var[e.a], vb = var[e.b];
-    for (int d = 0; d < 3; ++d) {
-      if (va >= 0) trip.emplace_back(3 * va + d, 3 * va + d, k);
-      if (vb >= 0) trip.emplace_back(3 * vb + d, 3 * vb + d, k);
-    }
-    if (va >= 0 && vb >= 0) {
-      for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 3; ++c) {
-          trip.emplace_back(3 * va + r, 3 * vb + c, -k * Rm(r, c));
-          trip.emplace_back(3 * vb + c, 3 * va + r, -k * Rm(r, c));
-        }
-    } else if (va < 0 && vb >= 0) {
-      rhs.middleRows<3>(3 * vb) +=
-          k * Rm.transpose() * graph.nodes[e.a].T_world_node.linear().transpose();
-    } else if (va >= 0 && vb < 0) {
-      rhs.middleRows<3>(3 * va) += k * Rm * graph.nodes[e.b].T_world_node.linear().transpose();
-    }
-  }
+  Eigen::MatrixXd rhs;
+  rotation_system(graph, edges, var, m, &trip, &rhs);
   Eigen::SparseMatrix<double> H(3 * m, 3 * m);
   H.setFromTriplets(trip.begin(), trip.end());
   SparseSolver rot_solver(H);
@@ -135,30 +175,9 @@ ChordalInitResult chordal_initialize(PoseGraph& graph) {
     R[i] = var[i] >= 0 ? project_to_so3(X.middleRows<3>(3 * var[i]).transpose())
                        : Eigen::Matrix3d(graph.nodes[i].T_world_node.linear());
 
-  // Translations: residual t_b - t_a - R_a t_m, a weighted graph Laplacian with 3 columns.
   trip.clear();
-  Eigen::MatrixXd rhs_t = Eigen::MatrixXd::Zero(m, 3);
-  for (const IndexedEdge& e : edges) {
-    const double tau = e.w.tau;
-    const Eigen::RowVector3d c = (R[e.a] * e.edge->T_from_to.translation()).transpose();
-    const int va = var[e.a], vb = var[e.b];
-    if (va >= 0) {
-      trip.emplace_back(va, va, tau);
-      rhs_t.row(va) -= tau * c;
-    }
-    if (vb >= 0) {
-      trip.emplace_back(vb, vb, tau);
-      rhs_t.row(vb) += tau * c;
-    }
-    if (va >= 0 && vb >= 0) {
-      trip.emplace_back(va, vb, -tau);
-      trip.emplace_back(vb, va, -tau);
-    } else if (va < 0 && vb >= 0) {
-      rhs_t.row(vb) += tau * graph.nodes[e.a].T_world_node.translation().transpose();
-    } else if (va >= 0 && vb < 0) {
-      rhs_t.row(va) += tau * graph.nodes[e.b].T_world_node.translation().transpose();
-    }
-  }
+  Eigen::MatrixXd rhs_t;
+  translation_system(graph, edges, var, m, R, &trip, &rhs_t);
   Eigen::SparseMatrix<double> Lt(m, m);
   Lt.setFromTriplets(trip.begin(), trip.end());
   SparseSolver tr_solver(Lt);

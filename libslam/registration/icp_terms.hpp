@@ -77,8 +77,8 @@ inline void add_plane_residual(const TermContext& c, const Eigen::Isometry3d& T,
 
 /// Adds a 3-D residual r = T p_i - anchor with the information W held for the step.
 inline void add_weighted_residual(const TermContext& c, const Eigen::Isometry3d& T, std::size_t i,
-                                  const Eigen::Vector3d& anchor, const Eigen::Matrix3d& W,
-                                  double w, const Eigen::Vector3d& pivot, RobustKernel kernel,
+                                  const Eigen::Vector3d& anchor, const Eigen::Matrix3d& W, double w,
+                                  const Eigen::Vector3d& pivot, RobustKernel kernel,
                                   LinearSystem& sys) {
   const Eigen::Vector3d r = GicpFactor::residual(T, c.source(i), anchor);
   const Matrix36d J = GicpFactor::jacobian(T, c.source(i), pivot);
@@ -109,9 +109,8 @@ struct PointToPointTerm : NearestMatch {
   static double error(const TermContext& c, const Eigen::Isometry3d& T, std::size_t i, int j) {
     return PointToPointFactor::residual(T, c.source(i), c.target(j)).squaredNorm();
   }
-  static void add(const TermContext& c, const Eigen::Isometry3d& T, std::size_t i, int j,
-                  double w, const Eigen::Vector3d& pivot, RobustKernel kernel,
-                  LinearSystem& sys) {
+  static void add(const TermContext& c, const Eigen::Isometry3d& T, std::size_t i, int j, double w,
+                  const Eigen::Vector3d& pivot, RobustKernel kernel, LinearSystem& sys) {
     const Eigen::Vector3d r = PointToPointFactor::residual(T, c.source(i), c.target(j));
     const Matrix36d J = PointToPointFactor::jacobian(T, c.source(i), pivot);
     sys.H.noalias() += w * J.transpose() * J;
@@ -131,9 +130,8 @@ struct PointToPlaneTerm : NearestMatch {
     const double r = PointToPlaneFactor::residual(T, c.source(i), st.mean, st.normal);
     return r * r;
   }
-  static void add(const TermContext& c, const Eigen::Isometry3d& T, std::size_t i, int j,
-                  double w, const Eigen::Vector3d& pivot, RobustKernel kernel,
-                  LinearSystem& sys) {
+  static void add(const TermContext& c, const Eigen::Isometry3d& T, std::size_t i, int j, double w,
+                  const Eigen::Vector3d& pivot, RobustKernel kernel, LinearSystem& sys) {
     add_plane_residual(c, T, i, j, w, 1.0, pivot, kernel, sys);
   }
 };
@@ -156,9 +154,8 @@ struct GicpTerm : NearestMatch {
     const Eigen::Vector3d r = GicpFactor::residual(T, c.source(i), c.target(j));
     return r.dot(c.pairs.W[i] * r);
   }
-  static void add(const TermContext& c, const Eigen::Isometry3d& T, std::size_t i, int j,
-                  double w, const Eigen::Vector3d& pivot, RobustKernel kernel,
-                  LinearSystem& sys) {
+  static void add(const TermContext& c, const Eigen::Isometry3d& T, std::size_t i, int j, double w,
+                  const Eigen::Vector3d& pivot, RobustKernel kernel, LinearSystem& sys) {
     add_weighted_residual(c, T, i, c.target(j), c.pairs.W[i], w, pivot, kernel, sys);
   }
 };
@@ -197,11 +194,9 @@ struct NdtTerm {
     const Eigen::Vector3d r = T * c.source(i) - st.mean;
     return r.dot(c.pairs.W[i] * r);
   }
-  static void add(const TermContext& c, const Eigen::Isometry3d& T, std::size_t i, int j,
-                  double w, const Eigen::Vector3d& pivot, RobustKernel kernel,
-                  LinearSystem& sys) {
-    add_weighted_residual(c, T, i, c.target_surface(j).mean, c.pairs.W[i], w, pivot, kernel,
-                          sys);
+  static void add(const TermContext& c, const Eigen::Isometry3d& T, std::size_t i, int j, double w,
+                  const Eigen::Vector3d& pivot, RobustKernel kernel, LinearSystem& sys) {
+    add_weighted_residual(c, T, i, c.target_surface(j).mean, c.pairs.W[i], w, pivot, kernel, sys);
   }
 };
 
@@ -232,9 +227,8 @@ struct PicpTerm : NearestMatch {
     if (d2 + (st.support * (q - st.mean)).squaredNorm() > c.s.chi2_gate) return -1;
     return d2;
   }
-  static void add(const TermContext& c, const Eigen::Isometry3d& T, std::size_t i, int j,
-                  double w, const Eigen::Vector3d& pivot, RobustKernel kernel,
-                  LinearSystem& sys) {
+  static void add(const TermContext& c, const Eigen::Isometry3d& T, std::size_t i, int j, double w,
+                  const Eigen::Vector3d& pivot, RobustKernel kernel, LinearSystem& sys) {
     const double iv = 1.0 / variance(c, T, i, j, c.target_surface(j).normal);
     add_plane_residual(c, T, i, j, w, iv, pivot, kernel, sys);
   }
