@@ -25,6 +25,10 @@ endforeach()
 if(TARGET test_report)
   target_link_libraries(test_report PRIVATE GDAL::GDAL)
 endif()
+# test_pipeline parses metrics.json with GDAL's JSON reader.
+if(TARGET test_pipeline)
+  target_link_libraries(test_pipeline PRIVATE GDAL::GDAL)
+endif()
 # test_uncertainty opens dem.bag and dem_uncertainty.tif with GDAL (bands, CRS).
 if(TARGET test_uncertainty)
   target_link_libraries(test_uncertainty PRIVATE GDAL::GDAL)

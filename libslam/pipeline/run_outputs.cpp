@@ -93,15 +93,11 @@ std::string vertical_offsets_text(const PipelineResult& r) {
   return o.str();
 }
 
-MetricsJson metrics_json_document(const PipelineResult& r) {
-  int accepted = 0;
-  for (const auto& p : r.pairs) accepted += p.accepted;
-  JsonWriter j;
-  j.begin_object();
-  j.value("submaps", r.submaps.size()).value("pairs", r.pairs.size());
-  j.value("pairs_accepted", accepted);
-  // Calibration of the factors the graph was given (simulated surveys): NEES of each
-  // accepted pair's factor covariance against the true relative pose.
+namespace {
+
+// Calibration of the factors the graph was given (simulated surveys): NEES of each
+// accepted pair's factor covariance against the true relative pose.
+void factor_nees_json(JsonWriter& j, const PipelineResult& r) {
   std::vector<double> nees;
   for (const auto& p : r.pairs)
     if (p.accepted && p.truth_nees >= 0) nees.push_back(p.truth_nees);
@@ -112,23 +108,27 @@ MetricsJson metrics_json_document(const PipelineResult& r) {
             std::accumulate(nees.begin(), nees.end(), 0.0) / static_cast<double>(nees.size()), 3);
     j.value("median", nees[nees.size() / 2], 3).end_object();
   }
-  const SolutionCheck& c = r.solution_check;
+}
+
+void solution_check_json(JsonWriter& j, const SolutionCheck& c) {
   j.begin_object("solution_check").value("ran", c.ran).value("loops", c.loops);
   j.value("folds", c.folds).value("improved_pairs", c.improved_pairs);
   j.value("consistency_dr", c.consistency_dr).value("consistency_held_out", c.consistency_held_out);
   j.value("consistency_solved", c.consistency_solved).value("passed", c.passed);
   j.value("decision", c.decision).end_object();
-  j.value("spikes_removed", static_cast<long long>(r.spikes_removed));
+}
+
+void filters_json(JsonWriter& j, const FilterReport& filters) {
   j.begin_object("filters");  // "stage": {"removed": n, ["moved": n,] "time_s": t}, in order
-  for (const FilterStageReport& s : r.filters.stages) {
+  for (const FilterStageReport& s : filters.stages) {
     j.begin_object(s.stage).value("removed", static_cast<long long>(s.removed));
     if (s.stage == "mls") j.value("moved", static_cast<long long>(s.moved));
     j.value("time_s", s.seconds, 3).end_object();
   }
   j.end_object();
-  j.begin_object("graph").value("converged", r.graph.converged);
-  j.value("iterations", r.graph.iterations).value("initial_cost", r.graph.initial_cost);
-  j.value("final_cost", r.graph.final_cost).end_object();
+}
+
+void refinement_json(JsonWriter& j, const PipelineResult& r) {
   const RefinementResult& f = r.refinement;
   j.begin_object("refinement").value("ran", f.ran);
   if (f.ran) {
@@ -156,16 +156,43 @@ MetricsJson metrics_json_document(const PipelineResult& r) {
     j.end_object();
   }
   j.end_object();
-  j.begin_object("time_s").value("submaps", r.times.submaps, 3).value("pairs", r.times.pairs, 3);
-  j.value("registration", r.times.registration, 3).value("graph", r.times.graph, 3);
-  j.value("evaluation", r.times.evaluation, 3).value("uncertainty", r.times.uncertainty, 3);
-  j.value("total", r.times.total, 3).end_object();
+}
+
+void times_json(JsonWriter& j, const StageTimes& t) {
+  j.begin_object("time_s").value("submaps", t.submaps, 3).value("pairs", t.pairs, 3);
+  j.value("registration", t.registration, 3).value("graph", t.graph, 3);
+  j.value("evaluation", t.evaluation, 3).value("uncertainty", t.uncertainty, 3);
+  j.value("total", t.total, 3).end_object();
+}
+
+void corrections_json(JsonWriter& j, const PipelineResult& r) {
   j.begin_array("submap_corrections");  // optimised minus dead reckoning, world frame, z up
   for (const SubmapShift& v : submap_shifts(r)) {
     j.begin_object().value("id", static_cast<long long>(v.id)).value("dz", v.dz, 6);
     j.value("dx", v.dx, 6).value("dy", v.dy, 6).value("dyaw_deg", v.dyaw_deg, 6).end_object();
   }
   j.end_array();
+}
+
+}  // namespace
+
+MetricsJson metrics_json_document(const PipelineResult& r) {
+  int accepted = 0;
+  for (const auto& p : r.pairs) accepted += p.accepted;
+  JsonWriter j;
+  j.begin_object();
+  j.value("submaps", r.submaps.size()).value("pairs", r.pairs.size());
+  j.value("pairs_accepted", accepted);
+  factor_nees_json(j, r);
+  solution_check_json(j, r.solution_check);
+  j.value("spikes_removed", static_cast<long long>(r.spikes_removed));
+  filters_json(j, r.filters);
+  j.begin_object("graph").value("converged", r.graph.converged);
+  j.value("iterations", r.graph.iterations).value("initial_cost", r.graph.initial_cost);
+  j.value("final_cost", r.graph.final_cost).end_object();
+  refinement_json(j, r);
+  times_json(j, r.times);
+  corrections_json(j, r);
   j.begin_object("maps");
   json_metrics(j, "dead_reckoning", r.metrics_dr);
   json_metrics(j, "optimized", r.metrics_optimized);
