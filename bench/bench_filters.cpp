@@ -86,7 +86,7 @@ double apply(const Survey& s, const Submap& base, const FiltersConfig& cfg, int 
     if (idx) apply_mask(pass, idx->cloud, &idx->ping_of_point);
     stages.order.erase(stages.order.begin());
   }
-  filter_submap(m, idx, stages, SpikeFilterConfig{}, gated, threads);
+  filter_submap(m, idx, stages, gated, threads);
   return since(t0);
 }
 

@@ -30,8 +30,7 @@ RegisterCommand reg(
           ->required();
       sub.add_option("--nav", a->nav,
                      "navigation to score (nav.csv columns; default: the survey's)");
-      sub.add_option("--config", a->config,
-                     "YAML configuration (submaps, filters, spike_filter, evaluation)");
+      sub.add_option("--config", a->config, "YAML configuration (submaps, filters, evaluation)");
       sub.add_option("--set", a->set, "override a configuration key: section.key=value");
       return [a]() {
         using namespace slam;
@@ -66,10 +65,10 @@ RegisterCommand reg(
             // The filters are deterministic: a second pass over a copy of the DR submap
             // removes the same soundings from the truth map.
             Submap base_copy = base, t = make_submap(survey, s, *survey.nav_truth, use_beam);
-            filter_submap(base_copy, &t, cfg.filters, cfg.spike_filter, 0, cfg.num_threads);
+            filter_submap(base_copy, &t, cfg.filters, 0, cfg.num_threads);
             add(truth, t);
           }
-          filter_submap(base, &evaluated, cfg.filters, cfg.spike_filter, 0, cfg.num_threads);
+          filter_submap(base, &evaluated, cfg.filters, 0, cfg.num_threads);
           add(est, evaluated);
           add(dr, base);
         }

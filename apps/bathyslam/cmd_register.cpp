@@ -45,7 +45,8 @@ int run_register(const RegisterArgs& a) {
   // --method is parsed (and refused with the allowed names) like registration.method.
   std::vector<std::string> overrides = a.overrides;
   if (!a.method.empty()) overrides.push_back("registration.method=" + a.method);
-  slam::RegistrationSettings s = slam::load_pipeline_config(a.config, overrides).registration;
+  slam::RegistrationSettings s =
+      slam::with_threads(slam::load_pipeline_config(a.config, overrides)).registration;
   if (a.threads > 0) s.num_threads = a.threads;
   const Eigen::Isometry3d init = parse_init(a.init);
   const slam::PointCloud target = slam::read_point_cloud(a.target);

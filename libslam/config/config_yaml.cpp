@@ -31,7 +31,7 @@ void fields(V& v, SubmapConfig& c) {
 }
 template <class V>
 void fields(V& v, SpikeFilterConfig& c) {
-  v("enabled", c.enabled), v("cell_size", c.cell_size), v("k_mad", c.k_mad);
+  v("cell_size", c.cell_size), v("k_mad", c.k_mad);
   v("min_deviation", c.min_deviation), v("min_cell_points", c.min_cell_points);
 }
 template <class V>
@@ -62,7 +62,8 @@ void fields(V& v, UniformSubsampleConfig& c) {
 }
 template <class V>
 void fields(V& v, FiltersConfig& c) {
-  v("order", c.order), v.section("gates", c.gates), v.section("sor", c.sor);
+  v("order", c.order), v.section("gates", c.gates), v.section("spike", c.spike);
+  v.section("sor", c.sor);
   v.section("time", c.time), v.section("mls", c.mls), v.section("voxel", c.voxel);
   v.section("uniform", c.uniform);
 }
@@ -171,8 +172,7 @@ void fields(V& v, UncertaintyConfig& c) {
 template <class V>
 void fields(V& v, PipelineConfig& c) {
   v("num_threads", c.num_threads), v("refine_passes", c.refine_passes);
-  v.section("submaps", c.submaps), v.section("spike_filter", c.spike_filter);
-  v.section("filters", c.filters);
+  v.section("submaps", c.submaps), v.section("filters", c.filters);
   v.section("overlap", c.overlap), v.section("registration", c.registration);
   v.section("coarse", c.coarse), v.section("point_noise", c.point_noise);
   v.section("validation", c.validation), v.section("odometry", c.odometry);
@@ -322,8 +322,8 @@ void validate_ranges(const PipelineConfig& c) {
   positive("submaps.max_length", c.submaps.max_length);
   positive("submaps.turn_threshold", c.submaps.turn_threshold);
   positive("submaps.max_time_gap", c.submaps.max_time_gap);
-  positive("spike_filter.cell_size", c.spike_filter.cell_size);
-  positive("spike_filter.k_mad", c.spike_filter.k_mad);
+  positive("filters.spike.cell_size", c.filters.spike.cell_size);
+  positive("filters.spike.k_mad", c.filters.spike.k_mad);
   const RegistrationSettings& r = c.registration;
   at_least("registration.max_iterations", r.max_iterations, 1);
   at_least("registration.inner_iterations", r.inner_iterations, 1);
@@ -387,6 +387,10 @@ PipelineConfig load_pipeline_config(const std::filesystem::path& file,
     }
   }
   if (!root || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  if (root.IsMap() && root["spike_filter"])
+    throw ConfigError("spike_filter",
+                      "moved to filters.spike (the same keys; the stage is on "
+                      "when 'spike' is in filters.order, 'enabled' is gone)");
   for (const std::string& o : overrides) {
     const auto eq = o.find('=');
     if (eq == std::string::npos || eq == 0)

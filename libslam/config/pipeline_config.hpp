@@ -92,7 +92,6 @@ constexpr int kMaxThreads = 256;
 
 struct PipelineConfig {
   SubmapConfig submaps;
-  SpikeFilterConfig spike_filter;  ///< settings of the filters' "spike" stage
   FiltersConfig filters;
   OverlapConfig overlap;
   RegistrationSettings registration;
@@ -110,5 +109,16 @@ struct PipelineConfig {
   /// and re-solve, this many times (large drift: the first predictions were metres off).
   int refine_passes = 0;
 };
+
+/// `config` with its num_threads handed to every stage's settings that run in parallel
+/// (registration, coarse alignment, the pose graph's CHOLMOD). The one place the count is
+/// handed down: run_pipeline and compare_methods call it, so a configuration built in code
+/// behaves like one loaded from YAML.
+inline PipelineConfig with_threads(PipelineConfig config) {
+  config.registration.num_threads = config.num_threads;
+  config.coarse.num_threads = config.num_threads;
+  config.graph.num_threads = config.num_threads;
+  return config;
+}
 
 }  // namespace slam

@@ -70,7 +70,7 @@ std::function<bool(const Beam&)> beam_selector(const FiltersConfig& c) {
 }
 
 FilterReport filter_submap(Submap& m, Submap* truth, const FiltersConfig& c,
-                           const SpikeFilterConfig& spike, std::size_t gated_beams, int threads) {
+                           std::size_t gated_beams, int threads) {
   using Clock = std::chrono::steady_clock;
   FilterReport report;
   for (const std::string& stage : c.order) {
@@ -81,7 +81,7 @@ FilterReport filter_submap(Submap& m, Submap* truth, const FiltersConfig& c,
     if (stage == "gates") {
       r.removed = gated_beams;
     } else if (stage == "spike") {
-      if (spike.enabled) keep = spike_mask(m.cloud, spike);
+      keep = spike_mask(m.cloud, c.spike);
     } else if (stage == "sor") {
       keep = statistical_outlier_mask(m.cloud, c.sor, threads);
     } else if (stage == "time") {

@@ -21,6 +21,7 @@ struct FiltersConfig {
   /// Stages in order: gates, spike, sor, time, mls, voxel, uniform (each at most once).
   std::vector<std::string> order = {"gates", "spike"};
   BeamGateConfig gates;
+  SpikeFilterConfig spike;  ///< the "spike" stage
   StatisticalOutlierConfig sor;
   TimeFilterConfig time;
   MlsConfig mls;
@@ -54,7 +55,6 @@ std::function<bool(const Beam&)> beam_selector(const FiltersConfig& config);
 /// smoothing (mls) is computed on `submap` and each point's shift applied to `truth` too.
 /// `gated_beams` is reported as the gates' count when gates are configured.
 FilterReport filter_submap(Submap& submap, Submap* truth, const FiltersConfig& config,
-                           const SpikeFilterConfig& spike, std::size_t gated_beams,
-                           int num_threads = 1);
+                           std::size_t gated_beams, int num_threads = 1);
 
 }  // namespace slam

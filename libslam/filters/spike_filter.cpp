@@ -8,7 +8,7 @@ namespace slam {
 
 std::vector<bool> spike_mask(const PointCloud& cloud, const SpikeFilterConfig& c) {
   std::vector<bool> keep(cloud.size(), true);
-  if (!c.enabled || cloud.empty()) return keep;
+  if (cloud.empty()) return keep;
   std::vector<std::pair<std::int64_t, std::uint32_t>> order(cloud.size());
   for (std::uint32_t i = 0; i < cloud.size(); ++i) {
     const auto& p = cloud.points[i];

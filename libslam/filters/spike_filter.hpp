@@ -9,8 +9,8 @@
 
 namespace slam {
 
+/// Settings of the filters' "spike" stage (on when "spike" is in filters.order).
 struct SpikeFilterConfig {
-  bool enabled = true;
   double cell_size = 2.0;      ///< [m]
   double k_mad = 5.0;          ///< [-] robust sigmas
   double min_deviation = 1.0;  ///< [m] never reject closer than this to the median

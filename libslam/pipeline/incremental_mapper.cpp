@@ -67,7 +67,7 @@ std::string describe_pair(const SubmapPair& pair, const PairReport& rep) {
 }
 
 IncrementalMapper::IncrementalMapper(const Survey& survey, const PipelineConfig& config, Log log)
-    : survey_(survey), cfg_(config), fine_only_(config), log_(std::move(log)) {
+    : survey_(survey), cfg_(with_threads(config)), fine_only_(cfg_), log_(std::move(log)) {
   fine_only_.coarse.method = CoarseMethod::kNone;
 }
 

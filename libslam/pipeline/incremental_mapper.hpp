@@ -69,7 +69,7 @@ class IncrementalMapper {
   bool add_loop_factors(int j);
 
   const Survey& survey_;
-  const PipelineConfig& cfg_;
+  const PipelineConfig cfg_;  ///< with_threads(config)
   PipelineConfig fine_only_;  ///< cfg_ without coarse alignment (pose vote restarts)
   Log log_;
   PipelineResult out_;

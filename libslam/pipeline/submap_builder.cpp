@@ -30,8 +30,8 @@ SubmapSet build_submaps(const Survey& survey, const PipelineConfig& cfg) {
     // The cloud stages in the configured order; the truth copy loses the same points.
     Submap t;
     if (survey.nav_truth) t = make_submap(survey, span, *survey.nav_truth, use_beam);
-    out.filters += filter_submap(m, survey.nav_truth ? &t : nullptr, cfg.filters, cfg.spike_filter,
-                                 gated, cfg.num_threads);
+    out.filters +=
+        filter_submap(m, survey.nav_truth ? &t : nullptr, cfg.filters, gated, cfg.num_threads);
     if (covariances) attach_point_covariances(m, survey, survey.nav, cfg.point_noise);
     m.span.id = t.span.id = static_cast<int>(out.submaps.size());
     if (survey.nav_truth) out.truth_submaps.push_back(std::move(t));

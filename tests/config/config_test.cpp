@@ -59,6 +59,23 @@ TEST(Config, UnknownKeysAndBadValuesNameTheKey) {
   EXPECT_NE(config_error("registration: [1, 2\n").find("c.yaml:"), std::string::npos);
 }
 
+// The spike stage's settings live under filters.spike; the stage runs iff it is in
+// filters.order. The old top-level section is refused with where it went.
+TEST(Config, SpikeSettingsAreAFiltersSection) {
+  TempDir d;
+  write_file(d / "c.yaml", "filters:\n  order: [gates, spike]\n  spike:\n    k_mad: 4.5\n");
+  const PipelineConfig c = load_pipeline_config(d / "c.yaml", {"filters.spike.cell_size=3"});
+  EXPECT_EQ(c.filters.spike.k_mad, 4.5);
+  EXPECT_EQ(c.filters.spike.cell_size, 3.0);
+  EXPECT_NE(config_error("spike_filter:\n  k_mad: 4\n").find("moved to filters.spike"),
+            std::string::npos);
+  EXPECT_NE(config_error("filters:\n  spike:\n    enabled: false\n")
+                .find("'filters.spike.enabled': unknown key"),
+            std::string::npos);
+  EXPECT_NE(config_error("filters:\n  spike:\n    k_mad: 0\n").find("filters.spike.k_mad"),
+            std::string::npos);
+}
+
 TEST(Config, ResolvedYamlReadsBackIdentically) {
   PipelineConfig a;
   a.registration.method = RegistrationMethod::kPointToPlane;

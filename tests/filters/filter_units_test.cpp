@@ -121,7 +121,7 @@ TEST(FilterChain, RemovesTheSamePointsFromTheTruthCopyAndReportsEachStage) {
   FiltersConfig cfg;
   cfg.order = {"gates", "spike", "sor", "time", "mls", "voxel"};
   cfg.voxel.size = 0.3;
-  const FilterReport r = filter_submap(m, &t, cfg, SpikeFilterConfig{}, 17, 2);
+  const FilterReport r = filter_submap(m, &t, cfg, 17, 2);
   ASSERT_EQ(r.stages.size(), cfg.order.size());
   for (std::size_t k = 0; k < r.stages.size(); ++k) EXPECT_EQ(r.stages[k].stage, cfg.order[k]);
   EXPECT_EQ(r.removed("gates"), 17u);

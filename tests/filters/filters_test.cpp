@@ -60,7 +60,7 @@ std::vector<bool> chain_mask(const LabelledCloud& c, const FiltersConfig& cfg) {
     gated = apply_mask(pass, m.cloud, &m.ping_of_point);
     apply_mask(pass, idx.cloud, &idx.ping_of_point);
   }
-  filter_submap(m, &idx, no_gates, SpikeFilterConfig{}, gated);
+  filter_submap(m, &idx, no_gates, gated);
   EXPECT_EQ(m.ping_of_point.size(), idx.ping_of_point.size());
   for (std::uint32_t i : idx.ping_of_point) keep[i] = true;
   return keep;

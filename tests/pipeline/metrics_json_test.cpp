@@ -59,8 +59,7 @@ TEST(MetricsJson, CountsNeesCorrectionsAndMapsParse) {
   EXPECT_NEAR(shifts[2].GetDouble("dyaw_deg"), -1.0, 1e-6);
   EXPECT_NEAR(root.GetDouble("maps/dead_reckoning/consistency_rms"), 0.42, 1e-9);
   EXPECT_NEAR(root.GetDouble("maps/optimized/nav_ate_rms"), 0.125, 1e-9);
-  EXPECT_FALSE(root.GetObj("maps/dead_reckoning/nav_ate_rms").IsValid())
-      << "no truth: no ATE key";
+  EXPECT_FALSE(root.GetObj("maps/dead_reckoning/nav_ate_rms").IsValid()) << "no truth: no ATE key";
   EXPECT_FALSE(root.GetBool("refinement/ran", true));
   const CPLJSONArray warnings = root.GetArray("warnings");
   ASSERT_EQ(warnings.Size(), 1);
