@@ -221,6 +221,162 @@ void refine(Hypothesis& h, const std::vector<Level>& levels, int first,
   }
 }
 
+// The height grids of both clouds (the source moved by T_init): as measured (for the height
+// offset) and detrended (for the search), the detrended cells also as points (x, y, h).
+struct Grids {
+  HeightGrid t_raw, s_raw;
+  HeightGrid t_detrended;  // finest level of the target
+  std::vector<Eigen::Vector3d> sp, tp;
+};
+
+// Fills `g`; returns why not if either grid is too small or the seabed too flat, else "".
+std::string make_grids(const PointCloud& target, const PointCloud& source,
+                       const Eigen::Isometry3d& T_init, const CoarseConfig& cfg, Grids& g) {
+  std::vector<Eigen::Vector3d> src;
+  src.reserve(source.size());
+  for (const auto& p : source.points) src.push_back(T_init * p);
+  HeightGrid tf = make_height_grid(target.points, cfg.cell_size);
+  HeightGrid sf = make_height_grid(src, cfg.cell_size);
+  if (tf.count_valid() < 50 || sf.count_valid() < 50)
+    return "too few finite points for a height grid (target " + std::to_string(tf.count_valid()) +
+           ", source " + std::to_string(sf.count_valid()) + " cells)";
+  g.t_raw = tf, g.s_raw = sf;
+  const double relief = std::min(remove_plane(tf), remove_plane(sf));
+  if (relief < cfg.min_relief) {
+    std::ostringstream why;
+    why << "featureless seabed (detrended relief " << relief << " m < " << cfg.min_relief << " m)";
+    return why.str();
+  }
+  g.sp = grid_points(sf), g.tp = grid_points(tf);
+  g.t_detrended = std::move(tf);
+  return "";
+}
+
+// The rotation pivot (centroid of the source cells) and the farthest source cell from it
+// (at least one cell).
+struct Pivot {
+  Eigen::Vector2d at = Eigen::Vector2d::Zero();  // [m]
+  double radius = 0;                             // [m]
+};
+
+Pivot source_pivot(const std::vector<Eigen::Vector3d>& sp, double cell) {
+  Pivot p;
+  for (const auto& q : sp) p.at += q.head<2>();
+  p.at /= static_cast<double>(sp.size());
+  for (const auto& q : sp) p.radius = std::max(p.radius, (q.head<2>() - p.at).norm());
+  p.radius = std::max(p.radius, cell);
+  return p;
+}
+
+// Level k: cells 2^k times the finest, the target re-gridded from its detrended cells.
+std::vector<Level> make_levels(const Grids& g, double radius, const CoarseConfig& cfg) {
+  std::vector<Level> levels;
+  for (int level = 0; level < cfg.levels; ++level) {
+    const double cell = cfg.cell_size * std::pow(2.0, level);
+    levels.push_back({cell, std::atan2(cell, radius),
+                      level == 0 ? g.t_detrended : make_height_grid(g.tp, cell)});
+  }
+  return levels;
+}
+
+// The coarsest level's exhaustive search: every yaw step x every shift within the window.
+struct CoarseMap {
+  int rs = 0;                           // [cells] half-width of the window
+  std::vector<Eigen::Vector2i> shifts;  // [cells] within search_radius
+  std::vector<double> ncc, yaw;         // per shift: the best NCC over the yaws, and its yaw
+  Candidate best;
+};
+
+CoarseMap coarse_search(const Level& top, const std::vector<Eigen::Vector3d>& sp,
+                        const Eigen::Vector2d& pivot, double yaw_range, const CoarseConfig& cfg) {
+  CoarseMap m;
+  std::vector<double> yaws;
+  const int ny = std::min(360, static_cast<int>(std::floor(yaw_range / top.yaw_step)));
+  for (int k = -ny; k <= ny; ++k) yaws.push_back(k * top.yaw_step);
+  m.rs = static_cast<int>(std::ceil(cfg.search_radius / top.cell));
+  for (int sy = -m.rs; sy <= m.rs; ++sy)
+    for (int sx = -m.rs; sx <= m.rs; ++sx)
+      if (std::hypot(sx, sy) * top.cell <= cfg.search_radius + 1e-9) m.shifts.emplace_back(sx, sy);
+  m.best = search(top.target, sp, pivot, yaws, m.shifts, cfg.min_overlap, cfg.num_threads, &m.ncc,
+                  &m.yaw, nullptr);
+  return m;
+}
+
+// The best distinct peaks of the coarse map, each refined to the finest level; those that
+// still overlap enough, best first.
+std::vector<Hypothesis> refined_hypotheses(const CoarseMap& m, const std::vector<Level>& levels,
+                                           const std::vector<Eigen::Vector3d>& sp,
+                                           const Eigen::Vector2d& pivot, double yaw_range,
+                                           const CoarseConfig& cfg) {
+  const Level& top = levels.back();
+  const std::vector<std::size_t> top_peaks =
+      peaks(m.ncc, m.shifts, m.rs, cfg.exclusion_radius / top.cell, cfg.hypotheses);
+  std::vector<Hypothesis> hyps;
+  for (std::size_t i : top_peaks) {
+    Hypothesis h;
+    h.yaw = m.yaw[i], h.dx = m.shifts[i].x() * top.cell, h.dy = m.shifts[i].y() * top.cell;
+    h.coarse_ncc = m.ncc[i];
+    h.coarse_shift = m.shifts[i].cast<double>() * top.cell;
+    refine(h, levels, std::max(0, cfg.levels - 2), sp, pivot, yaw_range, cfg);
+    if (h.ncc > -2) hyps.push_back(h);
+  }
+  std::sort(hyps.begin(), hyps.end(),
+            [](const Hypothesis& a, const Hypothesis& b) { return a.ncc > b.ncc; });
+  return hyps;
+}
+
+// Score, ambiguity and overlap of the winner hyps[0]: the best other refined hypothesis at
+// least exclusion_radius away, or on the coarsest map any shift twice that far from the
+// winner's coarse peak, peak or not: a ridge (a straight pipeline) or a plateau scores high
+// away from it (twice: the shoulders of a broad but unique peak do not count).
+void score_winner(const std::vector<Hypothesis>& hyps, const CoarseMap& m, double top_cell,
+                  const CoarseConfig& cfg, CoarseResult& r) {
+  const Hypothesis& best = hyps.front();
+  double second = 0;
+  for (std::size_t k = 1; k < hyps.size(); ++k)
+    if (std::hypot(hyps[k].dx - best.dx, hyps[k].dy - best.dy) >= cfg.exclusion_radius)
+      second = std::max(second, hyps[k].ncc);
+  double plateau = 0;
+  for (std::size_t i = 0; i < m.shifts.size(); ++i)
+    if ((m.shifts[i].cast<double>() * top_cell - best.coarse_shift).norm() >=
+        2 * cfg.exclusion_radius)
+      plateau = std::max(plateau, m.ncc[i]);
+  r.score = best.ncc;
+  r.second_score = second;
+  r.ambiguity = r.score > 0 ? r.second_score / r.score : 1.0;
+  if (best.coarse_ncc > 0 && plateau / best.coarse_ncc > r.ambiguity) {
+    r.ambiguity = plateau / best.coarse_ncc;
+    r.second_score = plateau;
+  }
+  r.overlap = best.overlap;
+}
+
+// The winner as a motion of the moved source: rotate about the pivot, shift, and take z
+// from the median height difference.
+Eigen::Isometry3d winner_motion(const Hypothesis& best, const Eigen::Vector2d& pivot,
+                                const Grids& g) {
+  Eigen::Isometry3d D = Eigen::Isometry3d::Identity();
+  D.linear() = Eigen::AngleAxisd(best.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Vector3d p3(pivot.x(), pivot.y(), 0);
+  D.translation() = p3 - D.linear() * p3 + Eigen::Vector3d(best.dx, best.dy, 0);
+  D.translation().z() = median_height_offset(g.t_raw, g.s_raw, D);
+  return D;
+}
+
+// Why the answer is refused (too low a score, ambiguous, at the window's edge), or "".
+std::string verdict(const CoarseResult& r, double top_cell, const CoarseConfig& cfg) {
+  std::ostringstream why;
+  if (r.score < cfg.min_score)
+    why << "best NCC " << r.score << " < " << cfg.min_score;
+  else if (r.ambiguity > cfg.max_ambiguity)
+    why << "ambiguous: second peak " << r.second_score << " / best " << r.score << " = "
+        << r.ambiguity << " > " << cfg.max_ambiguity;
+  else if (cfg.reject_window_edge && r.shift > cfg.search_radius - top_cell)
+    why << "answer at the edge of the search window (shift " << r.shift << " m, window "
+        << cfg.search_radius << " m): the peak may lie outside";
+  return why.str();
+}
+
 }  // namespace
 
 CoarseResult heightfield_align(const PointCloud& target, const PointCloud& source,
@@ -236,109 +392,26 @@ CoarseResult heightfield_align(const PointCloud& target, const PointCloud& sourc
         "bad settings (cell_size > 0, 1 <= levels <= 8, search_radius, yaw_range >= 0, "
         "hypotheses >= 1)");
   if (!T_init.matrix().allFinite()) return done("non-finite initial pose");
-  std::vector<Eigen::Vector3d> src;
-  src.reserve(source.size());
-  for (const auto& p : source.points) src.push_back(T_init * p);
-  HeightGrid tf = make_height_grid(target.points, cfg.cell_size);
-  HeightGrid sf = make_height_grid(src, cfg.cell_size);
-  if (tf.count_valid() < 50 || sf.count_valid() < 50)
-    return done("too few finite points for a height grid (target " +
-                std::to_string(tf.count_valid()) + ", source " + std::to_string(sf.count_valid()) +
-                " cells)");
-  const HeightGrid t_raw = tf, s_raw = sf;
-  const double relief = std::min(remove_plane(tf), remove_plane(sf));
-  if (relief < cfg.min_relief) {
-    std::ostringstream why;
-    why << "featureless seabed (detrended relief " << relief << " m < " << cfg.min_relief << " m)";
-    return done(why.str());
-  }
-  const std::vector<Eigen::Vector3d> sp = grid_points(sf), tp = grid_points(tf);
-  Eigen::Vector2d pivot = Eigen::Vector2d::Zero();
-  for (const auto& p : sp) pivot += p.head<2>();
-  pivot /= static_cast<double>(sp.size());
-  double radius = 0;
-  for (const auto& p : sp) radius = std::max(radius, (p.head<2>() - pivot).norm());
-  radius = std::max(radius, cfg.cell_size);
-  std::vector<Level> levels;
-  for (int level = 0; level < cfg.levels; ++level) {
-    const double cell = cfg.cell_size * std::pow(2.0, level);
-    levels.push_back(
-        {cell, std::atan2(cell, radius), level == 0 ? tf : make_height_grid(tp, cell)});
-  }
-
-  // Coarsest level: every yaw step x every shift within the window.
-  const double yaw_range = deg2rad(cfg.yaw_range);
+  Grids g;
+  if (const std::string why = make_grids(target, source, T_init, cfg, g); !why.empty())
+    return done(why);
+  const Pivot pivot = source_pivot(g.sp, cfg.cell_size);
+  const std::vector<Level> levels = make_levels(g, pivot.radius, cfg);
   const Level& top = levels.back();
-  std::vector<double> yaws;
-  const int ny = std::min(360, static_cast<int>(std::floor(yaw_range / top.yaw_step)));
-  for (int k = -ny; k <= ny; ++k) yaws.push_back(k * top.yaw_step);
-  const int rs = static_cast<int>(std::ceil(cfg.search_radius / top.cell));
-  std::vector<Eigen::Vector2i> shifts;
-  for (int sy = -rs; sy <= rs; ++sy)
-    for (int sx = -rs; sx <= rs; ++sx)
-      if (std::hypot(sx, sy) * top.cell <= cfg.search_radius + 1e-9) shifts.emplace_back(sx, sy);
-  std::vector<double> map, map_yaw;
-  const Candidate c = search(top.target, sp, pivot, yaws, shifts, cfg.min_overlap, cfg.num_threads,
-                             &map, &map_yaw, nullptr);
-  if (c.score.ncc <= -2) return done("no candidate overlaps enough (min_overlap)");
+  const double yaw_range = deg2rad(cfg.yaw_range);
 
-  // The best distinct peaks, each refined to the finest level; the best refined one wins,
-  // the best other one at least exclusion_radius away measures the ambiguity.
-  const std::vector<std::size_t> top_peaks =
-      peaks(map, shifts, rs, cfg.exclusion_radius / top.cell, cfg.hypotheses);
-  std::vector<Hypothesis> hyps;
-  for (std::size_t i : top_peaks) {
-    Hypothesis h;
-    h.yaw = map_yaw[i], h.dx = shifts[i].x() * top.cell, h.dy = shifts[i].y() * top.cell;
-    h.coarse_ncc = map[i];
-    h.coarse_shift = shifts[i].cast<double>() * top.cell;
-    refine(h, levels, std::max(0, cfg.levels - 2), sp, pivot, yaw_range, cfg);
-    if (h.ncc > -2) hyps.push_back(h);
-  }
+  const CoarseMap map = coarse_search(top, g.sp, pivot.at, yaw_range, cfg);
+  if (map.best.score.ncc <= -2) return done("no candidate overlaps enough (min_overlap)");
+  const std::vector<Hypothesis> hyps =
+      refined_hypotheses(map, levels, g.sp, pivot.at, yaw_range, cfg);
   if (hyps.empty()) return done("no candidate overlaps enough (min_overlap)");
-  std::sort(hyps.begin(), hyps.end(),
-            [](const Hypothesis& a, const Hypothesis& b) { return a.ncc > b.ncc; });
-  const Hypothesis& best = hyps.front();
-  double second = 0;
-  for (std::size_t k = 1; k < hyps.size(); ++k)
-    if (std::hypot(hyps[k].dx - best.dx, hyps[k].dy - best.dy) >= cfg.exclusion_radius)
-      second = std::max(second, hyps[k].ncc);
-  // On the coarsest map, any shift twice that far from the winner's coarse peak counts,
-  // peak or not: a ridge (a straight pipeline) or a plateau scores high away from it
-  // (twice: the shoulders of a broad but unique peak do not count).
-  double plateau = 0;
-  for (std::size_t i = 0; i < shifts.size(); ++i)
-    if ((shifts[i].cast<double>() * top.cell - best.coarse_shift).norm() >=
-        2 * cfg.exclusion_radius)
-      plateau = std::max(plateau, map[i]);
-  r.score = best.ncc;
-  r.second_score = second;
-  r.ambiguity = r.score > 0 ? r.second_score / r.score : 1.0;
-  if (best.coarse_ncc > 0 && plateau / best.coarse_ncc > r.ambiguity) {
-    r.ambiguity = plateau / best.coarse_ncc;
-    r.second_score = plateau;
-  }
-  r.overlap = best.overlap;
+  score_winner(hyps, map, top.cell, cfg, r);
 
-  // Result: rotate about the pivot, shift, and take z from the median height difference.
-  Eigen::Isometry3d D = Eigen::Isometry3d::Identity();
-  D.linear() = Eigen::AngleAxisd(best.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  const Eigen::Vector3d p3(pivot.x(), pivot.y(), 0);
-  D.translation() = p3 - D.linear() * p3 + Eigen::Vector3d(best.dx, best.dy, 0);
-  D.translation().z() = median_height_offset(t_raw, s_raw, D);
-  r.T_target_source = D * T_init;
+  const Hypothesis& best = hyps.front();
+  r.T_target_source = winner_motion(best, pivot.at, g) * T_init;
   r.shift = std::hypot(best.dx, best.dy);
   r.yaw = rad2deg(best.yaw);
-  std::ostringstream why;
-  if (r.score < cfg.min_score)
-    why << "best NCC " << r.score << " < " << cfg.min_score;
-  else if (r.ambiguity > cfg.max_ambiguity)
-    why << "ambiguous: second peak " << r.second_score << " / best " << r.score << " = "
-        << r.ambiguity << " > " << cfg.max_ambiguity;
-  else if (cfg.reject_window_edge && r.shift > cfg.search_radius - top.cell)
-    why << "answer at the edge of the search window (shift " << r.shift << " m, window "
-        << cfg.search_radius << " m): the peak may lie outside";
-  return done(why.str());
+  return done(verdict(r, top.cell, cfg));
 }
 
 }  // namespace slam

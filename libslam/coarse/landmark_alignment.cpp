@@ -70,6 +70,95 @@ std::vector<Landmark> usable(std::vector<Landmark> v) {
   return v;
 }
 
+// A hypothesis: the fit to two candidate pairs, with its inliers' count and residual.
+struct Hyp {
+  Rigid2 h;
+  int n = 0;
+  double rss = 0;  // [m^2] sum of squared inlier centroid distances
+};
+
+// Candidate pairs (target i, source j): similar objects within the search window.
+std::vector<std::pair<int, int>> candidate_pairs(const std::vector<Landmark>& lt,
+                                                 const std::vector<Landmark>& ls,
+                                                 const CoarseConfig& cfg) {
+  const double tol = cfg.landmark_match_distance;
+  std::vector<std::pair<int, int>> cand;
+  for (std::size_t j = 0; j < ls.size(); ++j)
+    for (std::size_t i = 0; i < lt.size(); ++i)
+      if (similar(lt[i], ls[j]) &&
+          (lt[i].centroid - ls[j].centroid).norm() <= cfg.search_radius + tol)
+        cand.emplace_back(static_cast<int>(i), static_cast<int>(j));
+  return cand;
+}
+
+// Every two candidate pairs of congruent spacing give a hypothesis; kept if within the yaw
+// and shift window (the shift measured at `pivot`) and with at least two inliers.
+std::vector<Hyp> pair_hypotheses(const std::vector<Landmark>& lt, const std::vector<Landmark>& ls,
+                                 const std::vector<std::pair<int, int>>& cand,
+                                 const Eigen::Vector2d& pivot, const CoarseConfig& cfg) {
+  const double tol = cfg.landmark_match_distance;
+  const double yaw_range = deg2rad(cfg.yaw_range);
+  std::vector<Hyp> hyps;
+  for (std::size_t a = 0; a < cand.size(); ++a)
+    for (std::size_t b = a + 1; b < cand.size(); ++b) {
+      const auto [ta, sa] = cand[a];
+      const auto [tb, sb] = cand[b];
+      if (ta == tb || sa == sb) continue;
+      const Eigen::Vector2d dt = lt[tb].centroid - lt[ta].centroid,
+                            ds = ls[sb].centroid - ls[sa].centroid;
+      if (ds.norm() < 4 * tol || std::abs(dt.norm() - ds.norm()) > 2 * tol) continue;
+      const Rigid2 h = fit({ls[sa].centroid, ls[sb].centroid}, {lt[ta].centroid, lt[tb].centroid});
+      if (std::abs(wrap_angle(h.yaw)) > yaw_range) continue;
+      if ((h.apply(pivot) - pivot).norm() > cfg.search_radius) continue;
+      const auto m = inliers(lt, ls, h, tol);
+      if (static_cast<int>(m.size()) < 2) continue;
+      Hyp y;
+      y.h = h;
+      y.n = static_cast<int>(m.size());
+      for (const auto& [j, i] : m)
+        y.rss += (lt[i].centroid - h.apply(ls[j].centroid)).squaredNorm();
+      hyps.push_back(y);
+    }
+  return hyps;
+}
+
+// The fit refined on its inliers (twice: the refined fit may gather more); `m` the last
+// inliers.
+Rigid2 refit(const std::vector<Landmark>& lt, const std::vector<Landmark>& ls, Rigid2 h, double tol,
+             std::vector<std::pair<int, int>>& m) {
+  for (int it = 0; it < 2; ++it) {
+    m = inliers(lt, ls, h, tol);
+    std::vector<Eigen::Vector2d> s2, t2;
+    for (const auto& [j, i] : m) s2.push_back(ls[j].centroid), t2.push_back(lt[i].centroid);
+    h = fit(s2, t2);
+  }
+  return h;
+}
+
+// The best hypothesis (most inliers, then the smallest residual), and the most inliers of
+// any at least `exclusion` [m] away from it (moving the pivot).
+std::pair<Hyp, int> best_and_second(const std::vector<Hyp>& hyps, const Eigen::Vector2d& pivot,
+                                    double exclusion) {
+  const auto better = [](const Hyp& x, const Hyp& y) {
+    return x.n > y.n || (x.n == y.n && x.rss < y.rss);
+  };
+  const Hyp best = *std::min_element(hyps.begin(), hyps.end(), better);
+  int second = 0;
+  for (const Hyp& y : hyps)
+    if ((y.h.apply(pivot) - best.h.apply(pivot)).norm() >= exclusion)
+      second = std::max(second, y.n);
+  return {best, second};
+}
+
+// The 2-D fit as a motion of the moved source, z from the median height difference.
+Eigen::Isometry3d motion(const Rigid2& h, const HeightGrid& tg, const HeightGrid& sg) {
+  Eigen::Isometry3d D = Eigen::Isometry3d::Identity();
+  D.linear() = Eigen::AngleAxisd(h.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  D.translation().head<2>() = h.t;
+  D.translation().z() = median_height_offset(tg, sg, D);
+  return D;
+}
+
 }  // namespace
 
 CoarseResult landmark_align(const PointCloud& target, const PointCloud& source,
@@ -103,70 +192,23 @@ CoarseResult landmark_align(const PointCloud& target, const PointCloud& source,
         << need << ")";
     return done(why.str());
   }
-  // Candidate pairs (target i, source j) within the search window.
-  const double tol = cfg.landmark_match_distance;
-  std::vector<std::pair<int, int>> cand;
-  for (std::size_t j = 0; j < ls.size(); ++j)
-    for (std::size_t i = 0; i < lt.size(); ++i)
-      if (similar(lt[i], ls[j]) &&
-          (lt[i].centroid - ls[j].centroid).norm() <= cfg.search_radius + tol)
-        cand.emplace_back(static_cast<int>(i), static_cast<int>(j));
-  const double yaw_range = deg2rad(cfg.yaw_range);
+
+  // Hypotheses from pairs of matches; the most inliers (then the smallest residual) wins,
+  // the most inliers of one at least exclusion_radius away measures the ambiguity.
+  const std::vector<std::pair<int, int>> cand = candidate_pairs(lt, ls, cfg);
   Eigen::Vector2d pivot = Eigen::Vector2d::Zero();
   for (const auto& l : ls) pivot += l.centroid;
   pivot /= static_cast<double>(ls.size());
-  struct Hyp {
-    Rigid2 h;
-    int n = 0;
-    double rss = 0;
-  };
-  std::vector<Hyp> hyps;
-  for (std::size_t a = 0; a < cand.size(); ++a)
-    for (std::size_t b = a + 1; b < cand.size(); ++b) {
-      const auto [ta, sa] = cand[a];
-      const auto [tb, sb] = cand[b];
-      if (ta == tb || sa == sb) continue;
-      const Eigen::Vector2d dt = lt[tb].centroid - lt[ta].centroid,
-                            ds = ls[sb].centroid - ls[sa].centroid;
-      if (ds.norm() < 4 * tol || std::abs(dt.norm() - ds.norm()) > 2 * tol) continue;
-      const Rigid2 h = fit({ls[sa].centroid, ls[sb].centroid}, {lt[ta].centroid, lt[tb].centroid});
-      if (std::abs(wrap_angle(h.yaw)) > yaw_range) continue;
-      if ((h.apply(pivot) - pivot).norm() > cfg.search_radius) continue;
-      const auto m = inliers(lt, ls, h, tol);
-      if (static_cast<int>(m.size()) < 2) continue;
-      Hyp y;
-      y.h = h;
-      y.n = static_cast<int>(m.size());
-      for (const auto& [j, i] : m)
-        y.rss += (lt[i].centroid - h.apply(ls[j].centroid)).squaredNorm();
-      hyps.push_back(y);
-    }
+  const std::vector<Hyp> hyps = pair_hypotheses(lt, ls, cand, pivot, cfg);
   if (hyps.empty()) return done("no consistent landmark hypothesis");
-  const auto better = [](const Hyp& x, const Hyp& y) {
-    return x.n > y.n || (x.n == y.n && x.rss < y.rss);
-  };
-  const Hyp best = *std::min_element(hyps.begin(), hyps.end(), better);
-  int second = 0;
-  for (const Hyp& y : hyps)
-    if ((y.h.apply(pivot) - best.h.apply(pivot)).norm() >= cfg.exclusion_radius)
-      second = std::max(second, y.n);
-  // Refine on the inliers (twice: the refined fit may gather more).
-  Rigid2 h = best.h;
+  const auto [best, second] = best_and_second(hyps, pivot, cfg.exclusion_radius);
   std::vector<std::pair<int, int>> m;
-  for (int it = 0; it < 2; ++it) {
-    m = inliers(lt, ls, h, tol);
-    std::vector<Eigen::Vector2d> s2, t2;
-    for (const auto& [j, i] : m) s2.push_back(ls[j].centroid), t2.push_back(lt[i].centroid);
-    h = fit(s2, t2);
-  }
+  const Rigid2 h = refit(lt, ls, best.h, cfg.landmark_match_distance, m);
+
   r.score = static_cast<double>(m.size());
   r.second_score = second;
   r.ambiguity = r.second_score / r.score;
-  Eigen::Isometry3d D = Eigen::Isometry3d::Identity();
-  D.linear() = Eigen::AngleAxisd(h.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  D.translation().head<2>() = h.t;
-  D.translation().z() = median_height_offset(tg, sg, D);
-  r.T_target_source = D * T_init;
+  r.T_target_source = motion(h, tg, sg) * T_init;
   r.shift = (h.apply(pivot) - pivot).norm();
   r.yaw = rad2deg(h.yaw);
   r.overlap = 0;

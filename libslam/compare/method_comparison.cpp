@@ -87,6 +87,110 @@ std::string fmt(double v, int prec) { return v < 0 ? "—" : fixed(v, prec); }
 
 std::string csv_num(double v, int prec) { return fixed(v, prec); }
 
+// One set of submaps for every method: with per-point covariances if any method uses them.
+SubmapSet comparison_submaps(const Survey& survey, const PipelineConfig& cfg,
+                             const std::vector<RegistrationMethod>& parsed) {
+  PipelineConfig build_cfg = cfg;
+  if (cfg.point_noise.attach == CovarianceAttach::kAuto &&
+      std::any_of(parsed.begin(), parsed.end(), method_uses_point_covariances))
+    build_cfg.point_noise.attach = CovarianceAttach::kAlways;
+  return build_submaps(survey, build_cfg);
+}
+
+// A pair's submaps, its dead-reckoning start and (with truth) its true relative pose.
+struct PairSetting {
+  const Submap& A;  // target
+  const Submap& B;  // source
+  Eigen::Isometry3d T_init;
+  double source_overlap;  // [-] shared footprint cells / the source's
+  Eigen::Isometry3d T_true = Eigen::Isometry3d::Identity();
+};
+
+PairSetting pair_setting(const SubmapSet& set, const SubmapPair& pair,
+                         const std::vector<Footprint>& footprints, bool has_truth) {
+  const Submap& A = set.submaps[pair.target];
+  const Submap& B = set.submaps[pair.source];
+  PairSetting p{A, B, A.T_world_submap.inverse() * B.T_world_submap,
+                static_cast<double>(pair.shared_cells) /
+                    std::max<std::size_t>(1, footprints[pair.source].cells.size())};
+  if (has_truth)
+    p.T_true = set.truth_submaps[pair.target].T_world_submap.inverse() *
+               set.truth_submaps[pair.source].T_world_submap;
+  return p;
+}
+
+// The dead-reckoning row: the pair as navigated.
+PairMethodResult dead_reckoning_row(const SubmapSet& set, const SubmapPair& pair,
+                                    const PairSetting& p, const PipelineConfig& cfg) {
+  PairMethodResult dr;
+  dr.pair = pair;
+  dr.method = kInitial;
+  dr.converged = dr.accepted = true;
+  dr.verdict = "dead reckoning";
+  dr.consistency_rms = pair_consistency(p.A, p.A.T_world_submap, p.B, p.T_init, cfg.evaluation);
+  std::tie(dr.translation_error, dr.rotation_error) =
+      truth_error(set, pair.target, pair.source, p.T_init);
+  return dr;
+}
+
+// One method's row: the pair registered from dead reckoning with `method`.
+PairMethodResult method_row(const SubmapSet& set, PreparedSubmaps& prepared, const SubmapPair& pair,
+                            const PairSetting& p, const std::string& method,
+                            RegistrationMethod parsed, bool has_truth, const PipelineConfig& cfg) {
+  PipelineConfig c = cfg;
+  c.registration.method = parsed;
+  const PairReport rep = register_pair(set, prepared, pair, p.T_init, p.source_overlap, c);
+  PairMethodResult r;
+  r.pair = pair;
+  r.method = method;
+  r.converged = rep.registration.converged;
+  r.accepted = rep.accepted;
+  r.verdict = rep.verdict;
+  // The method's own answer is scored even when the checks reject it (as the paper
+  // scored every method's output); a failed registration leaves the DR guess.
+  const Eigen::Isometry3d T = r.converged ? rep.registration.T_target_source : p.T_init;
+  r.consistency_rms = pair_consistency(p.A, p.A.T_world_submap, p.B, T, cfg.evaluation);
+  std::tie(r.translation_error, r.rotation_error) = truth_error(set, pair.target, pair.source, T);
+  // PCL's methods estimate no covariance (they return the "unknown" one): no NEES.
+  const bool has_covariance = !is_pcl_method(parsed);
+  const bool four_dof = cfg.registration.four_dof;
+  if (has_truth && r.accepted && has_covariance) {
+    r.nees = relative_pose_nees(p.T_true, T, rep.registration.covariance, four_dof);
+    r.nees_factor = relative_pose_nees(
+        p.T_true, T, factor_covariance(rep.registration, cfg.validation), four_dof);
+  }
+  r.iterations = rep.registration.iterations;
+  r.inlier_ratio = rep.registration.inlier_ratio;
+  r.time_s = rep.registration.time_s;
+  return r;
+}
+
+// The log line of one method's row.
+std::string method_row_line(const PairMethodResult& r, const PairMethodResult& dr) {
+  std::ostringstream m;
+  m << "  pair " << r.pair.target << "-" << r.pair.source << " " << r.method << ": " << r.verdict
+    << ", consistency " << fmt(r.consistency_rms, 4) << " m (DR " << fmt(dr.consistency_rms, 4)
+    << ")";
+  if (r.translation_error >= 0) m << ", error vs truth " << fmt(r.translation_error, 3) << " m";
+  m << ", " << fmt(r.time_s, 3) << " s";
+  return m.str();
+}
+
+// The ground-truth row: the pair at its true poses (the floor set by the sonar's noise).
+PairMethodResult truth_row(const SubmapSet& set, const SubmapPair& pair, const PairSetting& p,
+                           const PipelineConfig& cfg) {
+  PairMethodResult t;
+  t.pair = pair;
+  t.method = kTruth;
+  t.converged = t.accepted = true;
+  t.verdict = "true navigation";
+  const Submap& TA = set.truth_submaps[pair.target];
+  t.consistency_rms = pair_consistency(TA, TA.T_world_submap, set.truth_submaps[pair.source],
+                                       p.T_true, cfg.evaluation);
+  t.translation_error = t.rotation_error = 0;
+  return t;
+}
+
 }  // namespace
 
 std::vector<RegistrationMethod> parse_method_names(const std::vector<std::string>& methods) {
@@ -113,12 +217,7 @@ ComparisonResult compare_methods(const Survey& survey, const PipelineConfig& cfg
   const std::vector<RegistrationMethod> parsed = parse_method_names(methods);
 
   ComparisonResult out;
-  // One set of submaps for every method: with per-point covariances if any method uses them.
-  PipelineConfig build_cfg = cfg;
-  if (cfg.point_noise.attach == CovarianceAttach::kAuto &&
-      std::any_of(parsed.begin(), parsed.end(), method_uses_point_covariances))
-    build_cfg.point_noise.attach = CovarianceAttach::kAlways;
-  const SubmapSet set = build_submaps(survey, build_cfg);
+  const SubmapSet set = comparison_submaps(survey, cfg, parsed);
   const int n = static_cast<int>(set.submaps.size());
   out.submaps = n;
   out.has_truth = !set.truth_submaps.empty();
@@ -129,84 +228,21 @@ ComparisonResult compare_methods(const Survey& survey, const PipelineConfig& cfg
   if (log)
     log(std::to_string(n) + " submaps, " + std::to_string(out.pairs.size()) + " overlapping pairs");
 
-  const bool four_dof = cfg.registration.four_dof;
+  // Per pair: dead reckoning, every method, the truth.
   PreparedSubmaps prepared(set);  // each submap prepared once for all methods and pairs
   for (const SubmapPair& pair : out.pairs) {
-    const Submap& A = set.submaps[pair.target];
-    const Submap& B = set.submaps[pair.source];
-    const Eigen::Isometry3d T_init = A.T_world_submap.inverse() * B.T_world_submap;
-    const double source_overlap = static_cast<double>(pair.shared_cells) /
-                                  std::max<std::size_t>(1, footprints[pair.source].cells.size());
-    Eigen::Isometry3d T_true = Eigen::Isometry3d::Identity();
-    if (out.has_truth)
-      T_true = set.truth_submaps[pair.target].T_world_submap.inverse() *
-               set.truth_submaps[pair.source].T_world_submap;
-
-    PairMethodResult dr;
-    dr.pair = pair;
-    dr.method = kInitial;
-    dr.converged = dr.accepted = true;
-    dr.verdict = "dead reckoning";
-    dr.consistency_rms = pair_consistency(A, A.T_world_submap, B, T_init, cfg.evaluation);
-    std::tie(dr.translation_error, dr.rotation_error) =
-        truth_error(set, pair.target, pair.source, T_init);
+    const PairSetting p = pair_setting(set, pair, footprints, out.has_truth);
+    const PairMethodResult dr = dead_reckoning_row(set, pair, p, cfg);
     out.rows.push_back(dr);
-
     for (std::size_t mi = 0; mi < methods.size(); ++mi) {
-      const std::string& method = methods[mi];
-      PipelineConfig c = cfg;
-      c.registration.method = parsed[mi];
-      const PairReport rep = register_pair(set, prepared, pair, T_init, source_overlap, c);
-      PairMethodResult r;
-      r.pair = pair;
-      r.method = method;
-      r.converged = rep.registration.converged;
-      r.accepted = rep.accepted;
-      r.verdict = rep.verdict;
-      // The method's own answer is scored even when the checks reject it (as the paper
-      // scored every method's output); a failed registration leaves the DR guess.
-      const Eigen::Isometry3d T = r.converged ? rep.registration.T_target_source : T_init;
-      r.consistency_rms = pair_consistency(A, A.T_world_submap, B, T, cfg.evaluation);
-      std::tie(r.translation_error, r.rotation_error) =
-          truth_error(set, pair.target, pair.source, T);
-      // PCL's methods estimate no covariance (they return the "unknown" one): no NEES.
-      const bool has_covariance = !is_pcl_method(parsed[mi]);
-      if (out.has_truth && r.accepted && has_covariance) {
-        r.nees = relative_pose_nees(T_true, T, rep.registration.covariance, four_dof);
-        r.nees_factor = relative_pose_nees(
-            T_true, T, factor_covariance(rep.registration, cfg.validation), four_dof);
-      }
-      r.iterations = rep.registration.iterations;
-      r.inlier_ratio = rep.registration.inlier_ratio;
-      r.time_s = rep.registration.time_s;
-      out.rows.push_back(r);
-      if (log) {
-        std::ostringstream m;
-        m << "  pair " << pair.target << "-" << pair.source << " " << method << ": " << rep.verdict
-          << ", consistency " << fmt(r.consistency_rms, 4) << " m (DR "
-          << fmt(dr.consistency_rms, 4) << ")";
-        if (r.translation_error >= 0)
-          m << ", error vs truth " << fmt(r.translation_error, 3) << " m";
-        m << ", " << fmt(r.time_s, 3) << " s";
-        log(m.str());
-      }
+      out.rows.push_back(
+          method_row(set, prepared, pair, p, methods[mi], parsed[mi], out.has_truth, cfg));
+      if (log) log(method_row_line(out.rows.back(), dr));
     }
-
-    if (out.has_truth) {
-      PairMethodResult t;
-      t.pair = pair;
-      t.method = kTruth;
-      t.converged = t.accepted = true;
-      t.verdict = "true navigation";
-      const Submap& TA = set.truth_submaps[pair.target];
-      t.consistency_rms = pair_consistency(TA, TA.T_world_submap, set.truth_submaps[pair.source],
-                                           T_true, cfg.evaluation);
-      t.translation_error = t.rotation_error = 0;
-      out.rows.push_back(t);
-    }
+    if (out.has_truth) out.rows.push_back(truth_row(set, pair, p, cfg));
   }
 
-  const int dof = four_dof ? 4 : 6;
+  const int dof = cfg.registration.four_dof ? 4 : 6;
   out.table.push_back(summarise(kInitial, out.rows, out.has_truth, dof, tol));
   for (const std::string& m : methods)
     out.table.push_back(summarise(m, out.rows, out.has_truth, dof, tol));

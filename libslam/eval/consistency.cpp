@@ -54,6 +54,93 @@ double surface_distance(const Entry& p, const std::vector<const Entry*>& nb, int
   return std::abs(n.dot(Eigen::Vector3d(p.x, p.y, p.z) - mean));
 }
 
+// All points bucketed by cell: cells sorted by key, points inside by submap; cell k holds
+// all[begin[k] .. begin[k + 1]).
+struct Buckets {
+  struct Keyed {
+    std::int64_t key;
+    Entry e;
+  };
+  std::vector<Keyed> all;
+  std::vector<std::int64_t> keys;
+  std::vector<std::size_t> begin;
+  std::unordered_map<std::int64_t, std::size_t> index;  // key -> k
+};
+
+Buckets bucket_points(const std::vector<std::vector<Eigen::Vector3d>>& maps, double cell_size) {
+  Buckets b;
+  std::size_t total = 0;
+  for (const auto& m : maps) total += m.size();
+  b.all.reserve(total);
+  for (int s = 0; s < static_cast<int>(maps.size()); ++s)
+    for (const auto& p : maps[static_cast<std::size_t>(s)]) {
+      const std::int64_t ix = static_cast<std::int64_t>(std::floor(p.x() / cell_size));
+      const std::int64_t iy = static_cast<std::int64_t>(std::floor(p.y() / cell_size));
+      b.all.push_back(
+          {pack(ix, iy),
+           {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()), s}});
+    }
+  std::stable_sort(b.all.begin(), b.all.end(),
+                   [](const Buckets::Keyed& x, const Buckets::Keyed& y) {
+                     return x.key != y.key ? x.key < y.key : x.e.submap < y.e.submap;
+                   });
+  for (std::size_t i = 0; i < b.all.size(); ++i)
+    if (i == 0 || b.all[i].key != b.all[i - 1].key)
+      b.keys.push_back(b.all[i].key), b.begin.push_back(i);
+  b.begin.push_back(b.all.size());
+  b.index.reserve(b.keys.size() * 2);
+  for (std::size_t k = 0; k < b.keys.size(); ++k) b.index[b.keys[k]] = k;
+  return b;
+}
+
+// The points of cell k's 3 x 3 neighbourhood.
+std::vector<const Entry*> neighbourhood(const Buckets& b, std::size_t k) {
+  const std::int64_t ix = b.keys[k] >> 32;
+  const std::int64_t iy = static_cast<std::int32_t>(b.keys[k] & 0xffffffff);
+  std::vector<const Entry*> nb;
+  for (int dx = -1; dx <= 1; ++dx)
+    for (int dy = -1; dy <= 1; ++dy) {
+      const std::int64_t key = pack(ix + dx, iy + dy);
+      const auto it = b.index.find(key);
+      if (it == b.index.end()) continue;
+      for (std::size_t q = b.begin[it->second]; q < b.begin[it->second + 1]; ++q)
+        nb.push_back(&b.all[q].e);
+    }
+  return nb;
+}
+
+// Error of cell k: per submap in it, the mean distance of its points to the nearest other
+// submap's point (surface mode: to that submap's local plane); the largest over the
+// submaps. -1 if the cell holds one submap only or no distance could be taken.
+double cell_error(const Buckets& b, std::size_t k, bool surface) {
+  const std::size_t begin = b.begin[k], end = b.begin[k + 1];
+  if (b.all[begin].e.submap == b.all[end - 1].e.submap) return -1;  // one submap only
+  const std::vector<const Entry*> nb = neighbourhood(b, k);
+  double worst = -1;
+  for (std::size_t i = begin; i < end;) {
+    const int s = b.all[i].e.submap;
+    double sum = 0;
+    int n = 0;
+    for (; i < end && b.all[i].e.submap == s; ++i) {
+      const Entry& p = b.all[i].e;
+      double best = std::numeric_limits<double>::infinity();
+      int best_submap = -1;
+      for (const Entry* q : nb) {
+        if (q->submap == s) continue;
+        const double d2 =
+            (p.x - q->x) * (p.x - q->x) + (p.y - q->y) * (p.y - q->y) + (p.z - q->z) * (p.z - q->z);
+        if (d2 < best) best = d2, best_submap = q->submap;
+      }
+      const double d = surface ? surface_distance(p, nb, best_submap) : std::sqrt(best);
+      if (d < 0) continue;  // surface mode: no plane of the other submap here
+      sum += d;
+      ++n;
+    }
+    if (n > 0) worst = std::max(worst, sum / n);
+  }
+  return worst;
+}
+
 }  // namespace
 
 void validate(const ConsistencyConfig& c, const char* prefix) {
@@ -62,76 +149,15 @@ void validate(const ConsistencyConfig& c, const char* prefix) {
 
 ConsistencyResult consistency_error(const std::vector<std::vector<Eigen::Vector3d>>& maps,
                                     const ConsistencyConfig& c) {
-  // Bucket all points by cell (cells sorted by key, points inside by submap).
-  struct Keyed {
-    std::int64_t key;
-    Entry e;
-  };
-  std::vector<Keyed> all;
-  std::size_t total = 0;
-  for (const auto& m : maps) total += m.size();
-  all.reserve(total);
-  for (int s = 0; s < static_cast<int>(maps.size()); ++s)
-    for (const auto& p : maps[static_cast<std::size_t>(s)]) {
-      const std::int64_t ix = static_cast<std::int64_t>(std::floor(p.x() / c.cell_size));
-      const std::int64_t iy = static_cast<std::int64_t>(std::floor(p.y() / c.cell_size));
-      all.push_back(
-          {pack(ix, iy),
-           {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()), s}});
-    }
-  std::stable_sort(all.begin(), all.end(), [](const Keyed& a, const Keyed& b) {
-    return a.key != b.key ? a.key < b.key : a.e.submap < b.e.submap;
-  });
-  std::vector<std::int64_t> keys;
-  std::vector<std::size_t> begin;
-  for (std::size_t i = 0; i < all.size(); ++i)
-    if (i == 0 || all[i].key != all[i - 1].key) keys.push_back(all[i].key), begin.push_back(i);
-  begin.push_back(all.size());
-  std::unordered_map<std::int64_t, std::size_t> index;
-  index.reserve(keys.size() * 2);
-  for (std::size_t k = 0; k < keys.size(); ++k) index[keys[k]] = k;
-
+  const Buckets b = bucket_points(maps, c.cell_size);
+  const std::vector<std::int64_t>& keys = b.keys;
   const bool surface = c.mode == ConsistencyConfig::Mode::kSurface;
   std::vector<double> cell_err(keys.size(), -1.0);
 #pragma omp parallel for schedule(dynamic, 256)
-  for (long k = 0; k < static_cast<long>(keys.size()); ++k) {
-    const std::size_t b = begin[k], e = begin[k + 1];
-    if (all[b].e.submap == all[e - 1].e.submap) continue;  // one submap only
-    const std::int64_t ix = keys[k] >> 32;
-    const std::int64_t iy = static_cast<std::int32_t>(keys[k] & 0xffffffff);
-    std::vector<const Entry*> nb;
-    for (int dx = -1; dx <= 1; ++dx)
-      for (int dy = -1; dy <= 1; ++dy) {
-        const std::int64_t key = pack(ix + dx, iy + dy);
-        const auto it = index.find(key);
-        if (it == index.end()) continue;
-        for (std::size_t q = begin[it->second]; q < begin[it->second + 1]; ++q)
-          nb.push_back(&all[q].e);
-      }
-    double worst = -1;
-    for (std::size_t i = b; i < e;) {
-      const int s = all[i].e.submap;
-      double sum = 0;
-      int n = 0;
-      for (; i < e && all[i].e.submap == s; ++i) {
-        const Entry& p = all[i].e;
-        double best = std::numeric_limits<double>::infinity();
-        int best_submap = -1;
-        for (const Entry* q : nb) {
-          if (q->submap == s) continue;
-          const double d2 = (p.x - q->x) * (p.x - q->x) + (p.y - q->y) * (p.y - q->y) +
-                            (p.z - q->z) * (p.z - q->z);
-          if (d2 < best) best = d2, best_submap = q->submap;
-        }
-        const double d = surface ? surface_distance(p, nb, best_submap) : std::sqrt(best);
-        if (d < 0) continue;  // surface mode: no plane of the other submap here
-        sum += d;
-        ++n;
-      }
-      if (n > 0) worst = std::max(worst, sum / n);
-    }
-    cell_err[static_cast<std::size_t>(k)] = worst;
-  }
+  for (long k = 0; k < static_cast<long>(keys.size()); ++k)
+    cell_err[static_cast<std::size_t>(k)] = cell_error(b, static_cast<std::size_t>(k), surface);
+
+  // The cells with an error, their RMS, mean and maximum.
   ConsistencyResult r;
   r.cell_size = c.cell_size;
   double ss = 0, s1 = 0;

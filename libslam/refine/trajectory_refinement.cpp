@@ -86,215 +86,276 @@ ceres::LossFunction* make_loss(const RefinementConfig& c) {
   return new ceres::CauchyLoss(c.loss_scale);
 }
 
-}  // namespace
+// The refinement's state: the trajectory model, per ping its interpolation weights, per
+// submap its soundings in their ping's vehicle frame; the steps of refine_trajectory.
+class Refiner {
+ public:
+  Refiner(const Survey& survey, const std::vector<Submap>& submaps,
+          const std::vector<std::pair<int, int>>& overlaps, const std::vector<NavSample>& nav_init,
+          const RefinementConfig& cfg, const PointNoiseConfig& noise, int threads);
 
-RefinementResult refine_trajectory(const Survey& survey, const std::vector<Submap>& submaps,
-                                   const std::vector<std::pair<int, int>>& overlaps,
-                                   const std::vector<NavSample>& nav_init,
-                                   const std::vector<AbsoluteFix>& fixes,
-                                   const RefinementConfig& cfg, const PointNoiseConfig& noise,
-                                   int threads) {
-  const auto start = std::chrono::steady_clock::now();
-  RefinementResult out;
-  if (survey.nav.size() < 2 || submaps.empty()) {
-    out.message = "too little navigation or no submaps";
-    return out;
-  }
-  TrajectoryModel model(survey.nav, cfg.knot_spacing);
+  /// Every sounding of submap s in the world at the current trajectory.
+  std::vector<Eigen::Vector3d> place_all(std::size_t s) const;
+  /// Correspondences at the current trajectory, for every job (fixed slots: deterministic).
+  std::vector<Correspondence> find_correspondences(double gate) const;
+  /// [m] RMS point-to-plane distance of `cs` at the current trajectory.
+  double surface_rms(const std::vector<Correspondence>& cs) const;
+  /// One solve of the trajectory against the correspondences `cs` and the fixes.
+  ceres::Solver::Summary solve(const std::vector<Correspondence>& cs,
+                               const std::vector<AbsoluteFix>& fixes,
+                               ceres::LossFunction* surface_loss, ceres::LossFunction* fix_loss);
+
+  TrajectoryModel model;
+
+ private:
+  std::vector<Correspondence> job_correspondences(int a, int b, const KdTree& tree_a,
+                                                  const std::vector<Eigen::Vector3d>& world_a,
+                                                  const std::vector<Eigen::Vector3d>& world_b,
+                                                  double gate) const;
+  void add_states(ceres::Problem& problem, bool free_gauge);
+  void add_priors(ceres::Problem& problem);
+  void add_motion_residuals(ceres::Problem& problem);
+  void add_fix_residuals(ceres::Problem& problem, const std::vector<AbsoluteFix>& fixes,
+                         ceres::LossFunction* loss);
+  void add_surface_residuals(ceres::Problem& problem, const std::vector<Correspondence>& cs,
+                             ceres::LossFunction* loss);
+
+  const Survey& survey_;
+  const std::vector<Submap>& submaps_;
+  const RefinementConfig& cfg_;
+  const PointNoiseConfig& noise_;
+  const int threads_;
+  std::vector<KnotInterp> ping_w_;               // per ping
+  std::vector<std::vector<Eigen::Vector3d>> q_;  // per submap, per sounding: vehicle frame
+  std::vector<std::pair<int, int>> jobs_;  // (target, source), both directions of every overlap
+};
+
+Refiner::Refiner(const Survey& survey, const std::vector<Submap>& submaps,
+                 const std::vector<std::pair<int, int>>& overlaps,
+                 const std::vector<NavSample>& nav_init, const RefinementConfig& cfg,
+                 const PointNoiseConfig& noise, int threads)
+    : model(survey.nav, cfg.knot_spacing),
+      survey_(survey),
+      submaps_(submaps),
+      cfg_(cfg),
+      noise_(noise),
+      threads_(threads) {
   model.initialise(nav_init);
-  out.knots = model.knots();
-
-  // Pose weights of every ping, soundings in their ping's vehicle frame.
-  std::vector<KnotInterp> ping_w(survey.pings.size());
+  ping_w_.resize(survey.pings.size());
   parallel_for(survey.pings.size(), threads,
-               [&](std::size_t i) { ping_w[i] = model.at(survey.pings[i].time); });
-  std::vector<std::vector<Eigen::Vector3d>> q(submaps.size());
+               [&](std::size_t i) { ping_w_[i] = model.at(survey.pings[i].time); });
+  q_.resize(submaps.size());
   parallel_chunks(submaps.size(), threads,
-                  [&](std::size_t s) { q[s] = vehicle_points(submaps[s], survey); });
-  auto place_all = [&](std::size_t s) {
-    std::vector<Eigen::Vector3d> w(q[s].size());
-    for (std::size_t i = 0; i < w.size(); ++i)
-      w[i] = model.place(ping_w[submaps[s].ping_of_point[i]], q[s][i]);
-    return w;
-  };
-  std::vector<std::pair<int, int>> jobs;  // (target, source), both directions of every overlap
-  for (const auto& [a, b] : overlaps) jobs.emplace_back(a, b), jobs.emplace_back(b, a);
+                  [&](std::size_t s) { q_[s] = vehicle_points(submaps[s], survey); });
+  for (const auto& [a, b] : overlaps) jobs_.emplace_back(a, b), jobs_.emplace_back(b, a);
+}
 
-  // Correspondences at the current trajectory, for every job (fixed slots: deterministic).
-  auto find_correspondences = [&](double gate) {
-    std::vector<std::vector<Eigen::Vector3d>> world(submaps.size());
-    parallel_chunks(submaps.size(), threads, [&](std::size_t s) { world[s] = place_all(s); });
-    std::vector<std::unique_ptr<KdTree>> tree(submaps.size());
-    parallel_chunks(submaps.size(), threads, [&](std::size_t s) {
-      if (!world[s].empty()) tree[s] = std::make_unique<KdTree>(world[s]);
-    });
-    std::vector<std::vector<Correspondence>> per_job(jobs.size());
-    parallel_chunks(jobs.size(), threads, [&](std::size_t j) {
-      const auto [a, b] = jobs[j];
-      if (!tree[a] || world[b].empty()) return;
-      const std::size_t n = world[b].size();
-      const std::size_t stride =
-          std::max<std::size_t>(1, n / (8 * std::max(1, cfg.points_per_pair)));
-      std::vector<std::pair<std::size_t, int>> matched;
-      const double max_d2 = gate * gate;
-      for (std::size_t i = 0; i < n; i += stride) {
-        double d2 = 0;
-        const int m = tree[a]->nearest(world[b][i], max_d2, &d2);
-        if (m >= 0) matched.emplace_back(i, m);
-      }
-      const std::size_t take = std::min<std::size_t>(matched.size(), cfg.points_per_pair);
-      for (std::size_t r = 0; r < take; ++r) {
-        const auto [ib, ia] = matched[r * matched.size() / take];
-        Correspondence c;
-        c.ping_a = submaps[a].ping_of_point[ia];
-        c.ping_b = submaps[b].ping_of_point[ib];
-        const KnotInterp &wa = ping_w[c.ping_a], &wb = ping_w[c.ping_b];
-        if (std::abs(wa.k - wb.k) <= 1) continue;  // would share a knot block (same stretch)
-        const LocalPlane plane = local_plane(*tree[a], world[a], world[a][ia], cfg.normal_neighbors,
-                                             4 * cfg.max_correspondence);
-        if (plane.neighbours == 0) continue;
-        const Eigen::Vector3d& nrm = plane.normal;
-        const Eigen::Matrix3d S = world_covariance(q[a][ia], wa.yaw_dr, noise) / plane.neighbours +
-                                  world_covariance(q[b][ib], wb.yaw_dr, noise);
-        c.residual = {wa,
-                      wb,
-                      q[a][ia],
-                      q[b][ib],
-                      nrm,
-                      plane.centroid - world[a][ia],
-                      1.0 / std::sqrt(nrm.dot(S * nrm) + cfg.surface_sigma * cfg.surface_sigma)};
-        per_job[j].push_back(c);
-      }
-    });
-    std::vector<Correspondence> all;
-    for (auto& v : per_job) all.insert(all.end(), v.begin(), v.end());
-    return all;
-  };
-  auto surface_rms = [&](const std::vector<Correspondence>& cs) {
-    double s = 0;
-    for (const Correspondence& c : cs) {
-      double r = 0;
-      const auto &ka = model.knot, &kb = model.knot;
-      const SurfaceResidual& f = c.residual;
-      f(ka[f.wa.k].data(), ka[f.wa.k + 1].data(), kb[f.wb.k].data(), kb[f.wb.k + 1].data(),
-        model.deviation.data(), &r);
-      s += r * r / (f.inv_sigma * f.inv_sigma);
-    }
-    return cs.empty() ? 0.0 : std::sqrt(s / static_cast<double>(cs.size()));
-  };
+std::vector<Eigen::Vector3d> Refiner::place_all(std::size_t s) const {
+  std::vector<Eigen::Vector3d> w(q_[s].size());
+  for (std::size_t i = 0; i < w.size(); ++i)
+    w[i] = model.place(ping_w_[submaps_[s].ping_of_point[i]], q_[s][i]);
+  return w;
+}
 
-  std::vector<Correspondence> cs;
-  const std::unique_ptr<ceres::LossFunction> surface_loss(make_loss(cfg));
-  const std::unique_ptr<ceres::LossFunction> fix_loss(new ceres::CauchyLoss(cfg.fix_loss_scale));
-  const int outers = std::max(1, cfg.outer_iterations);
-  for (int outer = 0; outer < outers; ++outer) {
-    const double f = outers == 1 ? 1.0 : static_cast<double>(outer) / (outers - 1);
-    cs = find_correspondences(
-        cfg.max_correspondence *
-        std::pow(std::min(1.0, cfg.min_correspondence / cfg.max_correspondence), f));
-    if (outer == 0) out.surface_rms_before = surface_rms(cs);
+std::vector<Correspondence> Refiner::find_correspondences(double gate) const {
+  std::vector<std::vector<Eigen::Vector3d>> world(submaps_.size());
+  parallel_chunks(submaps_.size(), threads_, [&](std::size_t s) { world[s] = place_all(s); });
+  std::vector<std::unique_ptr<KdTree>> tree(submaps_.size());
+  parallel_chunks(submaps_.size(), threads_, [&](std::size_t s) {
+    if (!world[s].empty()) tree[s] = std::make_unique<KdTree>(world[s]);
+  });
+  std::vector<std::vector<Correspondence>> per_job(jobs_.size());
+  parallel_chunks(jobs_.size(), threads_, [&](std::size_t j) {
+    const auto [a, b] = jobs_[j];
+    if (!tree[a] || world[b].empty()) return;
+    per_job[j] = job_correspondences(a, b, *tree[a], world[a], world[b], gate);
+  });
+  std::vector<Correspondence> all;
+  for (auto& v : per_job) all.insert(all.end(), v.begin(), v.end());
+  return all;
+}
 
-    ceres::Problem::Options po;
-    po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-    ceres::Problem problem(po);
-    const int K = model.knots();
-    for (int k = 0; k < K; ++k) {
-      problem.AddParameterBlock(model.knot[k].data(), kKnotSize);
-      problem.AddParameterBlock(model.velocity_bias[k].data(), 2);
-    }
-    // The velocity bias starts from zero (a constant forward bias is the scale factor).
-    problem.SetParameterBlockConstant(model.velocity_bias[0].data());
-    // Gauge: without fixes the problem is invariant to a horizontal shift and a rotation of
-    // everything; the first knot keeps the submap graph's position and heading.
-    if (fixes.empty())
-      problem.SetManifold(model.knot[0].data(), new ceres::SubsetManifold(kKnotSize, {0, 1, 3}));
-    double* dev = model.deviation.data();
-    problem.AddResidualBlock(refine_detail::PriorResidual<1>::Create(1.0, cfg.scale_prior), nullptr,
-                             &model.scale);
-    problem.AddResidualBlock(refine_detail::PriorResidual<1>::Create(0.0, cfg.depth_offset_prior),
-                             nullptr, &model.depth_offset);
-    problem.AddResidualBlock(
-        refine_detail::PriorResidual<2>::Create(0.0, deg2rad(cfg.deviation_prior)), nullptr, dev);
-    for (int k = 0; k + 1 < K; ++k) {
-      const KnotInterval& iv = model.interval(k);
-      const double dt = std::max(iv.dt, 1e-3);
-      double* k0 = model.knot[k].data();
-      double* k1 = model.knot[k + 1].data();
-      problem.AddResidualBlock(refine_detail::DeadReckoningResidual::Create(
-                                   iv, std::max(1e-3, cfg.velocity_noise * std::sqrt(dt))),
-                               nullptr, k0, k1, model.velocity_bias[k].data(),
-                               model.velocity_bias[k + 1].data(), &model.scale, dev);
-      problem.AddResidualBlock(refine_detail::KnotWalkResidual::Create(
-                                   std::max(1e-4, cfg.depth_walk * std::sqrt(dt)),
-                                   std::max(1e-6, deg2rad(cfg.heading_bias_walk) * std::sqrt(dt))),
-                               nullptr, k0, k1);
-      problem.AddResidualBlock(refine_detail::VelocityWalkResidual::Create(
-                                   std::max(1e-6, cfg.velocity_random_walk * std::sqrt(dt))),
-                               nullptr, model.velocity_bias[k].data(),
-                               model.velocity_bias[k + 1].data());
-    }
-    for (int k = 0; k < K; ++k)
-      problem.AddResidualBlock(refine_detail::DepthResidual::Create(cfg.depth_sigma), nullptr,
-                               model.knot[k].data(), &model.depth_offset);
-    for (const AbsoluteFix& f : fixes) {
-      if (f.time < survey.nav.front().time || f.time > survey.nav.back().time) continue;
-      refine_detail::FixResidual r;
-      r.w = model.at(f.time);
-      r.fix = {f.x, f.y, std::isnan(f.depth) ? 0.0 : -f.depth};
-      r.inv_sigma_h = 1.0 / f.sigma_h;
-      r.inv_sigma_v = std::isnan(f.depth) ? 0.0 : 1.0 / f.sigma_v;
-      problem.AddResidualBlock(refine_detail::FixResidual::Create(r), fix_loss.get(),
-                               model.knot[r.w.k].data(), model.knot[r.w.k + 1].data(), dev);
-    }
-    for (const Correspondence& c : cs) {
-      const SurfaceResidual& f = c.residual;
-      problem.AddResidualBlock(SurfaceResidual::Create(f), surface_loss.get(),
-                               model.knot[f.wa.k].data(), model.knot[f.wa.k + 1].data(),
-                               model.knot[f.wb.k].data(), model.knot[f.wb.k + 1].data(), dev);
-    }
-
-    ceres::Solver::Options so;
-    so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
-    so.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
-    so.max_num_iterations = cfg.max_iterations;
-    // Single-threaded evaluation: Ceres sums over threads in a run-dependent order (see
-    // posegraph/pose_graph.cpp); the CHOLMOD threads are capped as there.
-    so.num_threads = 1;
-    so.logging_type = ceres::SILENT;
-    ceres::Solver::Summary summary;
-    {
-      const ScopedSolverThreads cholmod_threads(threads);
-      ceres::Solve(so, &problem, &summary);
-    }
-    if (outer == 0) out.initial_cost = summary.initial_cost;
-    out.final_cost = summary.final_cost;
-    out.converged = summary.termination_type == ceres::CONVERGENCE;
-    out.solver_iterations += static_cast<int>(summary.iterations.size()) - 1;
-    out.message = summary.BriefReport();
-    out.outer_iterations = outer + 1;
+// Source b's soundings against target a's surface: the nearest target sounding within
+// `gate` of every stride-th source sounding, points_per_pair of those taken evenly; each
+// kept if its pings are more than a knot apart and the target has a plane there, weighted
+// by both soundings' noise across that plane.
+std::vector<Correspondence> Refiner::job_correspondences(
+    int a, int b, const KdTree& tree_a, const std::vector<Eigen::Vector3d>& world_a,
+    const std::vector<Eigen::Vector3d>& world_b, double gate) const {
+  const std::size_t n = world_b.size();
+  const std::size_t stride = std::max<std::size_t>(1, n / (8 * std::max(1, cfg_.points_per_pair)));
+  std::vector<std::pair<std::size_t, int>> matched;
+  const double max_d2 = gate * gate;
+  for (std::size_t i = 0; i < n; i += stride) {
+    double d2 = 0;
+    const int m = tree_a.nearest(world_b[i], max_d2, &d2);
+    if (m >= 0) matched.emplace_back(i, m);
   }
-  out.surface_residuals = cs.size();
-  out.surface_rms_after = surface_rms(cs);
+  std::vector<Correspondence> out;
+  const std::size_t take = std::min<std::size_t>(matched.size(), cfg_.points_per_pair);
+  for (std::size_t r = 0; r < take; ++r) {
+    const auto [ib, ia] = matched[r * matched.size() / take];
+    Correspondence c;
+    c.ping_a = submaps_[a].ping_of_point[ia];
+    c.ping_b = submaps_[b].ping_of_point[ib];
+    const KnotInterp &wa = ping_w_[c.ping_a], &wb = ping_w_[c.ping_b];
+    if (std::abs(wa.k - wb.k) <= 1) continue;  // would share a knot block (same stretch)
+    const LocalPlane plane = local_plane(tree_a, world_a, world_a[ia], cfg_.normal_neighbors,
+                                         4 * cfg_.max_correspondence);
+    if (plane.neighbours == 0) continue;
+    const Eigen::Vector3d& nrm = plane.normal;
+    const Eigen::Matrix3d S = world_covariance(q_[a][ia], wa.yaw_dr, noise_) / plane.neighbours +
+                              world_covariance(q_[b][ib], wb.yaw_dr, noise_);
+    c.residual = {wa,
+                  wb,
+                  q_[a][ia],
+                  q_[b][ib],
+                  nrm,
+                  plane.centroid - world_a[ia],
+                  1.0 / std::sqrt(nrm.dot(S * nrm) + cfg_.surface_sigma * cfg_.surface_sigma)};
+    out.push_back(c);
+  }
+  return out;
+}
 
-  // Fixes the robust loss treated as outliers.
-  out.fixes_used = static_cast<int>(fixes.size());
+double Refiner::surface_rms(const std::vector<Correspondence>& cs) const {
+  double s = 0;
+  for (const Correspondence& c : cs) {
+    double r = 0;
+    const auto &ka = model.knot, &kb = model.knot;
+    const SurfaceResidual& f = c.residual;
+    f(ka[f.wa.k].data(), ka[f.wa.k + 1].data(), kb[f.wb.k].data(), kb[f.wb.k + 1].data(),
+      model.deviation.data(), &r);
+    s += r * r / (f.inv_sigma * f.inv_sigma);
+  }
+  return cs.empty() ? 0.0 : std::sqrt(s / static_cast<double>(cs.size()));
+}
+
+ceres::Solver::Summary Refiner::solve(const std::vector<Correspondence>& cs,
+                                      const std::vector<AbsoluteFix>& fixes,
+                                      ceres::LossFunction* surface_loss,
+                                      ceres::LossFunction* fix_loss) {
+  ceres::Problem::Options po;
+  po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem problem(po);
+  add_states(problem, fixes.empty());
+  add_priors(problem);
+  add_motion_residuals(problem);
+  add_fix_residuals(problem, fixes, fix_loss);
+  add_surface_residuals(problem, cs, surface_loss);
+
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+  so.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
+  so.max_num_iterations = cfg_.max_iterations;
+  // Single-threaded evaluation: Ceres sums over threads in a run-dependent order (see
+  // posegraph/pose_graph.cpp); the CHOLMOD threads are capped as there.
+  so.num_threads = 1;
+  so.logging_type = ceres::SILENT;
+  ceres::Solver::Summary summary;
+  {
+    const ScopedSolverThreads cholmod_threads(threads_);
+    ceres::Solve(so, &problem, &summary);
+  }
+  return summary;
+}
+
+// Knot states and velocity biases; the velocity bias starts from zero (a constant forward
+// bias is the scale factor). Gauge: without fixes (`free_gauge`) the problem is invariant
+// to a horizontal shift and a rotation of everything; the first knot keeps the submap
+// graph's position and heading.
+void Refiner::add_states(ceres::Problem& problem, bool free_gauge) {
+  const int K = model.knots();
+  for (int k = 0; k < K; ++k) {
+    problem.AddParameterBlock(model.knot[k].data(), kKnotSize);
+    problem.AddParameterBlock(model.velocity_bias[k].data(), 2);
+  }
+  problem.SetParameterBlockConstant(model.velocity_bias[0].data());
+  if (free_gauge)
+    problem.SetManifold(model.knot[0].data(), new ceres::SubsetManifold(kKnotSize, {0, 1, 3}));
+}
+
+// Priors on the global states: scale, depth offset, compass deviation.
+void Refiner::add_priors(ceres::Problem& problem) {
+  problem.AddResidualBlock(refine_detail::PriorResidual<1>::Create(1.0, cfg_.scale_prior), nullptr,
+                           &model.scale);
+  problem.AddResidualBlock(refine_detail::PriorResidual<1>::Create(0.0, cfg_.depth_offset_prior),
+                           nullptr, &model.depth_offset);
+  problem.AddResidualBlock(
+      refine_detail::PriorResidual<2>::Create(0.0, deg2rad(cfg_.deviation_prior)), nullptr,
+      model.deviation.data());
+}
+
+// Per knot interval: the dead reckoning, the random walks of the knot corrections and of
+// the velocity bias (sigmas growing with sqrt(dt)); per knot: the depth sensor.
+void Refiner::add_motion_residuals(ceres::Problem& problem) {
+  const int K = model.knots();
+  double* dev = model.deviation.data();
+  for (int k = 0; k + 1 < K; ++k) {
+    const KnotInterval& iv = model.interval(k);
+    const double dt = std::max(iv.dt, 1e-3);
+    double* k0 = model.knot[k].data();
+    double* k1 = model.knot[k + 1].data();
+    problem.AddResidualBlock(refine_detail::DeadReckoningResidual::Create(
+                                 iv, std::max(1e-3, cfg_.velocity_noise * std::sqrt(dt))),
+                             nullptr, k0, k1, model.velocity_bias[k].data(),
+                             model.velocity_bias[k + 1].data(), &model.scale, dev);
+    problem.AddResidualBlock(refine_detail::KnotWalkResidual::Create(
+                                 std::max(1e-4, cfg_.depth_walk * std::sqrt(dt)),
+                                 std::max(1e-6, deg2rad(cfg_.heading_bias_walk) * std::sqrt(dt))),
+                             nullptr, k0, k1);
+    problem.AddResidualBlock(refine_detail::VelocityWalkResidual::Create(
+                                 std::max(1e-6, cfg_.velocity_random_walk * std::sqrt(dt))),
+                             nullptr, model.velocity_bias[k].data(),
+                             model.velocity_bias[k + 1].data());
+  }
+  for (int k = 0; k < K; ++k)
+    problem.AddResidualBlock(refine_detail::DepthResidual::Create(cfg_.depth_sigma), nullptr,
+                             model.knot[k].data(), &model.depth_offset);
+}
+
+// The absolute fixes within the navigation's span (a fix without depth: horizontal only).
+void Refiner::add_fix_residuals(ceres::Problem& problem, const std::vector<AbsoluteFix>& fixes,
+                                ceres::LossFunction* loss) {
+  for (const AbsoluteFix& f : fixes) {
+    if (f.time < survey_.nav.front().time || f.time > survey_.nav.back().time) continue;
+    refine_detail::FixResidual r;
+    r.w = model.at(f.time);
+    r.fix = {f.x, f.y, std::isnan(f.depth) ? 0.0 : -f.depth};
+    r.inv_sigma_h = 1.0 / f.sigma_h;
+    r.inv_sigma_v = std::isnan(f.depth) ? 0.0 : 1.0 / f.sigma_v;
+    problem.AddResidualBlock(refine_detail::FixResidual::Create(r), loss, model.knot[r.w.k].data(),
+                             model.knot[r.w.k + 1].data(), model.deviation.data());
+  }
+}
+
+void Refiner::add_surface_residuals(ceres::Problem& problem, const std::vector<Correspondence>& cs,
+                                    ceres::LossFunction* loss) {
+  for (const Correspondence& c : cs) {
+    const SurfaceResidual& f = c.residual;
+    problem.AddResidualBlock(SurfaceResidual::Create(f), loss, model.knot[f.wa.k].data(),
+                             model.knot[f.wa.k + 1].data(), model.knot[f.wb.k].data(),
+                             model.knot[f.wb.k + 1].data(), model.deviation.data());
+  }
+}
+
+// Fixes the robust loss treated as outliers: whitened residual above fix_loss_scale.
+int count_fix_outliers(const TrajectoryModel& model, const std::vector<AbsoluteFix>& fixes,
+                       const RefinementConfig& cfg) {
+  int outliers = 0;
   for (const AbsoluteFix& f : fixes) {
     const NavSample n = model.nav_at(f.time);
     double e2 = ((n.x - f.x) * (n.x - f.x) + (n.y - f.y) * (n.y - f.y)) / (f.sigma_h * f.sigma_h);
     if (!std::isnan(f.depth))
       e2 += (n.depth - f.depth) * (n.depth - f.depth) / (f.sigma_v * f.sigma_v);
-    out.fix_outliers += std::sqrt(e2) > cfg.fix_loss_scale;
+    outliers += std::sqrt(e2) > cfg.fix_loss_scale;
   }
+  return outliers;
+}
 
-  // Outputs: navigation, every sounding, anchor poses, the error model.
-  out.nav.reserve(survey.nav.size());
-  for (const NavSample& n : survey.nav) out.nav.push_back(model.nav_at(n.time));
-  out.world_points.resize(submaps.size());
-  parallel_chunks(submaps.size(), threads,
-                  [&](std::size_t s) { out.world_points[s] = place_all(s); });
-  for (const Submap& m : submaps)
-    out.T_world_submap.push_back(vehicle_pose(model.nav_at(m.anchor_time)));
-  DeadReckoningEstimate& e = out.estimate;
+// The error model the refined trajectory implies.
+DeadReckoningEstimate dead_reckoning_estimate(const TrajectoryModel& model) {
+  DeadReckoningEstimate e;
   e.dvl_scale_error = 1.0 / model.scale - 1.0;
   double beta_sum = 0, u2 = 0;
   for (int k = 0; k < model.knots(); ++k) {
@@ -309,6 +370,62 @@ RefinementResult refine_trajectory(const Survey& survey, const std::vector<Subma
   e.deviation_sin_deg = rad2deg(model.deviation[1]);
   e.depth_offset = model.depth_offset;
   e.velocity_bias_rms = std::sqrt(u2 / model.knots());
+  return e;
+}
+
+}  // namespace
+
+RefinementResult refine_trajectory(const Survey& survey, const std::vector<Submap>& submaps,
+                                   const std::vector<std::pair<int, int>>& overlaps,
+                                   const std::vector<NavSample>& nav_init,
+                                   const std::vector<AbsoluteFix>& fixes,
+                                   const RefinementConfig& cfg, const PointNoiseConfig& noise,
+                                   int threads) {
+  const auto start = std::chrono::steady_clock::now();
+  RefinementResult out;
+  if (survey.nav.size() < 2 || submaps.empty()) {
+    out.message = "too little navigation or no submaps";
+    return out;
+  }
+  Refiner refiner(survey, submaps, overlaps, nav_init, cfg, noise, threads);
+  TrajectoryModel& model = refiner.model;
+  out.knots = model.knots();
+
+  // Outer iterations: correspondences found again at the current trajectory, their gate
+  // shrinking geometrically from max_correspondence to min_correspondence, then a solve.
+  std::vector<Correspondence> cs;
+  const std::unique_ptr<ceres::LossFunction> surface_loss(make_loss(cfg));
+  const std::unique_ptr<ceres::LossFunction> fix_loss(new ceres::CauchyLoss(cfg.fix_loss_scale));
+  const int outers = std::max(1, cfg.outer_iterations);
+  for (int outer = 0; outer < outers; ++outer) {
+    const double f = outers == 1 ? 1.0 : static_cast<double>(outer) / (outers - 1);
+    cs = refiner.find_correspondences(
+        cfg.max_correspondence *
+        std::pow(std::min(1.0, cfg.min_correspondence / cfg.max_correspondence), f));
+    if (outer == 0) out.surface_rms_before = refiner.surface_rms(cs);
+    const ceres::Solver::Summary summary =
+        refiner.solve(cs, fixes, surface_loss.get(), fix_loss.get());
+    if (outer == 0) out.initial_cost = summary.initial_cost;
+    out.final_cost = summary.final_cost;
+    out.converged = summary.termination_type == ceres::CONVERGENCE;
+    out.solver_iterations += static_cast<int>(summary.iterations.size()) - 1;
+    out.message = summary.BriefReport();
+    out.outer_iterations = outer + 1;
+  }
+  out.surface_residuals = cs.size();
+  out.surface_rms_after = refiner.surface_rms(cs);
+  out.fixes_used = static_cast<int>(fixes.size());
+  out.fix_outliers = count_fix_outliers(model, fixes, cfg);
+
+  // Outputs: navigation, every sounding, anchor poses, the error model.
+  out.nav.reserve(survey.nav.size());
+  for (const NavSample& n : survey.nav) out.nav.push_back(model.nav_at(n.time));
+  out.world_points.resize(submaps.size());
+  parallel_chunks(submaps.size(), threads,
+                  [&](std::size_t s) { out.world_points[s] = refiner.place_all(s); });
+  for (const Submap& m : submaps)
+    out.T_world_submap.push_back(vehicle_pose(model.nav_at(m.anchor_time)));
+  out.estimate = dead_reckoning_estimate(model);
   out.ran = true;
   out.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;

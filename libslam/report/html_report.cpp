@@ -1,6 +1,7 @@
 #include "report/html_report.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -18,9 +19,11 @@ namespace slam {
 namespace fs = std::filesystem;
 namespace {
 
-constexpr int kMapPixels = 1000;    // longer side of the map images [px]
-constexpr double kFillPixels = 3;   // holes between pings filled in the pictures [px]
-constexpr double kDetailSide = 80;  // [m] side of the zoomed detail
+constexpr int kMapPixels = 1000;     // longer side of the map images [px]
+constexpr double kFillPixels = 3;    // holes between pings filled in the pictures [px]
+constexpr double kDetailSide = 80;   // [m] side of the zoomed detail
+constexpr double kHillshadeZ = 3.0;  // hillshade vertical exaggeration: 10 cm texture on 60 m
+                                     // depth shows
 
 std::string fmt(double v, int prec = 3) {
   if (!std::isfinite(v)) return std::isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf");
@@ -72,6 +75,20 @@ std::string map_div(const MapView& v) {
   return "<div class=\"map\" style=\"max-width:" + fmt(max_width, 0) + "px\">";
 }
 
+// The run's GeoTIFFs the report draws: depth and consistency error, dead reckoning and
+// optimised.
+struct MapFiles {
+  explicit MapFiles(const fs::path& dir)
+      : dem_dr(dir / "dem_dr.tif"),
+        dem(dir / "dem.tif"),
+        c_dr(dir / "consistency_dr.tif"),
+        c_opt(dir / "consistency.tif") {}
+  fs::path dem_dr, dem, c_dr, c_opt;
+  using Named = std::pair<const char*, fs::path>;  // the map's label, its file
+  std::array<Named, 2> depths() const { return {{{"dead reckoning", dem_dr}, {"optimised", dem}}}; }
+  std::array<Named, 2> errors() const { return {{{"dead reckoning", c_dr}, {"optimised", c_opt}}}; }
+};
+
 class Page {
  public:
   explicit Page(const RunRecord& r) : r_(r) {}
@@ -83,6 +100,9 @@ class Page {
   void summary();
   void metrics();
   void maps();
+  void depth_figures(const MapFiles& f, const MapView& v, double lo, double hi);
+  void detail_figures(const MapFiles& f, const MapView& v, double lo, double hi, double top);
+  void consistency_figures(const MapFiles& f, const MapView& v, double top);
   void trajectories();
   void pose_graph();
   void pairs();
@@ -192,26 +212,41 @@ std::string Page::track_overlay(const MapView& v, bool opt) const {
 }
 
 void Page::maps() {
-  const fs::path dem_dr = r_.dir / "dem_dr.tif", dem = r_.dir / "dem.tif";
-  const fs::path c_dr = r_.dir / "consistency_dr.tif", c_opt = r_.dir / "consistency.tif";
+  const MapFiles f(r_.dir);
   o_ << "<h2 id=\"depth\">Depth maps</h2>\n";
-  if (!fs::exists(dem_dr) || !fs::exists(dem)) {
+  if (!fs::exists(f.dem_dr) || !fs::exists(f.dem)) {
     o_ << "<p>No DEM in this run (no submaps).</p>\n";
     return;
   }
-  const MapView v = union_view({dem_dr, dem}, kMapPixels);
+  const MapView v = union_view({f.dem_dr, f.dem}, kMapPixels);
   // One colour scale for both: the 1st..99th percentile of both maps' depths.
-  const std::vector<double> qa = raster_quantiles(dem_dr, {0.01, 0.99}),
-                            qb = raster_quantiles(dem, {0.01, 0.99});
+  const std::vector<double> qa = raster_quantiles(f.dem_dr, {0.01, 0.99}),
+                            qb = raster_quantiles(f.dem, {0.01, 0.99});
   double lo = std::min(qa.empty() ? 1e300 : qa[0], qb.empty() ? 1e300 : qb[0]);
   double hi = std::max(qa.empty() ? -1e300 : qa[1], qb.empty() ? -1e300 : qb[1]);
   if (!(hi > lo)) lo = 0, hi = 1;
-  const double z = 3.0;  // hillshade vertical exaggeration: 10 cm texture on 60 m depth shows
+  depth_figures(f, v, lo, hi);
+  // The consistency maps' one colour scale: 0 to the dead-reckoning map's 98th percentile.
+  const bool consistency = fs::exists(f.c_dr) && fs::exists(f.c_opt);
+  const std::vector<double> qc =
+      consistency ? raster_quantiles(f.c_dr, {0.98}) : std::vector<double>{};
+  const double top = qc.empty() || !(qc[0] > 0) ? 1.0 : qc[0];
+  if (consistency) detail_figures(f, v, lo, hi, top);
+  o_ << "<h2 id=\"consistency\">Consistency error</h2>\n";
+  if (!consistency) {
+    o_ << "<p>No cell is covered by two submaps: no consistency map.</p>\n";
+    return;
+  }
+  consistency_figures(f, v, top);
+}
+
+// Both depth maps over the view v, one colour scale [lo, hi], with the vehicle track.
+void Page::depth_figures(const MapFiles& f, const MapView& v, double lo, double hi) {
   o_ << "<div class=\"row\">\n";
-  const std::pair<const char*, fs::path> figs[] = {{"dead reckoning", dem_dr}, {"optimised", dem}};
+  const auto figs = f.depths();
   for (int k = 0; k < 2; ++k) {
     o_ << "<div class=\"fig\">" << map_div(v)
-       << img(hillshaded_depth_png(figs[k].second, v, lo, hi, z, kFillPixels),
+       << img(hillshaded_depth_png(figs[k].second, v, lo, hi, kHillshadeZ, kFillPixels),
               std::string("depth, ") + figs[k].first)
        << track_overlay(v, k == 1) << "</div><div class=\"cap\"><b>" << figs[k].first << "</b> ("
        << figs[k].second.filename().string() << "), vehicle track in white</div></div>\n";
@@ -224,48 +259,43 @@ void Page::maps() {
      << " pixels wide are filled in the pictures (not in the GeoTIFFs). "
      << "Map extent " << fmt(v.width * v.pixel, 0) << " x " << fmt(v.height * v.pixel, 0) << " m, "
      << fmt(v.pixel, 2) << " m per pixel.</p>\n";
-  // The consistency maps' one colour scale: 0 to the dead-reckoning map's 98th percentile.
-  const bool consistency = fs::exists(c_dr) && fs::exists(c_opt);
-  const std::vector<double> qc =
-      consistency ? raster_quantiles(c_dr, {0.98}) : std::vector<double>{};
-  const double top = qc.empty() || !(qc[0] > 0) ? 1.0 : qc[0];
-  if (consistency) {
-    // Zoom on the square where the optimisation undid most inconsistency (doubled
-    // features there before, single after): most cells better by half the scale's top.
-    const double side = std::min(kDetailSide, 0.5 * std::min(v.width, v.height) * v.pixel);
-    const MapView w = most_improved_window(c_dr, c_opt, v, side, 480, 0.5 * top);
-    if (w.width > 0) {
-      // Its own colour scale (both maps alike): the window's depth range, for contrast.
-      const std::vector<double> wa = raster_quantiles(dem_dr, {0.01, 0.99}, &w),
-                                wb = raster_quantiles(dem, {0.01, 0.99}, &w);
-      double dlo = lo, dhi = hi;
-      if (!wa.empty() && !wb.empty() && std::max(wa[1], wb[1]) > std::min(wa[0], wb[0]))
-        dlo = std::min(wa[0], wb[0]), dhi = std::max(wa[1], wb[1]);
-      o_ << "<h3 id=\"detail\">Detail: the " << fmt(side, 0) << " m square where the optimisation "
-         << "resolved the most inconsistent cells</h3>\n"
-         << "<div class=\"row\">\n";
-      for (int k = 0; k < 2; ++k)
-        o_ << "<div class=\"fig\" style=\"max-width:500px\">" << map_div(w)
-           << img(hillshaded_depth_png(figs[k].second, w, dlo, dhi, z, kFillPixels),
-                  std::string("detail, ") + figs[k].first)
-           << track_overlay(w, k == 1) << "</div><div class=\"cap\"><b>" << figs[k].first
-           << "</b>, corner " << fmt(w.x_min - r_.info.origin_easting, 0) << ", "
-           << fmt(w.y_max - r_.info.origin_northing, 0) << " m (local), " << fmt(w.pixel, 2)
-           << " m per pixel</div></div>\n";
-      o_ << "</div>\n"
-         << ramp_legend(depth_ramp(), dlo, dhi, "depth [m] (both details), hillshade x3 vertical",
-                        "g-detail")
-         << "\n";
-    }
-  }
-  o_ << "<h2 id=\"consistency\">Consistency error</h2>\n";
-  if (!consistency) {
-    o_ << "<p>No cell is covered by two submaps: no consistency map.</p>\n";
-    return;
-  }
+}
+
+// Zoom on the square where the optimisation undid most inconsistency (doubled features
+// there before, single after): most cells better by half the consistency scale's `top`.
+// Nothing if no such square.
+void Page::detail_figures(const MapFiles& f, const MapView& v, double lo, double hi, double top) {
+  const double side = std::min(kDetailSide, 0.5 * std::min(v.width, v.height) * v.pixel);
+  const MapView w = most_improved_window(f.c_dr, f.c_opt, v, side, 480, 0.5 * top);
+  if (!(w.width > 0)) return;
+  // Its own colour scale (both maps alike): the window's depth range, for contrast.
+  const std::vector<double> wa = raster_quantiles(f.dem_dr, {0.01, 0.99}, &w),
+                            wb = raster_quantiles(f.dem, {0.01, 0.99}, &w);
+  double dlo = lo, dhi = hi;
+  if (!wa.empty() && !wb.empty() && std::max(wa[1], wb[1]) > std::min(wa[0], wb[0]))
+    dlo = std::min(wa[0], wb[0]), dhi = std::max(wa[1], wb[1]);
+  o_ << "<h3 id=\"detail\">Detail: the " << fmt(side, 0) << " m square where the optimisation "
+     << "resolved the most inconsistent cells</h3>\n"
+     << "<div class=\"row\">\n";
+  const auto figs = f.depths();
+  for (int k = 0; k < 2; ++k)
+    o_ << "<div class=\"fig\" style=\"max-width:500px\">" << map_div(w)
+       << img(hillshaded_depth_png(figs[k].second, w, dlo, dhi, kHillshadeZ, kFillPixels),
+              std::string("detail, ") + figs[k].first)
+       << track_overlay(w, k == 1) << "</div><div class=\"cap\"><b>" << figs[k].first
+       << "</b>, corner " << fmt(w.x_min - r_.info.origin_easting, 0) << ", "
+       << fmt(w.y_max - r_.info.origin_northing, 0) << " m (local), " << fmt(w.pixel, 2)
+       << " m per pixel</div></div>\n";
+  o_ << "</div>\n"
+     << ramp_legend(depth_ramp(), dlo, dhi, "depth [m] (both details), hillshade x3 vertical",
+                    "g-detail")
+     << "\n";
+}
+
+// Both consistency-error maps over the view v, colour scale [0, top].
+void Page::consistency_figures(const MapFiles& f, const MapView& v, double top) {
   o_ << "<div class=\"row\">\n";
-  const std::pair<const char*, fs::path> errs[] = {{"dead reckoning", c_dr}, {"optimised", c_opt}};
-  for (const auto& [name, file] : errs)
+  for (const auto& [name, file] : f.errors())
     o_ << "<div class=\"fig\">" << map_div(v)
        << img(colour_relief_png(file, v, 0, top, error_ramp(), kFillPixels),
               std::string("consistency error, ") + name)

@@ -80,19 +80,11 @@ void add_bedform(Terrain& t, double wl, double height, double dir, double asym, 
                        0.5 * height, asym});
 }
 
-}  // namespace
+// The stages of draw_scene below draw in this order; every draw stays in its place, since
+// one moved draw changes every later value and so every simulated survey of a seed.
 
-bool is_dem_scene(const std::string& scene) { return scene.rfind("dem:", 0) == 0; }
-
-SceneDraw draw_scene(const std::string& scene, std::uint64_t seed) {
-  const bool dem = is_dem_scene(scene);
-  if (!dem && scene != "random") throw InputError("draw_scene: unknown scene '" + scene + "'");
-  SceneDraw d;
-  Drawer D(seed, d.facts);
-  std::shared_ptr<const DemGrid> grid;
-  if (dem) grid = DemGrid::read(scene.substr(4));
-
-  // Platform and water depth.
+// Platform and water depth (a DEM sets the depth); returns the altitude [m].
+double draw_platform(Drawer& D, SceneDraw& d, const DemGrid* grid) {
   d.platform = D.record("platform", std::string(D.chance(0.5) ? "auv" : "ship"));
   const bool auv = d.platform == "auv";
   d.water_depth = grid ? -grid->mean_height : auv ? D.uniform(40, 200) : D.uniform(12, 80);
@@ -109,8 +101,12 @@ SceneDraw draw_scene(const std::string& scene, std::uint64_t seed) {
     d.trajectory.turn_rate = 3;
   }
   D.record("vehicle_depth_m", d.trajectory.vehicle_depth);
+  return altitude;
+}
 
-  // Sonar.
+// Sonar, ping rate and the nominal swath width at `altitude` [m].
+void draw_sonar(Drawer& D, SceneDraw& d, double altitude) {
+  const bool auv = d.platform == "auv";
   static const int kBeams[] = {64, 128, 256, 400, 512};
   MbesConfig& m = d.mbes;
   m.beams = D.record("beams", kBeams[D.integer(0, 4)]);
@@ -128,8 +124,11 @@ SceneDraw draw_scene(const std::string& scene, std::uint64_t seed) {
                          std::min(D.uniform(auv ? 1.0 : 2.0, auv ? 5.0 : 10.0), travel_limit));
   d.swath_width =
       D.record("swath_width_m", 2 * altitude * std::tan(m.swath_half_angle * M_PI / 180));
+}
 
-  // Survey pattern: parallel lines overlapping by a drawn fraction, plus cross lines.
+// Survey pattern: parallel lines overlapping by a drawn fraction, plus cross lines; scaled
+// down to fit a DEM's valid area.
+Pattern draw_pattern(Drawer& D, const SceneDraw& d, const DemGrid* grid) {
   Pattern p;
   p.lines = D.record("lines", D.integer(4, 7));
   p.L = D.record("line_length_m", D.uniform(250, 600));
@@ -144,21 +143,109 @@ SceneDraw draw_scene(const std::string& scene, std::uint64_t seed) {
     const double scale = std::min(1.0, fit / std::max(p.L, p.width() + d.swath_width));
     if (scale < 1) p.L *= scale, p.spacing *= scale, D.record("pattern_scaled_to_grid", scale);
   }
-  d.trajectory.lines = pattern_lines(p);
-  const double half_extent = 0.5 * std::hypot(p.L, p.width() + d.swath_width);
+  return p;
+}
 
-  // Seabed.
+// Where the seabed's features are drawn: the pattern, its half diagonal (swath included),
+// and the feature margin beyond the lines (one swath width).
+struct SeabedArea {
+  const Pattern& p;
+  double half_extent;  // [m]
+  double margin;       // [m]
+  // A uniformly drawn point of the pattern's rectangle grown by `grow` [m].
+  Eigen::Vector2d somewhere(Drawer& D, double grow) const {
+    return p.world(D.uniform(-0.5, 0.5) * (p.L + grow), D.uniform(-0.5, 0.5) * (p.width() + grow));
+  }
+};
+
+// Slope, kept gentle enough that the vehicle stays clear of the seabed.
+void draw_slope(Drawer& D, Terrain& t, double altitude, double half_extent) {
+  const double max_slope = std::min(0.04, 0.35 * altitude / half_extent);
+  const double slope =
+      D.record("slope", D.chance(0.5) ? D.uniform(0.005, max_slope) : D.uniform(0, 0.005));
+  const double sdir = D.uniform(0, 2 * M_PI);
+  t.slope_x = slope * std::cos(sdir), t.slope_y = slope * std::sin(sdir);
+}
+
+// Sand waves with megaripples on them (crests roughly alike).
+void draw_sand_waves(Drawer& D, Terrain& t, bool mixed) {
+  const double crest = D.record("sand_wave_direction_deg", D.uniform(0, 180)) * M_PI / 180;
+  const double wl = D.record("sand_wave_length_m", D.uniform(20, 60));
+  const double h = D.record("sand_wave_height_m", D.uniform(0.4, mixed ? 0.8 : 1.5));
+  add_bedform(t, wl, h, crest, D.uniform(0.3, 0.8), D.uniform(0, 2 * M_PI));
+  const double mwl = D.record("megaripple_length_m", D.uniform(5, 15));
+  const double mh = D.record("megaripple_height_m", D.uniform(0.1, 0.4));
+  add_bedform(t, mwl, mh, crest + D.uniform(-0.5, 0.5), D.uniform(0, 0.5), D.uniform(0, 2 * M_PI));
+}
+
+// Rough seabed: short bedforms and outcrops.
+void draw_rough(Drawer& D, Terrain& t, const SeabedArea& area) {
+  for (int i = 0; i < 10; ++i)
+    add_bedform(t, D.uniform(3, 20), D.uniform(0.1, 0.5), D.uniform(0, 2 * M_PI), 0,
+                D.uniform(0, 2 * M_PI));
+  const int outcrops = D.record("outcrops", D.integer(10, 30));
+  for (int i = 0; i < outcrops; ++i) {
+    const Eigen::Vector2d c = area.somewhere(D, area.margin);
+    t.hills.push_back({c.x(), c.y(), D.uniform(4, 15), D.uniform(1, 4)});
+  }
+}
+
+// Pockmarks that do not touch one another (a clashing draw is dropped).
+void draw_pockmarks(Drawer& D, Terrain& t, const SeabedArea& area, bool mixed) {
+  const int n = D.record("pockmarks", mixed ? D.integer(5, 20) : D.integer(20, 60));
+  for (int tries = 0; static_cast<int>(t.pockmarks.size()) < n && tries < 20 * n; ++tries) {
+    const Eigen::Vector2d c = area.somewhere(D, area.margin);
+    Pockmark pm{c.x(), c.y(), D.uniform(2.5, 15), 0};
+    pm.depth = std::clamp(0.5 + 2.5 * (pm.radius - 2.5) / 12.5 * D.uniform(0.6, 1.0), 0.5, 3.0);
+    bool clash = false;
+    for (const Pockmark& q : t.pockmarks)
+      clash |= std::hypot(pm.x - q.x, pm.y - q.y) < pm.radius + q.radius + 2;
+    if (!clash) t.pockmarks.push_back(pm);
+  }
+}
+
+// A pipeline across the whole area, roughly along the lines (as surveyed), and a few hills.
+void draw_pipeline(Drawer& D, Terrain& t, const SeabedArea& area) {
+  const double a = area.p.dir + D.uniform(-0.6, 0.6);
+  const Eigen::Vector2d c = area.somewhere(D, 0);
+  const double r = D.record("pipeline_radius_m", D.uniform(0.15, 0.5));
+  const double len = 2 * area.half_extent + 2 * area.margin;
+  t.pipelines.push_back({c.x() - 0.5 * len * std::cos(a), c.y() - 0.5 * len * std::sin(a),
+                         c.x() + 0.5 * len * std::cos(a), c.y() + 0.5 * len * std::sin(a), r});
+  for (int i = D.integer(0, 2); i > 0; --i) {
+    const Eigen::Vector2d h = area.somewhere(D, 0);
+    t.hills.push_back({h.x(), h.y(), D.uniform(20, 50), D.uniform(2, 10)});
+  }
+}
+
+// Boulders (always on a mixed seabed, else by chance) and by chance a trench across the area.
+void draw_boulders_and_trench(Drawer& D, Terrain& t, const SeabedArea& area, bool mixed) {
+  if (D.chance(mixed ? 1.0 : 0.4)) {
+    const int n = D.record("boulders", D.integer(50, 300));
+    for (int i = 0; i < n; ++i) {
+      const Eigen::Vector2d c = area.somewhere(D, area.margin);
+      t.boulders.push_back({c.x(), c.y(), D.uniform(0.4, 2.0), D.uniform(0.3, 1.5)});
+    }
+  }
+  if (D.chance(0.3)) {
+    const double a = D.uniform(0, M_PI);
+    const Eigen::Vector2d c = area.somewhere(D, 0);
+    const double len = 2 * area.half_extent + 2 * area.margin;
+    const double depth = D.record("trench_depth_m", D.uniform(1, 4));
+    const double hw = D.record("trench_half_width_m", D.uniform(3, 10));
+    t.trenches.push_back({c.x() - 0.5 * len * std::cos(a), c.y() - 0.5 * len * std::sin(a),
+                          c.x() + 0.5 * len * std::cos(a), c.y() + 0.5 * len * std::sin(a), hw,
+                          depth});
+  }
+}
+
+// Seabed: its class (a DEM is its own), background roughness, the class's features.
+void draw_seabed(Drawer& D, SceneDraw& d, const SeabedArea& area, double altitude,
+                 const std::shared_ptr<const DemGrid>& grid) {
   Terrain& t = d.terrain;
   t.base_height = grid ? 0.0 : -d.water_depth;
   t.dem = grid;
-  // Slope, kept gentle enough that the vehicle stays clear of the seabed.
-  if (!grid) {
-    const double max_slope = std::min(0.04, 0.35 * altitude / half_extent);
-    const double slope =
-        D.record("slope", D.chance(0.5) ? D.uniform(0.005, max_slope) : D.uniform(0, 0.005));
-    const double sdir = D.uniform(0, 2 * M_PI);
-    t.slope_x = slope * std::cos(sdir), t.slope_y = slope * std::sin(sdir);
-  }
+  if (!grid) draw_slope(D, t, altitude, area.half_extent);
   static const char* kSeabeds[] = {"mud", "sand-waves", "rough", "pockmarks", "pipeline", "mixed"};
   d.seabed = grid ? std::string("dem") : std::string(kSeabeds[D.integer(0, 5)]);
   D.record("seabed", d.seabed);
@@ -167,77 +254,19 @@ SceneDraw draw_scene(const std::string& scene, std::uint64_t seed) {
   for (int i = 0; i < 5; ++i)
     add_bedform(t, D.uniform(8, 60), 2 * rough_amp * D.uniform(0.3, 1.0), D.uniform(0, 2 * M_PI), 0,
                 D.uniform(0, 2 * M_PI));
-  auto somewhere = [&](double margin) {
-    return p.world(D.uniform(-0.5, 0.5) * (p.L + margin),
-                   D.uniform(-0.5, 0.5) * (p.width() + margin));
-  };
-  const double margin = d.swath_width;
-  if (d.seabed == "sand-waves" || d.seabed == "mixed") {
-    const double crest = D.record("sand_wave_direction_deg", D.uniform(0, 180)) * M_PI / 180;
-    const double wl = D.record("sand_wave_length_m", D.uniform(20, 60));
-    const double h =
-        D.record("sand_wave_height_m", D.uniform(0.4, d.seabed == "mixed" ? 0.8 : 1.5));
-    add_bedform(t, wl, h, crest, D.uniform(0.3, 0.8), D.uniform(0, 2 * M_PI));
-    const double mwl = D.record("megaripple_length_m", D.uniform(5, 15));
-    const double mh = D.record("megaripple_height_m", D.uniform(0.1, 0.4));
-    add_bedform(t, mwl, mh, crest + D.uniform(-0.5, 0.5), D.uniform(0, 0.5),
-                D.uniform(0, 2 * M_PI));
-  }
-  if (d.seabed == "rough") {
-    for (int i = 0; i < 10; ++i)
-      add_bedform(t, D.uniform(3, 20), D.uniform(0.1, 0.5), D.uniform(0, 2 * M_PI), 0,
-                  D.uniform(0, 2 * M_PI));
-    const int outcrops = D.record("outcrops", D.integer(10, 30));
-    for (int i = 0; i < outcrops; ++i) {
-      const Eigen::Vector2d c = somewhere(margin);
-      t.hills.push_back({c.x(), c.y(), D.uniform(4, 15), D.uniform(1, 4)});
-    }
-  }
-  if (d.seabed == "pockmarks" || d.seabed == "mixed") {
-    const int n = D.record("pockmarks", d.seabed == "mixed" ? D.integer(5, 20) : D.integer(20, 60));
-    for (int tries = 0; static_cast<int>(t.pockmarks.size()) < n && tries < 20 * n; ++tries) {
-      const Eigen::Vector2d c = somewhere(margin);
-      Pockmark pm{c.x(), c.y(), D.uniform(2.5, 15), 0};
-      pm.depth = std::clamp(0.5 + 2.5 * (pm.radius - 2.5) / 12.5 * D.uniform(0.6, 1.0), 0.5, 3.0);
-      bool clash = false;
-      for (const Pockmark& q : t.pockmarks)
-        clash |= std::hypot(pm.x - q.x, pm.y - q.y) < pm.radius + q.radius + 2;
-      if (!clash) t.pockmarks.push_back(pm);
-    }
-  }
-  if (d.seabed == "pipeline") {
-    const double a = p.dir + D.uniform(-0.6, 0.6);  // roughly along the lines, as surveyed
-    const Eigen::Vector2d c = somewhere(0);
-    const double r = D.record("pipeline_radius_m", D.uniform(0.15, 0.5));
-    const double len = 2 * half_extent + 2 * margin;
-    t.pipelines.push_back({c.x() - 0.5 * len * std::cos(a), c.y() - 0.5 * len * std::sin(a),
-                           c.x() + 0.5 * len * std::cos(a), c.y() + 0.5 * len * std::sin(a), r});
-    for (int i = D.integer(0, 2); i > 0; --i) {
-      const Eigen::Vector2d h = somewhere(0);
-      t.hills.push_back({h.x(), h.y(), D.uniform(20, 50), D.uniform(2, 10)});
-    }
-  }
-  if (D.chance(d.seabed == "mixed" ? 1.0 : 0.4)) {
-    const int n = D.record("boulders", D.integer(50, 300));
-    for (int i = 0; i < n; ++i) {
-      const Eigen::Vector2d c = somewhere(margin);
-      t.boulders.push_back({c.x(), c.y(), D.uniform(0.4, 2.0), D.uniform(0.3, 1.5)});
-    }
-  }
-  if (D.chance(0.3)) {
-    const double a = D.uniform(0, M_PI);
-    const Eigen::Vector2d c = somewhere(0);
-    const double len = 2 * half_extent + 2 * margin;
-    const double depth = D.record("trench_depth_m", D.uniform(1, 4));
-    const double hw = D.record("trench_half_width_m", D.uniform(3, 10));
-    t.trenches.push_back({c.x() - 0.5 * len * std::cos(a), c.y() - 0.5 * len * std::sin(a),
-                          c.x() + 0.5 * len * std::cos(a), c.y() + 0.5 * len * std::sin(a), hw,
-                          depth});
-  }
+  const bool mixed = d.seabed == "mixed";
+  if (d.seabed == "sand-waves" || mixed) draw_sand_waves(D, t, mixed);
+  if (d.seabed == "rough") draw_rough(D, t, area);
+  if (d.seabed == "pockmarks" || mixed) draw_pockmarks(D, t, area, mixed);
+  if (d.seabed == "pipeline") draw_pipeline(D, t, area);
+  draw_boulders_and_trench(D, t, area, mixed);
   t.index();
+}
 
-  // Dead reckoning: DVL scale error and velocity random walk, compass bias with its random
-  // walk and heading-dependent deviation (smaller for a ship's gyrocompass), depth noise.
+// Dead reckoning: DVL scale error and velocity random walk, compass bias with its random
+// walk and heading-dependent deviation (smaller for a ship's gyrocompass), depth noise.
+void draw_dead_reckoning(Drawer& D, SceneDraw& d) {
+  const bool auv = d.platform == "auv";
   DeadReckoningConfig& r = d.dead_reckoning;
   r.speed_scale_error = D.record("dvl_scale_error", D.sign() * D.uniform(0.0005, 0.005));
   r.velocity_noise = D.record("velocity_noise_m_s", D.uniform(0.005, 0.05));
@@ -250,6 +279,27 @@ SceneDraw draw_scene(const std::string& scene, std::uint64_t seed) {
   r.deviation_sin = D.record("deviation_sin_deg", D.uniform(-dev, dev));
   r.heading_noise = D.record("heading_noise_deg", D.uniform(0.005, 0.03));
   r.depth_noise = D.record("depth_noise_m", auv ? D.uniform(0.01, 0.05) : 0.0);
+}
+
+}  // namespace
+
+bool is_dem_scene(const std::string& scene) { return scene.rfind("dem:", 0) == 0; }
+
+SceneDraw draw_scene(const std::string& scene, std::uint64_t seed) {
+  const bool dem = is_dem_scene(scene);
+  if (!dem && scene != "random") throw InputError("draw_scene: unknown scene '" + scene + "'");
+  SceneDraw d;
+  Drawer D(seed, d.facts);
+  std::shared_ptr<const DemGrid> grid;
+  if (dem) grid = DemGrid::read(scene.substr(4));
+
+  const double altitude = draw_platform(D, d, grid.get());
+  draw_sonar(D, d, altitude);
+  const Pattern p = draw_pattern(D, d, grid.get());
+  d.trajectory.lines = pattern_lines(p);
+  const SeabedArea area{p, 0.5 * std::hypot(p.L, p.width() + d.swath_width), d.swath_width};
+  draw_seabed(D, d, area, altitude, grid);
+  draw_dead_reckoning(D, d);
   return d;
 }
 

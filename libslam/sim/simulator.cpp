@@ -53,13 +53,9 @@ void scale_dead_reckoning(DeadReckoningConfig& dr, const SimulationConfig& c) {
   dr.velocity_random_walk *= c.drift_factor;
 }
 
-}  // namespace
-
-SimulatedSurvey simulate(const SimulationConfig& c) {
-  if (c.scale != "small" && c.scale != "full")
-    throw InputError("unknown scale '" + c.scale + "' (expected small or full)");
-  const bool full = c.scale == "full";
-  SimulatedSurvey sim;
+// The scene's seabed, trajectory, sonar, ping rate and dead-reckoning errors: drawn from
+// the seed (random, dem:FILE) or the fixed demonstration scenes.
+void set_scene(const SimulationConfig& c, bool full, SimulatedSurvey& sim) {
   if (c.scene == "random" || is_dem_scene(c.scene)) {
     // Everything drawn from the seed; the scale only sets the soundings budget (the ping
     // rate is lowered to meet it, the rest of the draw is the same at both scales).
@@ -94,6 +90,39 @@ SimulatedSurvey simulate(const SimulationConfig& c) {
     throw InputError("unknown scene '" + c.scene +
                      "' (expected pockmarks, pipeline, random or dem:FILE)");
   }
+}
+
+// Pings on survey lines only (the sonar is off in transits), at ping_rate; a ping with no
+// beam is dropped.
+void simulate_pings(const TrueTrajectory& truth, std::uint64_t seed, SimulatedSurvey& sim) {
+  Survey& s = sim.survey;
+  std::mt19937_64 rng(seed * 31337 + 11);
+  const double dt = 1.0 / sim.ping_rate;
+  double next = truth.nav.front().time;
+  long id = 0;
+  for (std::size_t i = 0; i + 1 < truth.nav.size(); ++i) {
+    if (truth.line_of[i] < 0 || truth.line_of[i + 1] != truth.line_of[i]) continue;
+    while (next < truth.nav[i].time) next += dt;
+    while (next < truth.nav[i + 1].time) {
+      const NavSample pose = interpolate_nav(truth.nav, next);
+      std::vector<char> spikes;
+      Ping p = simulate_ping(sim.terrain, pose, sim.mbes, id++, rng, &spikes);
+      if (!p.beams.empty()) {
+        s.pings.push_back(std::move(p));
+        sim.spike_truth.push_back(std::move(spikes));
+      }
+      next += dt;
+    }
+  }
+}
+
+}  // namespace
+
+SimulatedSurvey simulate(const SimulationConfig& c) {
+  if (c.scale != "small" && c.scale != "full")
+    throw InputError("unknown scale '" + c.scale + "' (expected small or full)");
+  SimulatedSurvey sim;
+  set_scene(c, c.scale == "full", sim);
   if (c.noise == "noisy") {
     sim.mbes.spike_fraction = 0.03;
     sim.mbes.clutter_fraction = 0.02;
@@ -115,26 +144,7 @@ SimulatedSurvey simulate(const SimulationConfig& c) {
   } else if (c.fixes != "none") {
     throw InputError("unknown fixes '" + c.fixes + "' (expected none or usbl)");
   }
-
-  // Pings on survey lines only (the sonar is off in transits), at ping_rate.
-  std::mt19937_64 rng(c.seed * 31337 + 11);
-  const double dt = 1.0 / sim.ping_rate;
-  double next = truth.nav.front().time;
-  long id = 0;
-  for (std::size_t i = 0; i + 1 < truth.nav.size(); ++i) {
-    if (truth.line_of[i] < 0 || truth.line_of[i + 1] != truth.line_of[i]) continue;
-    while (next < truth.nav[i].time) next += dt;
-    while (next < truth.nav[i + 1].time) {
-      const NavSample pose = interpolate_nav(truth.nav, next);
-      std::vector<char> spikes;
-      Ping p = simulate_ping(sim.terrain, pose, sim.mbes, id++, rng, &spikes);
-      if (!p.beams.empty()) {
-        s.pings.push_back(std::move(p));
-        sim.spike_truth.push_back(std::move(spikes));
-      }
-      next += dt;
-    }
-  }
+  simulate_pings(truth, c.seed, sim);
   return sim;
 }
 
