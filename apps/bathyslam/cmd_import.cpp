@@ -63,11 +63,6 @@ RegisterCommand reg_import(
         options.utm_zone = *zone;
         slam::VendorReadReport report;
         const slam::Survey survey = slam::read_vendor_files(expand(*files), options, &report);
-        if (survey.pings.empty()) {
-          std::string names;
-          for (const auto& f : report.files) names += (names.empty() ? "" : ", ") + f.path;
-          throw slam::InputError("no readable pings in " + names);
-        }
         for (const auto& f : report.files)
           std::cout << f.path << ": " << f.format << " " << (f.sonar.empty() ? "?" : f.sonar)
                     << ", " << f.records_read << " records, " << f.pings << " pings, " << f.fixes
@@ -77,6 +72,13 @@ RegisterCommand reg_import(
         for (const auto& s : report.skipped)
           std::cerr << "bathyslam: warning: " << s.file << ": byte " << s.offset << ": " << s.why
                     << " (skipped)\n";
+        if (report.duplicates.dropped > 0)
+          std::cerr << "bathyslam: warning: " << report.duplicates.summary() << "\n";
+        if (survey.pings.empty()) {  // after the warnings, which say why
+          std::string names;
+          for (const auto& f : report.files) names += (names.empty() ? "" : ", ") + f.path;
+          throw slam::InputError("no readable pings in " + names);
+        }
         slam::write_survey_dir(survey, dir.staging());
         for (const std::string& f : slam::survey_dir_files()) dir.remove_on_commit(f);
         dir.commit();

@@ -21,11 +21,13 @@ RegisterCommand reg_info("info", "Summarise .all/.kmall, GSF or XTF files", [](C
         std::cout << "  rejected     " << all.back().gates.summary() << "\n";
     }
     if (all.size() > 1) {  // the merged survey, as `import` and `run` see it
-      const slam::Survey s = slam::georeference_vendor_files(std::move(all));
+      slam::DuplicatePingReport duplicates;
+      const slam::Survey s = slam::georeference_vendor_files(std::move(all), {}, &duplicates);
       std::cout << "merged survey: " << s.pings.size() << " pings, " << s.sounding_count(true)
                 << " valid soundings, EPSG:" << s.geo.epsg();
       if (!s.nav.empty()) std::cout << ", " << s.nav.back().time - s.nav.front().time << " s";
       std::cout << "\n";
+      if (duplicates.dropped > 0) std::cout << "  " << duplicates.summary() << "\n";
     }
     return 0;
   });

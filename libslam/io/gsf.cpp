@@ -33,7 +33,16 @@ enum GsfArray : int {
   kScaleFactors = 100,
   kEm4Specific = 134
 };
-constexpr std::uint32_t kMaxRecord = 64u << 20;  // no real GSF record comes near this
+constexpr std::uint32_t kMaxRecord = 64u << 20;           // no real GSF record comes near this
+constexpr int kFirstKnownMajor = 1, kLastKnownMajor = 3;  // GSF-v01.xx .. GSF-v03.xx
+
+/// Kongsberg sensor-specific subrecords (EM3: EM3000, EM1002, EM300, EM120, EM3002(D),
+/// EM3000D, EM121A SIS, EM2000; EM4: EM710, EM302, EM122, EM2040). Both start with the model
+/// number, ping counter and serial number (u16 each), then the surface sound speed
+/// (u16, 0.1 m/s; 0 where the writer left the subrecord empty).
+bool kongsberg_specific(int id) {
+  return (id >= 118 && id <= 120) || (id >= 128 && id <= 135) || id == 139 || id == 149;
+}
 
 std::string record_name(std::uint32_t id) {
   static const char* names[] = {"",
@@ -91,16 +100,24 @@ struct Scale {
 };
 
 struct GsfParser {
+  explicit GsfParser(VendorFile& file) : out(file) {}
   VendorFile& out;
   std::array<Scale, 256> scale{};  // by array subrecord id; persists from ping to ping
   std::size_t ping_header = 56;    // v3 ping header; v1/v2 files lack height/separation
   std::size_t pos = 0;             // of the record being parsed
   std::array<long, kLastId + 1> counts{};
+  std::string unknown_version;  // set by a HEADER of a version whose layout is not known
 
   void header(const ByteReader& r) {
     out.version = r.text(0, r.size());
     if (out.version.rfind("GSF-v", 0) != 0) throw RecordError("HEADER without GSF-v version");
     const int major = std::atoi(out.version.c_str() + 5);
+    if (major < kFirstKnownMajor || major > kLastKnownMajor) {
+      unknown_version = "GSF version '" + out.version + "' not known (read: v01 to v03)";
+      out.gates.add(unknown_version, "byte " + std::to_string(pos));
+      return;
+    }
+    unknown_version.clear();
     ping_header = major >= 3 ? 56 : 42;
   }
 
@@ -171,9 +188,12 @@ struct GsfParser {
         break;
       }
       const ByteReader s = r.sub(o + 4, size);
-      if (id == kEm4Specific && size >= 2 && out.sonar.empty()) {
-        const int model = s.u16(0);  // Kongsberg EM4-specific subrecord starts with the model
-        if (model >= 100 && model <= 9999) out.sonar = "EM" + std::to_string(model);
+      if (kongsberg_specific(id) && size >= 8) {
+        const int model = s.u16(0);
+        if (id == kEm4Specific && out.sonar.empty() && model >= 100 && model <= 9999)
+          out.sonar = "EM" + std::to_string(model);
+        if (const std::uint16_t c = s.u16(6); c != 0)
+          p.has_sound_speed = true, p.sound_speed = c * 0.1;
       }
       if (id == kScaleFactors)
         scale_factors(s);
@@ -199,7 +219,7 @@ struct GsfParser {
       // Beam flag bit 0: ignore this beam. The other bits only say why.
       b.flag = flags.empty() ? 0 : (static_cast<int>(flags[i]) & 1);
     }
-    out.fixes.push_back({p.time, p.lat, p.lon});
+    out.fixes.push_back({p.time, p.lat, p.lon, true, pos});
     out.pings.push_back(std::move(p));
   }
 
@@ -216,6 +236,7 @@ struct GsfParser {
       a.roll_deg = r.i16(o + 4) * 0.01;
       a.heave_m = r.i16(o + 6) * 0.01;
       a.heading_deg = r.u16(o + 8) * 0.01;
+      a.offset = pos;
       out.attitude.push_back(a);
     }
   }
@@ -234,6 +255,12 @@ struct GsfParser {
   }
 
   void record(std::uint32_t id, const ByteReader& r) {
+    if (!unknown_version.empty() && (id == kPing || id == kAttitude)) {
+      // The layout of this version's records is not known: counted, never read.
+      out.gates.add(record_name(id) + " record of an unknown GSF version",
+                    "byte " + std::to_string(pos));
+      return;
+    }
     switch (id) {
       case kHeader:
         header(r);
@@ -273,7 +300,7 @@ VendorFile parse_gsf(const std::uint8_t* d, std::size_t n, const std::string& na
   out.path = name;
   out.format = "gsf";
   out.bytes = n;
-  GsfParser parser{out};
+  GsfParser parser(out);
   std::size_t pos = 0;
   while (pos < n) {
     Frame f;

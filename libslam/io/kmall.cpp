@@ -32,6 +32,26 @@ const char* frame_problem(const std::uint8_t* d, std::size_t n, std::size_t pos,
   return nullptr;
 }
 
+/// Datagram versions (header byte 8) whose layout the reader knows: KMALL format revisions F
+/// to I (#MRZ 0 to 3). The other types are counted, not read, whatever their version.
+struct KnownVersions {
+  const char* type;
+  int first, last;
+};
+constexpr KnownVersions kKnownVersions[] = {{"#MRZ", 0, 3}, {"#SPO", 0, 0}, {"#SKM", 0, 1},
+                                            {"#IIP", 0, 0}, {"#IOP", 0, 0}, {"#SVP", 0, 1}};
+
+/// "#MRZ datagram version 99 not known (read: 0 to 3)" for a read type of an unknown
+/// version, else "".
+std::string unknown_version(const std::string& type, int version) {
+  for (const KnownVersions& k : kKnownVersions)
+    if (type == k.type && (version < k.first || version > k.last))
+      return type + " datagram version " + std::to_string(version) +
+             " not known (read: " + std::to_string(k.first) +
+             (k.last > k.first ? " to " + std::to_string(k.last) : "") + ")";
+  return "";
+}
+
 double header_time(const ByteReader& g) {
   const std::uint32_t ns = g.u32(16);
   if (ns >= 1000000000u) throw RecordError("nanoseconds out of range");
@@ -87,6 +107,8 @@ struct KmallParser {
     const std::size_t info_len = m.u16(info);
     if (info_len < 144) throw RecordError("pingInfo too short");
     p.heading_deg = m.f32(info + 96);
+    p.has_sound_speed = true;
+    p.sound_speed = m.f32(info + 100);  // soundSpeedAtTxDepth_mPerSec
     p.tx_depth_m = m.f32(info + 104);
     const double z_water = m.f32(info + 108);
     p.depth_offset_m = -z_water;
@@ -122,14 +144,14 @@ struct KmallParser {
     out.pings.push_back(std::move(p));
   }
 
-  void spo(const ByteReader& g) {
+  void spo(const ByteReader& g, std::size_t pos) {
     const std::size_t data = kHeader + g.u16(kHeader);
     const double lat = g.f64(data + 12), lon = g.f64(data + 20);
     if (!(std::abs(lat) <= 90 && std::abs(lon) <= 180)) throw RecordError("position out of range");
-    out.fixes.push_back({header_time(g), lat, lon});
+    out.fixes.push_back({header_time(g), lat, lon, true, pos});
   }
 
-  void skm(const ByteReader& g) {
+  void skm(const ByteReader& g, std::size_t pos) {
     const std::size_t info = kHeader, n = g.u16(info + 6), per = g.u16(info + 8);
     const std::size_t samples = info + g.u16(info);
     if (per < 56) throw RecordError("attitude sample too short");
@@ -143,6 +165,7 @@ struct KmallParser {
       a.pitch_deg = g.f32(o + 44);
       a.heading_deg = g.f32(o + 48);
       a.heave_m = -g.f32(o + 52);  // KMB heave is positive down
+      a.offset = pos;
       out.attitude.push_back(a);
     }
   }
@@ -158,12 +181,17 @@ struct KmallParser {
     const std::string type = g.text(4, 4);
     if (out.sonar.empty() && g.u16(10) > 0) out.sonar = "EM" + std::to_string(g.u16(10));
     header_time(g);
+    const std::string unknown = unknown_version(type, g.u8(8));
+    if (!unknown.empty()) {  // layout not known: counted with its offset, never read
+      out.gates.add(unknown, "byte " + std::to_string(pos));
+      return;
+    }
     if (type == "#MRZ")
       mrz(g, pos);
     else if (type == "#SPO")
-      spo(g);
+      spo(g, pos);
     else if (type == "#SKM")
-      skm(g);
+      skm(g, pos);
     else if (type == "#IIP")
       text(g, true);
     else if (type == "#IOP")

@@ -107,6 +107,8 @@ struct AllParser {
     p.id = g.u16(16);
     p.time = header_time(g);
     p.heading_deg = g.u16(20) * 0.01;
+    p.has_sound_speed = true;
+    p.sound_speed = g.u16(22) * 0.1;  // [dm/s] at the transducer
     p.tx_depth_m = p.depth_offset_m = g.f32(24);
     const std::size_t n = g.u16(28);
     if (n == 0) throw RecordError("ping with no beams");
@@ -142,6 +144,8 @@ struct AllParser {
     p.id = g.u16(16);
     p.time = header_time(g);
     p.heading_deg = g.u16(20) * 0.01;
+    p.has_sound_speed = true;
+    p.sound_speed = g.u16(22) * 0.1;  // [dm/s] at the transducer
     const std::size_t n = g.u8(27);
     const double z_res = g.u8(28) * 0.01, xy_res = g.u8(29) * 0.01;
     if (32 + 16 * n + 1 > end) throw RecordError(std::to_string(n) + " beams do not fit");
@@ -169,7 +173,7 @@ struct AllParser {
       throw RecordError("position outside the valid range");
     const std::uint8_t descriptor = g.u8(36);
     // Bit 7 set: the active positioning system; georeferencing prefers its fixes.
-    out.fixes.push_back({header_time(g), la, lo, (descriptor & 0x80) != 0});
+    out.fixes.push_back({header_time(g), la, lo, (descriptor & 0x80) != 0, pos});
   }
 
   void attitude(const ByteReader& g, std::size_t end) {
@@ -184,6 +188,7 @@ struct AllParser {
       a.pitch_deg = g.i16(o + 6) * 0.01;
       a.heave_m = g.i16(o + 8) * 0.01;
       a.heading_deg = g.u16(o + 10) * 0.01;
+      a.offset = pos;
       out.attitude.push_back(a);
     }
   }

@@ -21,6 +21,10 @@ struct PlausibilityLimits {
   static constexpr double kDistanceMargin = 50;   ///< [m] added to the across / along limits
   static constexpr double kMaxLocalXY = 2e7;      ///< [m] |x|, |y| of a local nav position
   static constexpr double kSpanMargin = 600;      ///< [s] ping times beyond the file's fixes
+  /// [m/s] sound speed at the transducer: fresh water at 0 °C gives 1402, sea water stays
+  /// below 1600 down to about 9,000 m (docs/formats_vendor.md, "Plausibility gates").
+  static constexpr double kMinSoundSpeed = 1400;
+  static constexpr double kMaxSoundSpeed = 1600;  ///< [m/s]
 };
 
 /// What the gates dropped from one file: counts by reason and where the first few were.

@@ -80,7 +80,54 @@ struct Projected {
 struct Item {
   Ping ping;
   NavSample nav;
+  std::size_t file = 0;      ///< index in the merged files
+  std::uint64_t offset = 0;  ///< [byte] of the ping's record in its file
 };
+
+/// Same ping logged in two files: time within 1 ms, position within 1 m, same beams with
+/// soundings within 5 cm (docs/formats_vendor.md, "Several files").
+bool same_ping(const Item& a, const Item& b) {
+  constexpr double kTime = 1e-3, kPosition = 1.0, kSounding = 0.05;  // [s], [m], [m]
+  if (std::abs(a.ping.time - b.ping.time) > kTime) return false;
+  if (std::hypot(a.nav.x - b.nav.x, a.nav.y - b.nav.y) > kPosition) return false;
+  const std::vector<Beam>&x = a.ping.beams, &y = b.ping.beams;
+  if (x.size() != y.size()) return false;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    if (x[i].beam != y[i].beam || !(std::abs(x[i].along - y[i].along) <= kSounding) ||
+        !(std::abs(x[i].across - y[i].across) <= kSounding) ||
+        !(std::abs(x[i].depth - y[i].depth) <= kSounding))
+      return false;
+  return true;
+}
+
+/// Drops from time-sorted `items` each ping that a ping of another file already kept repeats.
+std::vector<Item> drop_repeated_pings(std::vector<Item> items, const std::vector<VendorFile>& files,
+                                      DuplicatePingReport* report) {
+  constexpr std::size_t kFirstShown = 5;
+  std::vector<Item> kept;
+  kept.reserve(items.size());
+  for (Item& it : items) {
+    const Item* repeated = nullptr;
+    for (std::size_t j = kept.size(); j-- > 0 && kept[j].ping.time >= it.ping.time - 1e-3;)
+      if (kept[j].file != it.file && same_ping(kept[j], it)) {
+        repeated = &kept[j];
+        break;
+      }
+    if (!repeated) {
+      kept.push_back(std::move(it));
+      continue;
+    }
+    if (report) {
+      if (report->first.size() < kFirstShown)
+        report->first.push_back(files[it.file].path + ": byte " + std::to_string(it.offset) +
+                                " (ping " + std::to_string(it.ping.id) + ") repeats " +
+                                files[repeated->file].path + ": byte " +
+                                std::to_string(repeated->offset));
+      ++report->dropped;
+    }
+  }
+  return kept;
+}
 
 /// UTM projection in geo's zone; false for a position the zone cannot hold (polar, or a
 /// damaged value), which is then dropped (a fix) or interpolated from the fixes (a ping).
@@ -95,7 +142,8 @@ bool project(const GeoReference& geo, double lat, double lon, Eigen::Vector2d* x
 }
 
 /// Pings of one file with their navigation sample in geo's local frame.
-void project_file(VendorFile& f, const GeoReference& geo, std::vector<Item>& items) {
+void project_file(VendorFile& f, std::size_t index, const GeoReference& geo,
+                  std::vector<Item>& items) {
   if (f.pings.empty()) return;
   std::vector<Projected> fixes;
   std::stable_sort(f.fixes.begin(), f.fixes.end(),
@@ -139,6 +187,7 @@ void project_file(VendorFile& f, const GeoReference& geo, std::vector<Item>& ite
       it.nav.pitch_deg =
           interp(f.attitude, p.time, [](const AttitudeSample& a) { return a.pitch_deg; });
     }
+    it.file = index, it.offset = p.offset;
     it.ping.id = p.id;
     it.ping.time = p.time;
     it.ping.beams = std::move(p.beams);
@@ -195,7 +244,15 @@ VendorFile read_vendor_file(const std::filesystem::path& file) {
                             "magic bytes and extension)");
 }
 
-Survey georeference_vendor_files(std::vector<VendorFile> files, const VendorReadOptions& options) {
+std::string DuplicatePingReport::summary() const {
+  if (dropped == 0) return "";
+  std::string s = std::to_string(dropped) + " duplicate ping(s) across files dropped; first: ";
+  for (std::size_t i = 0; i < first.size(); ++i) s += (i ? ", " : "") + first[i];
+  return s;
+}
+
+Survey georeference_vendor_files(std::vector<VendorFile> files, const VendorReadOptions& options,
+                                 DuplicatePingReport* duplicates) {
   auto start = [](const VendorFile& f) {
     double t = INFINITY;
     for (const VendorPing& p : f.pings) t = std::min(t, p.time);
@@ -226,11 +283,10 @@ Survey georeference_vendor_files(std::vector<VendorFile> files, const VendorRead
         throw InputError::in_file(f.path, "has pings but no valid position to georeference them");
   }
   std::vector<Item> items;
-  for (VendorFile& f : files) {
-    project_file(f, s.geo, items);
-  }
+  for (std::size_t i = 0; i < files.size(); ++i) project_file(files[i], i, s.geo, items);
   std::stable_sort(items.begin(), items.end(),
                    [](const Item& a, const Item& b) { return a.ping.time < b.ping.time; });
+  if (files.size() > 1) items = drop_repeated_pings(std::move(items), files, duplicates);
   long id_offset = 0, last_id = 0;
   for (Item& it : items) {
     // Ping numbers from several files or a counter wrap: keep them non-decreasing.
@@ -271,7 +327,8 @@ Survey read_vendor_files(const std::vector<std::filesystem::path>& paths,
       report->skipped.insert(report->skipped.end(), f.skipped.begin(), f.skipped.end());
     }
   }
-  return georeference_vendor_files(std::move(files), options);
+  return georeference_vendor_files(std::move(files), options,
+                                   report ? &report->duplicates : nullptr);
 }
 
 std::vector<std::filesystem::path> vendor_files_in(const std::filesystem::path& dir) {
@@ -302,6 +359,7 @@ Survey load_vendor_survey(const std::filesystem::path& path, const VendorReadOpt
       *log << "warning: " << r.file << ": byte " << r.offset << ": " << r.why << " (skipped)\n";
     for (const VendorFileReport& f : report.files)
       if (f.gates.total() > 0) *log << "warning: " << f.gates.summary() << "\n";
+    if (report.duplicates.dropped > 0) *log << "warning: " << report.duplicates.summary() << "\n";
   }
   return s;
 }

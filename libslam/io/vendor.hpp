@@ -32,9 +32,21 @@ struct VendorFileReport {
   GateReport gates;                     ///< implausible values dropped (never kept)
 };
 
+/// Pings dropped when several files are merged because another file already holds the same
+/// ping (a file given twice, or two files overlapping in time): a time within 1 ms, a position
+/// within 1 m and the same beams with soundings within 5 cm. Dual-head pings (other soundings)
+/// and other vessels (elsewhere) are kept.
+struct DuplicatePingReport {
+  long dropped = 0;
+  std::vector<std::string> first;  ///< "b.all: byte 1234 (ping 17) repeats a.all: byte 1000"
+  /// "N duplicate ping(s) across files dropped; first: ..." or "" if none.
+  std::string summary() const;
+};
+
 struct VendorReadReport {
   std::vector<VendorFileReport> files;
   std::vector<SkippedRecord> skipped;  ///< damaged records: file, byte offset, why
+  DuplicatePingReport duplicates;      ///< pings another file already holds (dropped)
   long records_skipped() const { return static_cast<long>(skipped.size()); }
 };
 
@@ -48,10 +60,10 @@ struct VendorReadOptions {
 VendorFile read_vendor_file(const std::filesystem::path& file);
 
 /// Reads the files, projects every position to one UTM zone and merges pings and
-/// navigation in time order. Navigation has one sample per ping (the ping's own position,
-/// or the position fixes interpolated at ping time) carrying the ping's heading.
-/// Throws InputError if a file is unreadable, not a vendor file, or has pings but no
-/// position at all.
+/// navigation in time order, dropping pings repeated across files (report->duplicates). Navigation
+/// has one sample per ping (the ping's own position, or the position fixes interpolated at ping
+/// time) carrying the ping's heading. Throws InputError if a file is unreadable, not a vendor file,
+/// or has pings but no position at all.
 Survey read_vendor_files(const std::vector<std::filesystem::path>& files,
                          VendorReadReport* report = nullptr);
 Survey read_vendor_files(const std::vector<std::filesystem::path>& files,
@@ -61,13 +73,16 @@ Survey read_vendor_files(const std::vector<std::filesystem::path>& files,
 std::vector<std::filesystem::path> vendor_files_in(const std::filesystem::path& dir);
 
 /// `bathyslam run --survey` entry: a vendor file, or a directory of vendor files, read with
-/// read_vendor_files(). Each skipped record is written to `log` (if given) as a warning line.
+/// read_vendor_files(). Each skipped record, each file's gate summary and the pings repeated
+/// across files are written to `log` (if given) as warning lines.
 /// Throws InputError if `path` is neither.
 Survey load_vendor_survey(const std::filesystem::path& path, const VendorReadOptions& options = {},
                           std::ostream* log = nullptr);
 
-/// Projects already-parsed files (the part of read_vendor_files after parsing).
+/// Projects already-parsed files (the part of read_vendor_files after parsing); pings another
+/// file already holds are dropped and, if `duplicates` is given, counted there.
 Survey georeference_vendor_files(std::vector<VendorFile> files,
-                                 const VendorReadOptions& options = {});
+                                 const VendorReadOptions& options = {},
+                                 DuplicatePingReport* duplicates = nullptr);
 
 }  // namespace slam

@@ -21,18 +21,20 @@ struct SkippedRecord {
 
 /// One position fix of the vessel (or vehicle) reference point.
 struct GeoFix {
-  double time = 0;     ///< [s] POSIX UTC
-  double lat = 0;      ///< [deg] WGS84
-  double lon = 0;      ///< [deg] WGS84
-  bool active = true;  ///< from the active positioning system (.all: descriptor bit 7)
+  double time = 0;           ///< [s] POSIX UTC
+  double lat = 0;            ///< [deg] WGS84
+  double lon = 0;            ///< [deg] WGS84
+  bool active = true;        ///< from the active positioning system (.all: descriptor bit 7)
+  std::uint64_t offset = 0;  ///< [byte] start of its record in the file
 };
 
 struct AttitudeSample {
-  double time = 0;         ///< [s]
-  double roll_deg = 0;     ///< [deg] positive starboard down
-  double pitch_deg = 0;    ///< [deg] positive bow up
-  double heave_m = 0;      ///< [m] positive up
-  double heading_deg = 0;  ///< [deg] clockwise from north
+  double time = 0;           ///< [s]
+  double roll_deg = 0;       ///< [deg] positive starboard down
+  double pitch_deg = 0;      ///< [deg] positive bow up
+  double heave_m = 0;        ///< [m] positive up
+  double heading_deg = 0;    ///< [deg] clockwise from north
+  std::uint64_t offset = 0;  ///< [byte] start of its record in the file
 };
 
 /// One ping: beams in the Survey beam frame (along forward, across starboard, depth
@@ -48,6 +50,8 @@ struct VendorPing {
   double tx_depth_m = 0;               ///< [m] transducer depth below the water line (informative)
   double depth_offset_m = 0;           ///< [m] added to the depth as stored to get beam depth
                               ///< below the water line (.all: tx depth; .kmall: -water level)
+  bool has_sound_speed = false;  ///< the record stores the sound speed at the transducer
+  double sound_speed = 0;        ///< [m/s] sound speed at the transducer, if has_sound_speed
   std::vector<Beam> beams;
 };
 

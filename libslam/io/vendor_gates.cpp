@@ -31,6 +31,9 @@ const char* ping_problem(const VendorPing& p, double t_first, double t_last) {
   if (!(p.tx_depth_m >= L::kMinDepth && p.tx_depth_m <= L::kMaxDepth))
     return "transducer depth out of range";
   if (!(std::abs(p.depth_offset_m) <= L::kMaxDepth)) return "depth offset out of range";
+  if (p.has_sound_speed &&
+      !(p.sound_speed >= L::kMinSoundSpeed && p.sound_speed <= L::kMaxSoundSpeed))
+    return "sound speed at the transducer outside 1400-1600 m/s";
   if (!(std::abs(p.heading_deg) <= 720)) return "ping heading not finite or out of range";
   if (!(std::abs(p.roll_deg) <= 180) || !(std::abs(p.pitch_deg) <= 180))
     return "ping attitude not finite or out of range";
@@ -42,12 +45,12 @@ const char* ping_problem(const VendorPing& p, double t_first, double t_last) {
 void gate_vendor_file(VendorFile& f) {
   GateReport& g = f.gates;
   g.file = f.path;
-  // Position fixes and attitude: no offsets are kept for them, the count is reported.
+  // Position fixes and attitude samples, with the offset of their record (GSF: the ping's).
   auto bad_fix = [](const GeoFix& x) {
     return !plausible_time(x.time) || !plausible_latlon(x.lat, x.lon);
   };
   for (const GeoFix& x : f.fixes)
-    if (bad_fix(x)) g.add("position fix time or coordinates out of range", "position record");
+    if (bad_fix(x)) g.add("position fix time or coordinates out of range", at_byte(x.offset));
   f.fixes.erase(std::remove_if(f.fixes.begin(), f.fixes.end(), bad_fix), f.fixes.end());
   auto bad_att = [](const AttitudeSample& a) {
     return !plausible_time(a.time) || !(std::abs(a.roll_deg) <= 180) ||
@@ -55,7 +58,7 @@ void gate_vendor_file(VendorFile& f) {
            !(std::abs(a.heading_deg) <= 720);
   };
   for (const AttitudeSample& a : f.attitude)
-    if (bad_att(a)) g.add("attitude sample out of range", "attitude record");
+    if (bad_att(a)) g.add("attitude sample out of range", at_byte(a.offset));
   f.attitude.erase(std::remove_if(f.attitude.begin(), f.attitude.end(), bad_att), f.attitude.end());
 
   // Ping times must fall within the span of the file's separate position fixes (GSF pings

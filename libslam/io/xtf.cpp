@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 
 #include "core/error.hpp"
+#include "core/text_format.hpp"
 #include "io/byte_reader.hpp"
 #include "io/vendor_time.hpp"
 
@@ -216,16 +216,15 @@ struct XtfParser {
       const std::string key = "xtf.channel" + std::to_string(c);
       inst[key + ".type"] = std::to_string(f.u8(o));
       inst[key + ".name"] = f.text(o + 12, 16);
-      char buf[160];
-      std::snprintf(buf, sizeof buf, "x %.3f y %.3f z %.3f m, yaw %.3f pitch %.3f roll %.3f deg",
-                    f.f32(o + 48), f.f32(o + 52), f.f32(o + 56), f.f32(o + 60), f.f32(o + 64),
-                    f.f32(o + 68));
-      inst[key + ".offsets"] = buf;
+      inst[key + ".offsets"] = "x " + fixed(f.f32(o + 48), 3) + " y " + fixed(f.f32(o + 52), 3) +
+                               " z " + fixed(f.f32(o + 56), 3) + " m, yaw " +
+                               fixed(f.f32(o + 60), 3) + " pitch " + fixed(f.f32(o + 64), 3) +
+                               " roll " + fixed(f.f32(o + 68), 3) + " deg";
     }
     return file_header_size(f);
   }
 
-  void attitude(const ByteReader& g) {
+  void attitude(const ByteReader& g, std::size_t pos) {
     AttitudeSample a;
     a.pitch_deg = g.f32(30);
     a.roll_deg = g.f32(34);
@@ -236,10 +235,11 @@ struct XtfParser {
     a.time = calendar_time(g.u16(54), g.u8(56), g.u8(57), g.u8(58), g.u8(59), g.u8(60), ms * 1e-3);
     if (!finite_all({a.pitch_deg, a.roll_deg, a.heave_m, a.heading_deg}))
       throw RecordError("attitude values are not finite");
+    a.offset = pos;
     out.attitude.push_back(a);
   }
 
-  void position(const ByteReader& g) {
+  void position(const ByteReader& g, std::size_t pos) {
     const unsigned tenth_ms = g.u16(21);  // 0..9999: units of 0.1 ms
     if (tenth_ms > 9999) throw RecordError("position sub-second field out of range");
     const double t =
@@ -247,12 +247,21 @@ struct XtfParser {
     const double y = g.f64(23), x = g.f64(31);
     if (nav_units != 3) return;  // projected coordinates: no projection in the file to undo
     if (!(std::abs(y) <= 90 && std::abs(x) <= 180)) throw RecordError("position out of range");
-    out.fixes.push_back({t, y, x});
+    out.fixes.push_back({t, y, x, true, pos});
   }
 
   /// QINSy R2Sonic bathymetry: XTF ping header (attitude at ping time), then BTH0.
   void r2sonic(const ByteReader& g, std::size_t pos) {
     if (g.size() < kPingHeader) throw RecordError("packet shorter than an XTF ping header");
+    // "BTH0": the trailing digit is the version of R2Sonic's bathymetry layout.
+    if (g.has(kPingHeader, 4)) {
+      const std::string tag = g.text(kPingHeader, 4);
+      if (tag.size() == 4 && tag.compare(0, 3, "BTH") == 0 && tag != "BTH0") {
+        out.gates.add("R2Sonic bathymetry version '" + echo(tag) + "' not known (read: BTH0)",
+                      "byte " + std::to_string(pos));
+        return;
+      }
+    }
     const Bth0 b = parse_bth0(g.sub(kPingHeader, g.size() - kPingHeader));
     VendorPing p;
     p.offset = pos;
@@ -269,9 +278,13 @@ struct XtfParser {
     p.has_position =
         nav_units == 3 && std::abs(lat) <= 90 && std::abs(lon) <= 180 && !(lat == 0 && lon == 0);
     p.lat = lat, p.lon = lon;
+    // The sonar's own surface sound speed, else the ping header's (XTF stores one-way, half
+    // speed); an implausible one is kept here and the ping rejected by the gates.
+    using L = PlausibilityLimits;
     double c = b.sound_speed;
-    if (!(c >= 1300 && c <= 1800)) c = 2.0 * g.f32(32);  // XTF stores one-way (half) speed
-    if (!(c >= 1300 && c <= 1800)) throw RecordError("no plausible sound speed in the ping");
+    if (!(c >= L::kMinSoundSpeed && c <= L::kMaxSoundSpeed)) c = 2.0 * g.f32(32);
+    p.has_sound_speed = true;
+    p.sound_speed = c;
     p.depth_offset_m = -heave;
     if (out.sonar.empty() && !b.model.empty()) out.sonar = "R2Sonic " + b.model;
     // Straight rays at the surface sound speed (10 m of water: bending is negligible).
@@ -298,10 +311,10 @@ struct XtfParser {
     const std::uint8_t type = g.u8(2);
     switch (type) {
       case kAttitude:
-        attitude(g);
+        attitude(g, pos);
         break;
       case kPosRawNavigation:
-        position(g);
+        position(g, pos);
         break;
       case kQinsyR2SonicBathy:
         r2sonic(g, pos);

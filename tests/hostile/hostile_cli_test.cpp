@@ -6,9 +6,11 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <functional>
 #include <sstream>
 
 #include "core/output_dir.hpp"
+#include "hostile/hostile_util.hpp"
 #include "io/survey_csv.hpp"
 #include "io/vendor.hpp"
 #include "posegraph/g2o_io.hpp"
@@ -16,18 +18,11 @@
 
 namespace {
 
-namespace fs = std::filesystem;
+using namespace hostile_test;
 using slam_test::read_file;
 using slam_test::run_bathyslam;
 using slam_test::TempDir;
 using slam_test::write_file;
-
-std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
-
-fs::path sample(const std::string& rel) { return slam_test::data_dir() / "mbes" / rel; }
-
-#define REQUIRE_FILE(p) \
-  if (!fs::exists(p)) GTEST_SKIP() << "SKIPPED: sample data missing: " << (p)
 
 const char* kNav = "time,x,y,depth,heading\n100,0,0,40,90\n101,1.5,0,40,90\n102,3,0,40,90\n";
 const char* kPings = "ping,time,beam,along,across,depth\n1,100.5,0,0,-10,20\n1,100.5,1,0,10,20\n";
@@ -133,19 +128,11 @@ TEST(HostileVendor, ImplausibleTimesDepthAndAcrossDistanceAreDroppedWithOffsets)
   std::memcpy(&info, &b[clean.pings[5].offset + 24], 2);
   const float big = 1e30f;
   std::memcpy(&b[clean.pings[5].offset + 24 + info + 104], &big, 4);
-  // Ping 2, first sounding: across-track 4.5e19 m (one flipped exponent bit). Offsets as in
-  // the #MRZ layout: pingInfo, sectors, rxInfo, extra classes, soundings (y at +100).
-  auto u16 = [&](std::size_t at) {
-    std::uint16_t v = 0;
-    std::memcpy(&v, &b[at], 2);
-    return std::size_t{v};
-  };
-  const std::size_t body = clean.pings[2].offset + 24, pinfo = u16(body);
-  const std::size_t rx =
-      pinfo + u16(body + pinfo) + u16(body + pinfo + 92) * u16(body + pinfo + 94);
-  const std::size_t snd = rx + u16(body + rx) + u16(body + rx + 28) * u16(body + rx + 30);
+  // Ping 2, first sounding: across-track 4.5e19 m (one flipped exponent bit).
   const float far = 4.5e19f;
-  std::memcpy(&b[body + snd + 100], &far, 4);
+  const std::size_t y =
+      kmall_first_sounding(std::string(b.begin(), b.end()), clean.pings[2].offset) + 100;
+  std::memcpy(&b[y], &far, 4);
   TempDir d;
   put_bytes(d / "damaged.kmall", b);
   const auto r = run_bathyslam("info " + q(d / "damaged.kmall"));
@@ -300,6 +287,16 @@ class HostileRun : public ::testing::Test {
     write_file(out / "pings.csv", o.str());
     return out;
   }
+  /// The simulated survey with `file` replaced by edit(its text).
+  static fs::path edited(const std::string& name, const std::string& file,
+                         const std::function<std::string(const std::string&)>& edit) {
+    const fs::path out = *dir_ / name;
+    fs::create_directories(out);
+    for (const auto& e : fs::directory_iterator(*dir_ / "s"))
+      if (e.path().filename() != file) fs::copy_file(e.path(), out / e.path().filename());
+    write_file(out / file, edit(read_file(*dir_ / "s" / file)));
+    return out;
+  }
   static TempDir* dir_;
 };
 TempDir* HostileRun::dir_ = nullptr;
@@ -341,6 +338,80 @@ TEST_F(HostileRun, TruncatedGroundTruthIsRefusedByRunAndEvaluate) {
     EXPECT_NE(r.output.find("nav_truth.csv: covers times"), std::string::npos) << r.output;
   }
   EXPECT_FALSE(fs::exists(*dir_ / "out_truth"));
+}
+
+TEST_F(HostileRun, HugeNavCoordinateIsGatedAndNavCorrectedStaysWhole) {
+  // The cut row: x = 1e300 overflowed a 256-byte buffer in nav_corrected.csv.
+  const fs::path s = edited("huge_nav", "nav.csv", [](const std::string& text) {
+    std::size_t at = 0;
+    for (int i = 0; i < 60; ++i) at = text.find('\n', at) + 1;  // row 60 (line 61)
+    const std::size_t x = text.find(',', at) + 1, end = text.find(',', x);
+    return text.substr(0, x) + "1e300" + text.substr(end);
+  });
+  const auto r = run_bathyslam("run --survey " + q(s) + " --out " + q(*dir_ / "out_nav"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("nav.csv: 1 implausible value(s) rejected (position out of range: 1); "
+                          "first at line 61"),
+            std::string::npos)
+      << r.output;
+  slam::GeoReference geo;
+  std::vector<slam::NavSample> nav;
+  ASSERT_NO_THROW(nav = slam::read_nav_csv(*dir_ / "out_nav" / "nav_corrected.csv", geo));
+  EXPECT_EQ(nav.size(), 16304u);  // 16,305 rows, one rejected
+}
+
+TEST_F(HostileRun, ByteOrderMarkedCsvFilesAreRead) {
+  auto bom = [](const std::string& text) { return "\xEF\xBB\xBF" + text; };
+  const fs::path s = edited("bom", "pings.csv", bom);
+  write_file(s / "nav.csv", bom(read_file(s / "nav.csv")));
+  const auto r = run_bathyslam("evaluate --survey " + q(s));
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("| dead reckoning |"), std::string::npos) << r.output;
+}
+
+TEST_F(HostileRun, BinaryPingsCsvIsNamedNotEchoed) {
+  const fs::path s = edited("binary", "pings.csv", [](const std::string&) {
+    std::string junk(100000, '\0');
+    for (std::size_t i = 0; i < junk.size(); ++i) junk[i] = static_cast<char>((i * 7919) % 251);
+    return junk;
+  });
+  const auto r = run_bathyslam("run --survey " + q(s) + " --out " + q(*dir_ / "out_binary"));
+  EXPECT_EQ(r.exit_code, 2) << r.output.substr(0, 2000);
+  EXPECT_NE(r.output.find("pings.csv"), std::string::npos) << r.output.substr(0, 2000);
+  EXPECT_LT(r.output.size(), 1000u);
+  EXPECT_FALSE(fs::exists(*dir_ / "out_binary"));
+}
+
+TEST(HostileOptimize, NotConvergedWritesNothing) {
+  const fs::path g = slam_test::data_dir() / "posegraph" / "smallGrid3D.g2o";
+  REQUIRE_FILE(g);
+  TempDir d;
+  write_file(d / "c.yaml", "graph:\n  max_iterations: 1\n");
+  const auto r = run_bathyslam("optimize --g2o " + q(g) + " --init none --config " +
+                               q(d / "c.yaml") + " --out " + q(d / "o.g2o"));
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_NE(r.output.find("not written  " + (d / "o.g2o").string() + " (did not converge)"),
+            std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(d / "o.g2o"));
+}
+
+TEST(HostileVendor, RunOnAKmallWithAHugeAcrossDistanceCompletes) {
+  // The silent wrong result: one flipped bit gave a sounding 4.5e19 m across track and
+  // `run` died with "cannot create std::vector larger than max_size()", naming nothing.
+  const fs::path src = sample("kongsberg-kmall/em2042_ostend.kmall");
+  REQUIRE_FILE(src);
+  const slam::VendorFile clean = slam::read_vendor_file(src);
+  Bytes b = read_file(src);
+  put_f32(b, kmall_first_sounding(b, clean.pings[2].offset) + 100, 4.5e19f, false);
+  TempDir d;
+  write_file(d / "flip.kmall", b);
+  const auto r = run_bathyslam("run --survey " + q(d / "flip.kmall") + " --out " + q(d / "o"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("flip.kmall: 1 implausible value(s) rejected"), std::string::npos)
+      << r.output;
+  for (const char* f : {"nav_corrected.csv", "dem.tif", "metrics.json"})
+    EXPECT_TRUE(fs::exists(d / "o" / f)) << f;
 }
 
 // ---- Round trip: no command exits 0 after writing a file its own reader rejects. ---------

@@ -47,11 +47,18 @@ struct CommandResult {
   std::string output;  ///< stdout and stderr together
 };
 
+/// The bathyslam binary under test: $BATHYSLAM_BIN when set (e.g. an older build, to see
+/// which tests fail on it), else the one built with the tests.
+inline std::string bathyslam_bin() {
+  if (const char* env = std::getenv("BATHYSLAM_BIN"); env && *env) return env;
+  return BATHYSLAM_BIN;
+}
+
 /// Runs the bathyslam binary with `args` (a shell-quoted string).
 inline CommandResult run_bathyslam(const std::string& args) {
   TempDir tmp;
   const std::string cmd =
-      std::string(BATHYSLAM_BIN) + " " + args + " > " + (tmp / "out.txt").string() + " 2>&1";
+      bathyslam_bin() + " " + args + " > " + (tmp / "out.txt").string() + " 2>&1";
   const int rc = std::system(cmd.c_str());
   CommandResult r;
   r.exit_code = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
