@@ -93,6 +93,7 @@ TEST(HostileConfigFile, DirectoryAsConfigIsNamed) {
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("cfgdir: is a directory, not a configuration file"), std::string::npos)
       << r.output;
+  EXPECT_FALSE(fs::exists(d / "out"));
 }
 
 TEST(HostileConfigFile, UnreadableConfigIsNamed) {
@@ -101,6 +102,7 @@ TEST(HostileConfigFile, UnreadableConfigIsNamed) {
                                " --out " + q(d / "out"));
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("none.yaml: no such configuration file"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(d / "out"));
 }
 
 // ---- Damaged vendor files: gated with byte offsets, duplicates dropped. ------------------

@@ -66,14 +66,14 @@ TEST(HostileVendorGates, AllSoundSpeedOutOfRangeRejectsThePingWithItsOffset) {
   TempDir d;
   const auto r = info_of(d, "ss.all", f.b);
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  for (std::size_t k : {2, 5})
-    EXPECT_TRUE(names_offset(r.output, pings[k], kSoundSpeed));
+  for (std::size_t k : {2, 5}) EXPECT_TRUE(names_offset(r.output, pings[k], kSoundSpeed));
   EXPECT_NE(r.output.find("(sound speed at the transducer outside 1400-1600 m/s: 2)"),
             std::string::npos)
       << r.output;
   const slam::VendorFile gated = slam::read_vendor_file(d / "ss.all");
   EXPECT_EQ(gated.pings.size(), 6u);
-  for (const slam::VendorPing& p : gated.pings) EXPECT_TRUE(p.offset != pings[2] && p.offset != pings[5]);
+  for (const slam::VendorPing& p : gated.pings)
+    EXPECT_TRUE(p.offset != pings[2] && p.offset != pings[5]);
 }
 
 TEST(HostileVendorGates, AllBeamValueOf3e38IsGatedAndImportWritesASurveyItsReaderTakes) {
@@ -83,8 +83,8 @@ TEST(HostileVendorGates, AllBeamValueOf3e38IsGatedAndImportWritesASurveyItsReade
   AllFile f = load_all(src);
   const auto pings = f.datagrams('X');
   ASSERT_EQ(pings.size(), 8u);
-  put_f32(f.b, pings[3] + 40 + 20 * 5, 3.4e38f, f.be);      // beam 5 depth
-  put_f32(f.b, pings[4] + 40 + 20 * 7 + 4, 1e6f, f.be);     // beam 7 across: 1,000 km
+  put_f32(f.b, pings[3] + 40 + 20 * 5, 3.4e38f, f.be);   // beam 5 depth
+  put_f32(f.b, pings[4] + 40 + 20 * 7 + 4, 1e6f, f.be);  // beam 7 across: 1,000 km
   f.fix_checksum(pings[3]), f.fix_checksum(pings[4]);
   TempDir d;
   write_file(d / "beam.all", f.b);
@@ -194,7 +194,7 @@ TEST(HostileVendorGates, GsfSurfaceSoundSpeedOutOfRangeRejectsThePing) {
   const std::size_t at = clean.pings[10].offset, em4 = gsf_subrecord(b, at, 134);
   ASSERT_NE(em4, 0u);
   EXPECT_EQ(get_u16(b, em4 + 4 + 6, true), 15430);  // 1543.0 m/s, as the sample holds
-  put_u16(b, em4 + 4 + 6, 20000, true);              // 2000.0 m/s
+  put_u16(b, em4 + 4 + 6, 20000, true);             // 2000.0 m/s
   TempDir d;
   const auto r = info_of(d, "ss.gsf", b);
   ASSERT_EQ(r.exit_code, 0) << r.output;
@@ -245,7 +245,8 @@ TEST(HostileVendorGates, XtfSoundSpeedAndUnknownBathymetryVersionAreRejectedWith
   const auto r = info_of(d, "v.xtf", b);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(names_offset(r.output, p100, kSoundSpeed));
-  EXPECT_TRUE(names_offset(r.output, p200, "R2Sonic bathymetry version 'BTH7' not known (read: BTH0)"));
+  EXPECT_TRUE(
+      names_offset(r.output, p200, "R2Sonic bathymetry version 'BTH7' not known (read: BTH0)"));
   EXPECT_EQ(slam::read_vendor_file(d / "v.xtf").pings.size(), 921u);
 }
 
@@ -256,8 +257,8 @@ TEST(HostileVendorDuplicates, SameFileImportedTwiceGivesEachPingOnceWithACount) 
   REQUIRE_FILE(src);
   TempDir d;
   fs::copy_file(src, d / "copy.all");
-  const auto r = run_bathyslam("import " + q(src) + " " + q(d / "copy.all") + " --out " +
-                               q(d / "s"));
+  const auto r =
+      run_bathyslam("import " + q(src) + " " + q(d / "copy.all") + " --out " + q(d / "s"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("8 duplicate ping(s) across files dropped; first: "), std::string::npos)
       << r.output;
