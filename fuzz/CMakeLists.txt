@@ -13,7 +13,7 @@ set(FUZZ_SOURCES
     ${PROJECT_SOURCE_DIR}/libslam/io/vendor.cpp
     ${PROJECT_SOURCE_DIR}/libslam/io/vendor_summary.cpp ${PROJECT_SOURCE_DIR}/libslam/core/georef.cpp
     ${PROJECT_SOURCE_DIR}/libslam/core/survey.cpp ${PROJECT_SOURCE_DIR}/libslam/io/vendor_gates.cpp
-    ${PROJECT_SOURCE_DIR}/libslam/io/plausibility.cpp)
+    ${PROJECT_SOURCE_DIR}/libslam/io/plausibility.cpp ${PROJECT_SOURCE_DIR}/libslam/core/progress.cpp)
 add_library(fuzz_readers OBJECT ${FUZZ_SOURCES})
 target_include_directories(fuzz_readers PRIVATE ${PROJECT_SOURCE_DIR}/libslam
                                                 ${GEOGRAPHICLIB_INCLUDE_DIR})

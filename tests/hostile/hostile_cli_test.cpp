@@ -193,6 +193,22 @@ TEST(HostileVendor, ImportOfNothingReadableNamesTheFile) {
   EXPECT_FALSE(fs::exists(d / "s"));
 }
 
+TEST(HostileVendor, ImportOfAVendorFileWithoutPingsNamesTheFile) {
+  // The case: "no pings in the given files", naming none. A .kmall holding only the
+  // datagrams before its first ping (installation, runtime, position, attitude).
+  const fs::path src = sample("kongsberg-kmall/em2042_ostend.kmall");
+  REQUIRE_FILE(src);
+  const slam::VendorFile clean = slam::read_vendor_file(src);
+  TempDir d;
+  write_file(d / "noping.kmall", read_file(src).substr(0, clean.pings[0].offset));
+  const auto r = run_bathyslam("import " + q(d / "noping.kmall") + " --out " + q(d / "s"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("no readable pings in " + (d / "noping.kmall").string()),
+            std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(d / "s"));
+}
+
 // ---- Never mix surveys. ----------------------------------------------------------------
 
 TEST(HostileImport, NonEmptyDirectoryNeedsForceAndThenLosesStaleFiles) {
@@ -371,10 +387,12 @@ TEST_F(HostileRun, ByteOrderMarkedCsvFilesAreRead) {
   EXPECT_NE(r.output.find("| dead reckoning |"), std::string::npos) << r.output;
 }
 
-TEST_F(HostileRun, BinaryPingsCsvIsNamedNotEchoed) {
+TEST_F(HostileRun, BinaryPingsCsvIsNamedNotEchoedWhole) {
   const fs::path s = edited("binary", "pings.csv", [](const std::string&) {
+    // 100 KB of bytes >= 0x80: no line break, comma or NUL, so all of it is one "header".
     std::string junk(100000, '\0');
-    for (std::size_t i = 0; i < junk.size(); ++i) junk[i] = static_cast<char>((i * 7919) % 251);
+    for (std::size_t i = 0; i < junk.size(); ++i)
+      junk[i] = static_cast<char>(0x80 + (i * 7919) % 128);
     return junk;
   });
   const auto r = run_bathyslam("run --survey " + q(s) + " --out " + q(*dir_ / "out_binary"));
