@@ -85,7 +85,7 @@ struct Item {
 };
 
 /// Same ping logged in two files: time within 1 ms, position within 1 m, same beams with
-/// soundings within 5 cm (docs/formats_vendor.md, "Several files").
+/// soundings within 5 cm (docs/formats_vendor.md, "Georeferencing and merging").
 bool same_ping(const Item& a, const Item& b) {
   constexpr double kTime = 1e-3, kPosition = 1.0, kSounding = 0.05;  // [s], [m], [m]
   if (std::abs(a.ping.time - b.ping.time) > kTime) return false;
