@@ -66,7 +66,8 @@ RegisterCommand reg(
       return [a]() {
         slam::GlobalSolveOptions options;
         if (!a->config.empty()) {
-          const slam::PoseGraphOptions g = slam::load_pipeline_config(a->config).graph;
+          const slam::PoseGraphOptions g =
+              slam::with_threads(slam::load_pipeline_config(a->config)).graph;
           options.solver.loss = g.loss;
           options.solver.loss_scale = g.loss_scale;
           options.solver.max_iterations = g.max_iterations;

@@ -210,10 +210,11 @@ std::vector<RegistrationMethod> parse_method_names(const std::vector<std::string
   return out;
 }
 
-ComparisonResult compare_methods(const Survey& survey, const PipelineConfig& cfg,
+ComparisonResult compare_methods(const Survey& survey, const PipelineConfig& config,
                                  const std::vector<std::string>& methods,
                                  const std::function<void(const std::string&)>& log,
                                  const ComparisonTruth& tol) {
+  const PipelineConfig cfg = with_threads(config);
   const std::vector<RegistrationMethod> parsed = parse_method_names(methods);
 
   ComparisonResult out;

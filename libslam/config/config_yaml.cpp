@@ -366,8 +366,10 @@ void validate_ranges(const PipelineConfig& c) {
 
 }  // namespace
 
-PipelineConfig load_pipeline_config(const std::filesystem::path& file,
-                                    const std::vector<std::string>& overrides) {
+namespace {
+
+// The YAML document of `file` (an empty mapping for no file), errors naming the file/line.
+YAML::Node read_yaml(const std::filesystem::path& file) {
   YAML::Node root;
   if (!file.empty()) {
     std::error_code ec;
@@ -387,10 +389,11 @@ PipelineConfig load_pipeline_config(const std::filesystem::path& file,
     }
   }
   if (!root || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
-  if (root.IsMap() && root["spike_filter"])
-    throw ConfigError("spike_filter",
-                      "moved to filters.spike (the same keys; the stage is on "
-                      "when 'spike' is in filters.order, 'enabled' is gone)");
+  return root;
+}
+
+// --set key=value overrides written into the document before it is read.
+void apply_overrides(YAML::Node& root, const std::vector<std::string>& overrides) {
   for (const std::string& o : overrides) {
     const auto eq = o.find('=');
     if (eq == std::string::npos || eq == 0)
@@ -420,15 +423,10 @@ PipelineConfig load_pipeline_config(const std::filesystem::path& file,
       throw ConfigError(key, "--set value '" + echo(value) + "' must be a scalar or a [list]");
     n[parts.back()] = parsed;
   }
-  PipelineConfig config;
-  Reader r(root, "");
-  fields(r, config);
-  r.finish();
-  if (config.num_threads < 1 || config.num_threads > kMaxThreads)
-    throw ConfigError("num_threads", "must be 1 to " + std::to_string(kMaxThreads) + ", got " +
-                                         std::to_string(config.num_threads));
-  validate_choices(config);
-  validate_ranges(config);
+}
+
+// Checks of single values and pairs of values the range table does not express.
+void validate_settings(const PipelineConfig& config) {
   if (config.refine_passes < 0 || config.refine_passes > 10)
     throw ConfigError("refine_passes", "must be 0 to 10");
   if (config.registration.max_correspondence_distance <= 0)
@@ -454,9 +452,28 @@ PipelineConfig load_pipeline_config(const std::filesystem::path& file,
     throw ConfigError("coarse.min_landmark_matches", "must be at least 2");
   if (config.overlap.uncertainty_sigmas < 0)
     throw ConfigError("overlap.uncertainty_sigmas", "must not be negative");
-  config.coarse.num_threads = config.num_threads;
-  config.registration.num_threads = config.num_threads;
-  config.graph.num_threads = config.num_threads;
+}
+
+}  // namespace
+
+PipelineConfig load_pipeline_config(const std::filesystem::path& file,
+                                    const std::vector<std::string>& overrides) {
+  YAML::Node root = read_yaml(file);
+  if (root.IsMap() && root["spike_filter"])
+    throw ConfigError("spike_filter",
+                      "moved to filters.spike (the same keys; the stage is on "
+                      "when 'spike' is in filters.order, 'enabled' is gone)");
+  apply_overrides(root, overrides);
+  PipelineConfig config;
+  Reader r(root, "");
+  fields(r, config);
+  r.finish();
+  if (config.num_threads < 1 || config.num_threads > kMaxThreads)
+    throw ConfigError("num_threads", "must be 1 to " + std::to_string(kMaxThreads) + ", got " +
+                                         std::to_string(config.num_threads));
+  validate_choices(config);
+  validate_ranges(config);
+  validate_settings(config);
   return config;
 }
 

@@ -13,6 +13,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "io/byte_reader.hpp"
 
 namespace slam {
 namespace {
@@ -50,43 +51,33 @@ struct Field {
   int count = 1;
 };
 
-double read_scalar(const unsigned char* p, const Field& f, bool big_endian) {
-  unsigned char b[8];
-  std::memcpy(b, p, f.size);
-  if (big_endian) std::reverse(b, b + f.size);
+// A scalar of a binary property/field at `offset` (io/byte_reader: bounds-checked).
+double read_scalar(const ByteReader& r, std::size_t offset, const Field& f) {
   switch (f.kind) {
     case 'f':
-      if (f.size == 4) {
-        float v;
-        std::memcpy(&v, b, 4);
-        return v;
-      } else {
-        double v;
-        std::memcpy(&v, b, 8);
-        return v;
+      return f.size == 4 ? static_cast<double>(r.f32(offset)) : r.f64(offset);
+    case 'i':
+      switch (f.size) {
+        case 1:
+          return r.i8(offset);
+        case 2:
+          return r.i16(offset);
+        case 4:
+          return r.i32(offset);
+        default:
+          return static_cast<double>(r.get<std::int64_t>(offset));
       }
-    case 'i': {
-      std::int64_t v = 0;
-      if (f.size == 1)
-        v = static_cast<std::int8_t>(b[0]);
-      else if (f.size == 2) {
-        std::int16_t t;
-        std::memcpy(&t, b, 2);
-        v = t;
-      } else if (f.size == 4) {
-        std::int32_t t;
-        std::memcpy(&t, b, 4);
-        v = t;
-      } else {
-        std::memcpy(&v, b, 8);
+    default:
+      switch (f.size) {
+        case 1:
+          return r.u8(offset);
+        case 2:
+          return r.u16(offset);
+        case 4:
+          return r.u32(offset);
+        default:
+          return static_cast<double>(r.get<std::uint64_t>(offset));
       }
-      return static_cast<double>(v);
-    }
-    default: {
-      std::uint64_t v = 0;
-      std::memcpy(&v, b, f.size);
-      return static_cast<double>(v);
-    }
   }
 }
 
@@ -139,23 +130,78 @@ void add_point(PointCloud* c, double x, double y, double z, const std::string& f
   c->points.emplace_back(x, y, z);
 }
 
-PointCloud read_ply(const std::filesystem::path& path) {
-  const std::string file = path.string();
-  const std::vector<unsigned char> data = slurp(path);
-  std::vector<std::string> lines;
-  const std::size_t body = header_lines(data, "end_header", file, &lines);
-  if (lines.empty() || lines[0] != "ply") throw InputError::at_line(file, 1, "not a PLY file");
+// Where x, y, z sit in a record of binary or ASCII fields.
+struct XyzLayout {
+  std::vector<Field> fields;
+  std::vector<std::size_t> offset;  // [byte] of each field in a binary record
+  std::vector<std::size_t> column;  // of each field's first value in an ASCII row
+  std::size_t stride = 0;           // [byte] of a binary record
+  std::size_t columns = 0;          // values in an ASCII row
+  int ix = -1, iy = -1, iz = -1;
+};
+
+XyzLayout layout_of(std::vector<Field> fields) {
+  XyzLayout l;
+  l.fields = std::move(fields);
+  for (std::size_t i = 0; i < l.fields.size(); ++i) {
+    const Field& f = l.fields[i];
+    l.offset.push_back(l.stride);
+    l.column.push_back(l.columns);
+    l.stride += static_cast<std::size_t>(f.size) * std::max(1, f.count);
+    l.columns += std::max(1, f.count);
+    if (f.name == "x") l.ix = static_cast<int>(i);
+    if (f.name == "y") l.iy = static_cast<int>(i);
+    if (f.name == "z") l.iz = static_cast<int>(i);
+  }
+  return l;
+}
+
+// `count` binary records from `body`: points with a NaN coordinate dropped if `skip_nan`
+// (PCL's invalid points), any other non-finite one an error naming its byte.
+void read_binary_xyz(const std::vector<unsigned char>& data, std::size_t body, std::size_t count,
+                     const XyzLayout& l, bool big_endian, bool skip_nan, const std::string& file,
+                     const std::string& too_short, PointCloud* c) {
+  if (data.size() < body || l.stride == 0 || (data.size() - body) / l.stride < count)
+    throw InputError::at_byte(file, data.size(), too_short);
+  const ByteReader r(data.data() + body, count * l.stride, big_endian);
+  for (std::size_t n = 0; n < count; ++n) {
+    const std::size_t at = n * l.stride;
+    const double x = read_scalar(r, at + l.offset[l.ix], l.fields[l.ix]);
+    const double y = read_scalar(r, at + l.offset[l.iy], l.fields[l.iy]);
+    const double z = read_scalar(r, at + l.offset[l.iz], l.fields[l.iz]);
+    if (skip_nan && (std::isnan(x) || std::isnan(y) || std::isnan(z))) continue;
+    if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z))
+      throw InputError::at_byte(file, body + at, "non-finite coordinate");
+    c->points.emplace_back(x, y, z);
+  }
+}
+
+// One text line of the body from `*pos` (advanced past it), split into tokens.
+std::vector<std::string> next_row(const std::vector<unsigned char>& data, std::size_t* pos) {
+  std::size_t e = *pos;
+  while (e < data.size() && data[e] != '\n') ++e;
+  const auto t = tokens(std::string(data.begin() + *pos, data.begin() + e));
+  *pos = e + 1;
+  return t;
+}
+
+struct PlyHeader {
   std::string format;
   std::size_t vertices = 0;
-  bool in_vertex = false, vertex_seen = false, after_vertex_elements = false;
+  XyzLayout layout;
+};
+
+PlyHeader parse_ply_header(const std::vector<std::string>& lines, const std::string& file) {
+  if (lines.empty() || lines[0] != "ply") throw InputError::at_line(file, 1, "not a PLY file");
+  PlyHeader h;
+  bool in_vertex = false, vertex_seen = false;
   std::vector<Field> props;
   for (std::size_t l = 1; l < lines.size(); ++l) {
     const auto t = tokens(lines[l]);
     if (t.empty() || t[0] == "comment" || t[0] == "obj_info") continue;
     if (t[0] == "format" && t.size() >= 2)
-      format = t[1];
+      h.format = t[1];
     else if (t[0] == "element" && t.size() >= 3) {
-      if (vertex_seen && !in_vertex) after_vertex_elements = true;
       in_vertex = t[1] == "vertex";
       if (in_vertex) {
         if (vertex_seen) throw InputError::at_line(file, l + 1, "second vertex element");
@@ -163,7 +209,7 @@ PointCloud read_ply(const std::filesystem::path& path) {
         double n;
         if (!parse_double(t[2], &n) || n < 0)
           throw InputError::at_line(file, l + 1, "bad vertex count '" + t[2] + "'");
-        vertices = static_cast<std::size_t>(n);
+        h.vertices = static_cast<std::size_t>(n);
       } else if (!vertex_seen) {
         throw InputError::at_line(file, l + 1, "elements before 'vertex' are not supported");
       }
@@ -177,74 +223,68 @@ PointCloud read_ply(const std::filesystem::path& path) {
       props.push_back(f);
     }
   }
-  (void)after_vertex_elements;
-  int ix = -1, iy = -1, iz = -1;
-  for (std::size_t i = 0; i < props.size(); ++i) {
-    if (props[i].name == "x") ix = static_cast<int>(i);
-    if (props[i].name == "y") iy = static_cast<int>(i);
-    if (props[i].name == "z") iz = static_cast<int>(i);
-  }
-  if (!vertex_seen || ix < 0 || iy < 0 || iz < 0)
+  h.layout = layout_of(props);
+  if (!vertex_seen || h.layout.ix < 0 || h.layout.iy < 0 || h.layout.iz < 0)
     throw InputError::in_file(file, "no vertex element with x, y, z properties");
+  return h;
+}
+
+void read_ply_ascii(const std::vector<unsigned char>& data, std::size_t body, long header_lines,
+                    const PlyHeader& h, const std::string& file, PointCloud* c) {
+  std::size_t pos = body;
+  long line = header_lines;
+  const XyzLayout& l = h.layout;
+  while (c->size() < h.vertices) {
+    ++line;
+    if (pos >= data.size())
+      throw InputError::at_line(file, line,
+                                "file ends after " + std::to_string(c->size()) + " of " +
+                                    std::to_string(h.vertices) + " vertices");
+    const auto t = next_row(data, &pos);
+    if (t.empty()) continue;
+    if (t.size() < l.fields.size())
+      throw InputError::at_line(file, line,
+                                "expected " + std::to_string(l.fields.size()) + " values, got " +
+                                    std::to_string(t.size()));
+    double v[3];
+    const int id[3] = {l.ix, l.iy, l.iz};
+    for (int k = 0; k < 3; ++k)
+      if (!parse_double(t[id[k]], &v[k]))
+        throw InputError::at_line(file, line, "bad number '" + t[id[k]] + "'");
+    add_point(c, v[0], v[1], v[2], file, line);
+  }
+}
+
+PointCloud read_ply(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  const std::vector<unsigned char> data = slurp(path);
+  std::vector<std::string> lines;
+  const std::size_t body = header_lines(data, "end_header", file, &lines);
+  const PlyHeader h = parse_ply_header(lines, file);
   PointCloud c;
-  c.points.reserve(vertices);
-  if (format == "ascii") {
-    std::size_t pos = body;
-    long line = static_cast<long>(lines.size());
-    while (c.size() < vertices) {
-      ++line;
-      if (pos >= data.size())
-        throw InputError::at_line(file, line,
-                                  "file ends after " + std::to_string(c.size()) + " of " +
-                                      std::to_string(vertices) + " vertices");
-      std::size_t e = pos;
-      while (e < data.size() && data[e] != '\n') ++e;
-      const auto t = tokens(std::string(data.begin() + pos, data.begin() + e));
-      pos = e + 1;
-      if (t.empty()) continue;
-      if (t.size() < props.size())
-        throw InputError::at_line(file, line,
-                                  "expected " + std::to_string(props.size()) + " values, got " +
-                                      std::to_string(t.size()));
-      double v[3];
-      const int id[3] = {ix, iy, iz};
-      for (int k = 0; k < 3; ++k)
-        if (!parse_double(t[id[k]], &v[k]))
-          throw InputError::at_line(file, line, "bad number '" + t[id[k]] + "'");
-      add_point(&c, v[0], v[1], v[2], file, line);
-    }
-  } else if (format == "binary_little_endian" || format == "binary_big_endian") {
-    const bool big = format == "binary_big_endian";
-    std::size_t stride = 0;
-    std::vector<std::size_t> offset(props.size());
-    for (std::size_t i = 0; i < props.size(); ++i) offset[i] = stride, stride += props[i].size;
-    if (data.size() < body || (data.size() - body) / stride < vertices)
-      throw InputError::at_byte(file, data.size(),
-                                "file ends inside the vertex data (" + std::to_string(vertices) +
-                                    " vertices of " + std::to_string(stride) + " bytes expected)");
-    for (std::size_t n = 0; n < vertices; ++n) {
-      const unsigned char* p = data.data() + body + n * stride;
-      const double x = read_scalar(p + offset[ix], props[ix], big);
-      const double y = read_scalar(p + offset[iy], props[iy], big);
-      const double z = read_scalar(p + offset[iz], props[iz], big);
-      if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z))
-        throw InputError::at_byte(file, body + n * stride, "non-finite coordinate");
-      c.points.emplace_back(x, y, z);
-    }
+  c.points.reserve(h.vertices);
+  if (h.format == "ascii") {
+    read_ply_ascii(data, body, static_cast<long>(lines.size()), h, file, &c);
+  } else if (h.format == "binary_little_endian" || h.format == "binary_big_endian") {
+    read_binary_xyz(data, body, h.vertices, h.layout, h.format == "binary_big_endian", false, file,
+                    "file ends inside the vertex data (" + std::to_string(h.vertices) +
+                        " vertices of " + std::to_string(h.layout.stride) + " bytes expected)",
+                    &c);
   } else {
-    throw InputError::in_file(file, "unsupported PLY format '" + format + "'");
+    throw InputError::in_file(file, "unsupported PLY format '" + h.format + "'");
   }
   return c;
 }
 
-PointCloud read_pcd(const std::filesystem::path& path) {
-  const std::string file = path.string();
-  const std::vector<unsigned char> data = slurp(path);
-  std::vector<std::string> lines;
-  const std::size_t body = header_lines(data, "data", file, &lines);
-  std::vector<Field> fields;
+struct PcdHeader {
+  std::string kind;  // DATA: ascii or binary
   std::size_t points = 0;
-  std::string kind;
+  XyzLayout layout;
+};
+
+PcdHeader parse_pcd_header(const std::vector<std::string>& lines, const std::string& file) {
+  PcdHeader h;
+  std::vector<Field> fields;
   std::vector<std::string> types, sizes, counts;
   for (std::size_t l = 0; l < lines.size(); ++l) {
     auto t = tokens(lines[l]);
@@ -263,76 +303,68 @@ PointCloud read_pcd(const std::filesystem::path& path) {
       double n;
       if (!parse_double(t[0], &n) || n < 0)
         throw InputError::at_line(file, l + 1, "bad POINTS '" + t[0] + "'");
-      points = static_cast<std::size_t>(n);
+      h.points = static_cast<std::size_t>(n);
     } else if (key == "data" && !t.empty())
-      kind = lower(t[0]);
+      h.kind = lower(t[0]);
   }
   if (sizes.size() != fields.size() || types.size() != fields.size())
     throw InputError::in_file(file, "FIELDS, SIZE and TYPE disagree in length");
-  int ix = -1, iy = -1, iz = -1;
-  std::size_t stride = 0;
-  std::vector<std::size_t> offset(fields.size());
-  std::vector<std::size_t> column(fields.size());
-  std::size_t col = 0;
   for (std::size_t i = 0; i < fields.size(); ++i) {
     fields[i].size = std::atoi(sizes[i].c_str());
     fields[i].kind = static_cast<char>(std::tolower(types[i][0]));
     fields[i].count = counts.size() == fields.size() ? std::atoi(counts[i].c_str()) : 1;
     if (fields[i].size != 1 && fields[i].size != 2 && fields[i].size != 4 && fields[i].size != 8)
       throw InputError::in_file(file, "bad SIZE for field '" + fields[i].name + "'");
-    offset[i] = stride;
-    column[i] = col;
-    stride += static_cast<std::size_t>(fields[i].size) * std::max(1, fields[i].count);
-    col += std::max(1, fields[i].count);
-    if (fields[i].name == "x") ix = static_cast<int>(i);
-    if (fields[i].name == "y") iy = static_cast<int>(i);
-    if (fields[i].name == "z") iz = static_cast<int>(i);
   }
-  if (ix < 0 || iy < 0 || iz < 0) throw InputError::in_file(file, "no x, y, z fields");
+  h.layout = layout_of(fields);
+  if (h.layout.ix < 0 || h.layout.iy < 0 || h.layout.iz < 0)
+    throw InputError::in_file(file, "no x, y, z fields");
+  return h;
+}
+
+// PCD ASCII rows; a "nan" coordinate (PCL's invalid point) drops the point.
+void read_pcd_ascii(const std::vector<unsigned char>& data, std::size_t body, long header_lines,
+                    PcdHeader h, const std::string& file, PointCloud* c) {
+  std::size_t pos = body;
+  long line = header_lines;
+  const XyzLayout& l = h.layout;
+  while (pos < data.size() && c->size() < h.points) {
+    ++line;
+    const auto t = next_row(data, &pos);
+    if (t.empty()) continue;
+    if (t.size() < l.columns) throw InputError::at_line(file, line, "too few values");
+    double v[3];
+    const int id[3] = {l.ix, l.iy, l.iz};
+    for (int k = 0; k < 3; ++k) {
+      const std::string& s = t[l.column[id[k]]];
+      if (lower(s) == "nan")
+        v[k] = NAN;
+      else if (!parse_double(s, &v[k]))
+        throw InputError::at_line(file, line, "bad number '" + s + "'");
+    }
+    if (std::isnan(v[0]) || std::isnan(v[1]) || std::isnan(v[2])) {
+      --h.points;
+      continue;
+    }
+    add_point(c, v[0], v[1], v[2], file, line);
+  }
+}
+
+PointCloud read_pcd(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  const std::vector<unsigned char> data = slurp(path);
+  std::vector<std::string> lines;
+  const std::size_t body = header_lines(data, "data", file, &lines);
+  const PcdHeader h = parse_pcd_header(lines, file);
   PointCloud c;
-  c.points.reserve(points);
-  if (kind == "ascii") {
-    std::size_t pos = body;
-    long line = static_cast<long>(lines.size());
-    while (pos < data.size() && c.size() < points) {
-      ++line;
-      std::size_t e = pos;
-      while (e < data.size() && data[e] != '\n') ++e;
-      const auto t = tokens(std::string(data.begin() + pos, data.begin() + e));
-      pos = e + 1;
-      if (t.empty()) continue;
-      if (t.size() < col) throw InputError::at_line(file, line, "too few values");
-      double v[3];
-      const int id[3] = {ix, iy, iz};
-      for (int k = 0; k < 3; ++k) {
-        const std::string& s = t[column[id[k]]];
-        if (lower(s) == "nan")
-          v[k] = NAN;  // PCL marks invalid points with NaN: skipped
-        else if (!parse_double(s, &v[k]))
-          throw InputError::at_line(file, line, "bad number '" + s + "'");
-      }
-      if (std::isnan(v[0]) || std::isnan(v[1]) || std::isnan(v[2])) {
-        --points;
-        continue;
-      }
-      add_point(&c, v[0], v[1], v[2], file, line);
-    }
-  } else if (kind == "binary") {
-    if (data.size() < body || (data.size() - body) / stride < points)
-      throw InputError::at_byte(file, data.size(), "file ends inside the point data");
-    for (std::size_t n = 0; n < points; ++n) {
-      const unsigned char* p = data.data() + body + n * stride;
-      const double x = read_scalar(p + offset[ix], fields[ix], false);
-      const double y = read_scalar(p + offset[iy], fields[iy], false);
-      const double z = read_scalar(p + offset[iz], fields[iz], false);
-      if (std::isnan(x) || std::isnan(y) || std::isnan(z)) continue;
-      if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z))
-        throw InputError::at_byte(file, body + n * stride, "non-finite coordinate");
-      c.points.emplace_back(x, y, z);
-    }
-  } else {
-    throw InputError::in_file(file, "unsupported PCD DATA '" + kind + "' (ascii or binary)");
-  }
+  c.points.reserve(h.points);
+  if (h.kind == "ascii")
+    read_pcd_ascii(data, body, static_cast<long>(lines.size()), h, file, &c);
+  else if (h.kind == "binary")
+    read_binary_xyz(data, body, h.points, h.layout, false, true, file,
+                    "file ends inside the point data", &c);
+  else
+    throw InputError::in_file(file, "unsupported PCD DATA '" + h.kind + "' (ascii or binary)");
   return c;
 }
 
