@@ -25,6 +25,64 @@ double clamp_round(double v, double lo, double hi, double step) {
   return std::clamp(std::round(v / step) * step, lo, hi);
 }
 
+// Replaces the setting `key` (or appends it).
+void set(std::vector<DerivedSetting>& s, const std::string& key, const std::string& value,
+         const std::string& reason) {
+  for (DerivedSetting& d : s)
+    if (d.key == key) {
+      d = {key, value, reason};
+      return;
+    }
+  s.push_back({key, value, reason});
+}
+
+// A narrow strip (is_narrow_strip): every line covers less seabed along track than a quarter
+// swath. Its pairs overlap in a band one swath long and centimetres to decimetres wide, so the
+// along-strip position and yaw are not observable; what the pair measures is the vertical
+// offset (and the cross-strip position). Off everywhere else: none of these rules changes a
+// survey whose lines are longer than a quarter swath.
+void apply_strip_rules(const SurveyGeometry& g, double voxel, std::vector<DerivedSetting>& s) {
+  const std::string strip = "narrow strip: a line covers " + num(g.footprint_along) +
+                            " m along track, under a quarter of the " + num(g.swath_width) +
+                            " m swath; ";
+  const double w = g.swath_width;
+  set(s, "overlap.cell_size", num(clamp_round(w / 40, 0.05, 8.0, 0.05)),
+      strip + "swath / 40 puts 40 cells along the strip, twice overlap.min_shared_cells (20)");
+  set(s, "registration.min_overlap_extent", num(clamp_round(w / 4, 0.1, 100.0, 0.1)),
+      strip +
+          "an overlap narrower than a quarter swath holds its short-axis translation and yaw at "
+          "the prediction");
+  const double patch = clamp_round(w / 16, 0.05, 4.0, 0.05);
+  set(s, "registration.surface_voxel", num(patch),
+      strip +
+          "swath / 16: a local surface spans many beams across the strip (the automatic "
+          "edge assumes soundings spread in both directions)");
+  set(s, "registration.surface_support_floor", num(patch / 2),
+      strip + "half the surface_voxel: a patch of stacked ping lines accepts points beside it");
+  set(s, "registration.degeneracy_ratio", "0.01",
+      strip +
+          "one seabed profile: a direction with under 1 % of the strongest information is held");
+  set(s, "validation.basin_offset", num(clamp_round(g.footprint_along / 2, 0.05, 2.0, 0.05)),
+      strip + "the basin test restarts within the strip (half its along-track extent)");
+  set(s, "validation.basin_covariance", "false",
+      strip +
+          "along the strip nothing returns to a basin by design (held); the chi2 basin test "
+          "under the registration's covariance judges the pair");
+  if (g.vehicle_depth < 1.0) {
+    // A surface vessel: its vertical reference is the water surface, and passes over a strip
+    // are usually separated in time (here the survey spans time_span).
+    constexpr double kTidePerHour = 1.0;  // [m/h] upper end of tide rates
+    set(s, "odometry.sigma_z_per_hour", num(kTidePerHour),
+        strip + "surface vessel (navigation depth " + num(g.vehicle_depth) +
+            " m): passes differ by the tide, up to ~1 m/h");
+    const double tide = std::min(3.0, 3 * kTidePerHour * g.time_span / 3600.0);
+    set(s, "registration.max_correspondence_distance",
+        num(std::max(4 * voxel, std::round(tide * 20) / 20)),
+        strip + "max(4 x voxel, 3 x the tide over the survey's " + num(g.time_span / 60) +
+            " min, at most 3 m): partners across the vertical offset between passes");
+  }
+}
+
 }  // namespace
 
 SurveyGeometry measure_survey(const Survey& survey) {
@@ -34,15 +92,20 @@ SurveyGeometry measure_survey(const Survey& survey) {
   if (survey.pings.empty() || survey.nav.empty()) return g;
   // At most ~4000 pings evenly spread: the medians settle long before that.
   const std::size_t stride = std::max<std::size_t>(1, survey.pings.size() / 4000);
-  std::vector<double> width, spacing, range, water, noise;
+  std::vector<double> width, spacing, range, water, noise, along_spread;
   std::vector<std::pair<double, double>> xd;  // (across, depth) of one ping
   for (std::size_t i = 0; i < survey.pings.size(); i += stride) {
     const Ping& p = survey.pings[i];
     xd.clear();
+    float along_lo = INFINITY, along_hi = -INFINITY;
     for (const Beam& b : p.beams)
-      if (b.flag == 0 && std::isfinite(b.across) && std::isfinite(b.depth))
+      if (b.flag == 0 && std::isfinite(b.across) && std::isfinite(b.depth)) {
         xd.emplace_back(b.across, b.depth);
+        if (std::isfinite(b.along))
+          along_lo = std::min(along_lo, b.along), along_hi = std::max(along_hi, b.along);
+      }
     if (xd.size() < 8) continue;
+    along_spread.push_back(along_hi >= along_lo ? along_hi - along_lo : 0.0);
     std::sort(xd.begin(), xd.end());
     const double w = xd.back().first - xd.front().first;
     width.push_back(w);
@@ -66,6 +129,13 @@ SurveyGeometry measure_survey(const Survey& survey) {
   g.range = median(range);
   g.water_depth = water.empty() ? g.range : median(water);
   g.depth_noise = median(noise);
+  g.ping_along_spread = median(along_spread);
+  g.time_span = survey.pings.back().time - survey.pings.front().time;
+  std::vector<double> depth;
+  for (std::size_t i = 0; i < survey.nav.size();
+       i += std::max<std::size_t>(1, survey.nav.size() / 4000))
+    depth.push_back(survey.nav[i].depth);
+  g.vehicle_depth = median(depth);
   // Along track: distance between consecutive pings; straight runs end where the heading
   // has turned 25 deg from the run's start.
   std::vector<double> step, runs;
@@ -98,7 +168,12 @@ SurveyGeometry measure_survey(const Survey& survey) {
   for (double r : runs)
     if (r > 2 * g.swath_width) long_runs.push_back(r);
   g.line_length = long_runs.empty() ? median(runs) : median(long_runs);
+  g.footprint_along = g.line_length + g.ping_along_spread;
   return g;
+}
+
+bool is_narrow_strip(const SurveyGeometry& g) {
+  return g.swath_width > 0 && g.footprint_along < g.swath_width / 4;
 }
 
 std::vector<DerivedSetting> derive_settings(const SurveyGeometry& g) {
@@ -148,6 +223,7 @@ std::vector<DerivedSetting> derive_settings(const SurveyGeometry& g) {
   s.push_back({"validation.basin_offset", "2",
                "restarts 2 m away probe the flat directions of the registration's minimum"});
   s.push_back({"validation.loop_consistency_chi2", "40", "as the presets (docs/results.md)"});
+  if (is_narrow_strip(g)) apply_strip_rules(g, voxel, s);
   return s;
 }
 
@@ -163,7 +239,9 @@ std::string as_comment(const SurveyGeometry& g, const std::vector<DerivedSetting
     << " soundings; swath " << num(g.swath_width) << " m, spacing across " << num(g.across_spacing)
     << " m / along " << num(g.along_spacing) << " m, range " << num(g.range) << " m, water depth "
     << num(g.water_depth) << " m, depth noise " << num(g.depth_noise) << " m, lines "
-    << num(g.line_length) << " m\n";
+    << num(g.line_length) << " m, footprint along track " << num(g.footprint_along)
+    << " m, vehicle depth " << num(g.vehicle_depth) << " m, time span " << num(g.time_span) << " s"
+    << (is_narrow_strip(g) ? " (narrow strip)" : "") << "\n";
   for (const DerivedSetting& d : settings)
     s << "#   " << d.key << " = " << d.value << "  (" << d.reason << ")\n";
   return s.str();

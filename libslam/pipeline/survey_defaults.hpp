@@ -21,7 +21,16 @@ struct SurveyGeometry {
   double depth_noise = 0;   ///< [m] robust 1-sigma of the across-track second difference / sqrt(6)
   double line_length = 0;   ///< [m] median length of the straight runs between turns
   double track_length = 0;  ///< [m] whole survey, pings only
+  double ping_along_spread = 0;  ///< [m] along-track extent of one ping's valid soundings
+  double footprint_along = 0;  ///< [m] line_length + ping_along_spread: a line's seabed along track
+  double vehicle_depth = 0;    ///< [m] median navigation depth (0 for a surface vessel)
+  double time_span = 0;        ///< [s] first to last ping
 };
+
+/// A footprint is a narrow strip when a line covers less seabed along track than a quarter
+/// of the swath width across it (a moored or drifting vessel, a patch test line): overlap,
+/// registration and validation then follow the strip rules (docs/configuration.md).
+bool is_narrow_strip(const SurveyGeometry& geometry);
 
 SurveyGeometry measure_survey(const Survey& survey);
 

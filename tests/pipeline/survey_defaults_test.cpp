@@ -70,6 +70,49 @@ TEST(SurveyGeometry, DerivedSettingsAreValidConfigurationAndScaleWithTheSurvey) 
   EXPECT_NE(as_comment(g, s).find("registration.voxel_size = "), std::string::npos);
 }
 
+// The strip rules (docs/configuration.md, "Derived from the survey"): on for a footprint that
+// covers less seabed along track than a quarter swath, off for every other survey.
+TEST(SurveyGeometry, StripRulesOnlyForNarrowFootprints) {
+  const SurveyGeometry pockmarks = measure_survey(small("pockmarks", 2).survey);
+  EXPECT_FALSE(is_narrow_strip(pockmarks));
+  EXPECT_GT(pockmarks.footprint_along, pockmarks.line_length);
+  EXPECT_NEAR(pockmarks.vehicle_depth, 40, 1);  // the AUV
+  for (const DerivedSetting& d : derive_settings(pockmarks)) {
+    EXPECT_EQ(d.reason.find("narrow strip"), std::string::npos) << d.key;
+    EXPECT_NE(d.key, "registration.min_overlap_extent");
+  }
+  // A moored vessel's two passes (the Ostend pair: swath 15.7 m, lines 7 mm, pings' along
+  // spread 0.58 m, passes 30 min apart).
+  SurveyGeometry strip = pockmarks;
+  strip.swath_width = 15.7, strip.across_spacing = 0.031, strip.along_spacing = 0.0015;
+  strip.line_length = 0.007, strip.ping_along_spread = 0.58, strip.footprint_along = 0.587;
+  strip.vehicle_depth = 0, strip.time_span = 1800;
+  ASSERT_TRUE(is_narrow_strip(strip));
+  std::map<std::string, std::string> v;
+  for (const DerivedSetting& d : derive_settings(strip)) {
+    EXPECT_TRUE(v.emplace(d.key, d.value).second) << "given twice: " << d.key;
+    if (d.reason.find("narrow strip") != std::string::npos) {
+      EXPECT_FALSE(d.value.empty()) << d.key;
+    }
+  }
+  const PipelineConfig cfg = load_pipeline_config("", as_overrides(derive_settings(strip)));
+  EXPECT_NEAR(cfg.overlap.cell_size, 15.7 / 40, 0.03);  // 40 cells along the strip
+  EXPECT_NEAR(cfg.registration.min_overlap_extent, 15.7 / 4, 0.1);
+  EXPECT_NEAR(cfg.registration.surface_voxel, 1.0, 1e-9);
+  EXPECT_NEAR(cfg.registration.surface_support_floor, 0.5, 1e-9);
+  EXPECT_FALSE(cfg.validation.basin_covariance);
+  EXPECT_NEAR(cfg.validation.basin_offset, 0.3, 1e-9);  // half the 0.587 m along track
+  // Surface vessel: the tide (1 m/h) in the odometry and in the correspondence distance
+  // (3 x 1 m/h x 0.5 h).
+  EXPECT_DOUBLE_EQ(cfg.odometry.sigma_z_per_hour, 1.0);
+  EXPECT_NEAR(cfg.registration.max_correspondence_distance, 1.5, 1e-9);
+  // The same strip from an AUV (pressure depth): no tide terms.
+  strip.vehicle_depth = 30;
+  const PipelineConfig auv = load_pipeline_config("", as_overrides(derive_settings(strip)));
+  EXPECT_DOUBLE_EQ(auv.odometry.sigma_z_per_hour, 0.0);
+  EXPECT_NEAR(auv.registration.max_correspondence_distance, 4 * auv.registration.voxel_size, 1e-9);
+}
+
 // End to end with the derived settings on a random scene the settings were not developed
 // on: the navigation must come out closer to the truth than dead reckoning.
 TEST(SurveyGeometry, DerivedConfigurationBeatsDeadReckoningOnARandomScene) {
