@@ -160,9 +160,27 @@ Check check_basin(PreparedCloud& target, PreparedCloud& source, const Eigen::Iso
 
 PoseGraphEdge registration_edge(int target, int source, const RegistrationResult& reg,
                                 const ValidationConfig& c) {
-  const Matrix6d cov_left = factor_covariance(reg, c);
+  Matrix6d cov_left = factor_covariance(reg, c);
+  // A 4-DOF registration holds roll and pitch at the guess: their variance (rows 3 and 4,
+  // uncorrelated with the rest) is a placeholder. Carried through the adjoint it reaches
+  // x, y, z over the lever of the relative translation ([t]x dphi: 0.11 m and 1.9 rad give
+  // 0.2 m in z) and, once a 4-DOF graph marginalises roll and pitch, dilutes the pair's
+  // vertical information. A strip pair has nothing but that information, so there the
+  // placeholder bypasses the transport. Other pairs keep the transport as it was: their
+  // vertical is pinned by the odometry, and bypassing it there moved the simulated surveys'
+  // nav ATE by under 1 mm but one random survey across the solution check's threshold
+  // (docs/results.md, "Real overlapping passes").
+  const bool unestimated_rp = reg.roll_pitch_held && reg.strip_degenerate &&
+                              cov_left.block<2, 3>(3, 0).isZero(0) &&
+                              cov_left.block<2, 1>(3, 5).isZero(0) && cov_left(3, 4) == 0;
+  const Vector6d placeholder = cov_left.diagonal();
+  if (unestimated_rp) cov_left(3, 3) = cov_left(4, 4) = 0;
   const Matrix6d A = adjoint_inverse(reg.T_target_source);
-  const Matrix6d cov_right = A * cov_left * A.transpose();
+  Matrix6d cov_right = A * cov_left * A.transpose();
+  if (unestimated_rp) {
+    cov_right(3, 3) += placeholder(3);
+    cov_right(4, 4) += placeholder(4);
+  }
   PoseGraphEdge e;
   e.from = target;
   e.to = source;

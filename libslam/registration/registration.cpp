@@ -168,6 +168,7 @@ RegistrationResult register_prepared(PreparedCloud& target, PreparedCloud& sourc
   const auto t0 = std::chrono::steady_clock::now();
   auto finish = [&](RegistrationResult r) {
     r.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    r.roll_pitch_held = settings.four_dof;
     if (!r.converged && r.failure.empty()) r.failure = "did not converge";
     return r;
   };

@@ -149,6 +149,9 @@ struct RegistrationResult {
   /// overlap_width < min_overlap_extent: translation along the short axis and yaw were held
   /// at the guess (they are among degenerate_directions).
   bool strip_degenerate = false;
+  /// Estimated with four_dof: roll and pitch were held at the guess, and their covariance
+  /// (rows 3 and 4, uncorrelated) is a placeholder, not a measurement.
+  bool roll_pitch_held = false;
   std::string failure;            ///< empty on success, else why it failed (human text)
   double time_s = 0;              ///< [s] wall time (see register_clouds / register_prepared)
   double residual_variance = 0;   ///< variance that scaled the covariance (model units^2)

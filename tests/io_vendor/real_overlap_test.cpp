@@ -2,8 +2,10 @@
 // in Ostend harbour, 30 minutes apart; independent reading: the second pass is deeper by
 // +0.337 m, SD 0.037 m, and no horizontal shift is visible). `bathyslam run --survey` on the
 // folder must find the overlap, estimate the vertical offset, leave the horizontal position
-// alone and bring the map's consistency down to the sounding noise.
+// alone and bring the map's consistency down to the sounding noise, all with the configuration
+// `run` derives from the survey (no --config, no --set).
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -14,15 +16,6 @@ namespace {
 using io_vendor_test::CliResult;
 using io_vendor_test::run_cli;
 using io_vendor_test::TempDir;
-
-// The survey-dependent keys for this pair, over the configuration `run` derives from the
-// survey (docs/configuration.md, "Small and narrow overlaps"), until the derivation gives them.
-const char* kStripKeys =
-    " --set registration.four_dof=true registration.surface_voxel=1.0"
-    " registration.degeneracy_ratio=1e-2 validation.basin_offset=0.25"
-    " registration.min_overlap_extent=5 registration.surface_support_floor=0.5"
-    " odometry.sigma_z_per_hour=5 registration.voxel_size=0"
-    " registration.max_correspondence_distance=2.0 validation.basin_covariance=false";
 
 std::string slurp_text(const std::filesystem::path& p) {
   std::ifstream in(p);
@@ -47,6 +40,43 @@ double optimized_consistency(const std::string& json) {
   return std::stod(m[1]);
 }
 
+struct Sounding {
+  int submap;
+  double x, y, z;
+};
+
+std::vector<Sounding> read_soundings(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::string line;
+  std::getline(in, line);  // header: submap,x,y,z,thu,tvu
+  std::vector<Sounding> out;
+  while (std::getline(in, line)) {
+    Sounding s{};
+    if (std::sscanf(line.c_str(), "%d,%lf,%lf,%lf", &s.submap, &s.x, &s.y, &s.z) == 4)
+      out.push_back(s);
+  }
+  return out;
+}
+
+/// Height of each pass-2 sounding above its horizontally nearest pass-1 sounding (within
+/// 0.25 m): mean and RMS. Truth-free and independent of the consistency metric's grid.
+std::pair<double, double> vertical_misfit(const std::vector<Sounding>& s) {
+  double sum = 0, ss = 0;
+  int n = 0;
+  for (const Sounding& p : s) {
+    if (p.submap != 1) continue;
+    double best = 0.25 * 0.25, dz = NAN;
+    for (const Sounding& q : s)
+      if (q.submap == 0) {
+        const double d2 = (p.x - q.x) * (p.x - q.x) + (p.y - q.y) * (p.y - q.y);
+        if (d2 < best) best = d2, dz = p.z - q.z;
+      }
+    if (std::isfinite(dz)) sum += dz, ss += dz * dz, ++n;
+  }
+  if (n == 0) return {NAN, NAN};
+  return {sum / n, std::sqrt(ss / n)};
+}
+
 double dr_consistency(const std::string& json) {
   const std::regex re("\"dead_reckoning\": \\{\\s*\"consistency_rms\": ([0-9.]+)");
   std::smatch m;
@@ -58,9 +88,12 @@ TEST(RealOverlap, OstendPassesGetTheirTideOffsetAndNoHorizontalShift) {
   REQUIRE_SAMPLE(dir, "kongsberg-kmall/ostend_os03_overlap");
   TempDir tmp;
   const auto out = tmp.path / "run";
-  const CliResult r =
-      run_cli("run --survey " + dir.string() + kStripKeys + " --out " + out.string());
+  // No --config, no --set: the settings are derived from the survey, which `run` says is a
+  // narrow strip.
+  const CliResult r = run_cli("run --survey " + dir.string() + " --out " + out.string());
   ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("(narrow strip)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("registration.min_overlap_extent = "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("2 submaps, 1 overlapping pairs, 1 registrations accepted"),
             std::string::npos)
       << r.out;
@@ -72,15 +105,20 @@ TEST(RealOverlap, OstendPassesGetTheirTideOffsetAndNoHorizontalShift) {
   const double dx1 = submap_value(json, 1, "dx"), dy1 = submap_value(json, 1, "dy");
   ASSERT_TRUE(std::isfinite(dz1) && std::isfinite(dx1) && std::isfinite(dy1)) << json;
   EXPECT_NEAR(dz0, 0.0, 1e-9);           // the gauge
-  EXPECT_NEAR(dz1 - dz0, 0.337, 0.05);   // second pass deeper: raised by the tide step
+  EXPECT_NEAR(dz1 - dz0, 0.34, 0.05);    // second pass deeper: raised by the tide step
   EXPECT_LT(std::hypot(dx1, dy1), 0.3);  // no horizontal shift
-  // Issue 19 asks <= 0.1 m; measured 0.110 (dead reckoning 0.325): the point metric's floor
-  // on this pair is set by the ping lines of the two passes lying up to ~0.15 m apart along
-  // the strip (a pure 0.337 m shift leaves the same). Guarded at 0.13 until the metric or
-  // the evaluation cell follows the sounding spacing.
-  EXPECT_LE(optimized_consistency(json), 0.13) << json;
+  // Issue 19 asks <= 0.1 m; not reached: measured 0.110 (dead reckoning 0.325). The point
+  // metric's floor on this pair is the ~0.11 m (median) between the two passes' ping lines
+  // along the strip, which the data cannot observe (a pure +0.337 m shift gives 0.109 too);
+  // the same metric between the even and odd pings of one pass is 0.044 m (docs/results.md,
+  // "Real overlapping passes").
+  EXPECT_LE(optimized_consistency(json), 0.12) << json;
   EXPECT_LT(optimized_consistency(json), 0.4 * dr_consistency(json)) << json;
   EXPECT_NE(r.out.find("1: +0.3"), std::string::npos) << r.out;  // printed in the summary
+  // The vertical step itself is gone: pass 2 over its nearest pass-1 sounding, written map.
+  const auto [mean, rms] = vertical_misfit(read_soundings(out / "soundings.csv"));
+  EXPECT_LT(std::abs(mean), 0.05);  // measured -0.026 m (dead reckoning -0.353 m)
+  EXPECT_LT(rms, 0.1);              // measured 0.080 m (dead reckoning 0.361 m)
 }
 
 }  // namespace

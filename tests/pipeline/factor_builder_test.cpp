@@ -6,6 +6,7 @@
 
 #include <random>
 
+#include "posegraph/information.hpp"
 #include "posegraph/pose_graph.hpp"
 
 namespace slam {
@@ -95,6 +96,27 @@ TEST(RegistrationEdge, InformationIsTheTransportedCovariance) {
     const double expected = d.dot(info_left * d);
     EXPECT_NEAR(edge_chi2(g, g.edges[0]), expected, 0.02 * expected + 1e-9) << "trial " << trial;
   }
+}
+
+// A 4-DOF registration's roll and pitch are held at the guess; on a strip pair their large
+// placeholder variance must not reach z over the lever of the relative translation when the
+// 4-DOF graph marginalises them (it did: the Ostend pair 0.11 m apart lost a sixth of its
+// vertical offset to the odometry, docs/results.md "Real overlapping passes").
+TEST(RegistrationEdge, HeldRollAndPitchDoNotDiluteTheVerticalOffset) {
+  const Eigen::Isometry3d T = make_pose(35, -12, 1.5, 0, 0, 0.7);
+  RegistrationResult r = good_result(T);
+  r.covariance(3, 3) = r.covariance(4, 4) = 3.7;  // [rad^2] degenerate_variance / lever^2
+  ValidationConfig c;
+  c.min_sigma_xy = c.min_sigma_z = c.min_sigma_rot = 0;
+  auto z_variance = [&](const RegistrationResult& reg) {
+    return four_dof_information(registration_edge(0, 1, reg, c).information).inverse()(2, 2);
+  };
+  r.roll_pitch_held = r.strip_degenerate = true;
+  EXPECT_NEAR(z_variance(r), 0.02 * 0.02, 1e-9);  // z is unchanged by a yaw-only transport
+  r.roll_pitch_held = false;                      // as if measured: transported, and it leaks
+  EXPECT_GT(z_variance(r), 100.0);
+  r.roll_pitch_held = true, r.strip_degenerate = false;  // not a strip pair: as before
+  EXPECT_GT(z_variance(r), 100.0);
 }
 
 }  // namespace
