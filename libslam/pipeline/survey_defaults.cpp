@@ -83,6 +83,41 @@ void apply_strip_rules(const SurveyGeometry& g, double voxel, std::vector<Derive
   }
 }
 
+// Along track: distance between consecutive pings (along_spacing, track_length) and the
+// straight runs (line_length); a run ends where the heading has turned 25 deg from its start.
+void measure_track(const Survey& survey, SurveyGeometry& g) {
+  std::vector<double> step, runs;
+  double run = 0, run_heading = 0;
+  bool have_prev = false;
+  NavSample prev;
+  for (const Ping& p : survey.pings) {
+    if (p.time < survey.nav.front().time || p.time > survey.nav.back().time) continue;
+    const NavSample n = interpolate_nav(survey.nav, p.time);
+    if (have_prev) {
+      const double ds = std::hypot(n.x - prev.x, n.y - prev.y);
+      step.push_back(ds);
+      g.track_length += ds;
+      const double turn = std::abs(std::remainder(n.heading_deg - run_heading, 360.0));
+      if (turn > 25 || p.time - prev.time > 10) {
+        if (run > 0) runs.push_back(run);
+        run = 0, run_heading = n.heading_deg;
+      } else {
+        run += ds;
+      }
+    } else {
+      run_heading = n.heading_deg;
+    }
+    prev = n, have_prev = true;
+  }
+  if (run > 0) runs.push_back(run);
+  g.along_spacing = median(step);
+  // The median of runs longer than two swath widths (turns and transits are short).
+  std::vector<double> long_runs;
+  for (double r : runs)
+    if (r > 2 * g.swath_width) long_runs.push_back(r);
+  g.line_length = long_runs.empty() ? median(runs) : median(long_runs);
+}
+
 }  // namespace
 
 SurveyGeometry measure_survey(const Survey& survey) {
@@ -136,38 +171,7 @@ SurveyGeometry measure_survey(const Survey& survey) {
        i += std::max<std::size_t>(1, survey.nav.size() / 4000))
     depth.push_back(survey.nav[i].depth);
   g.vehicle_depth = median(depth);
-  // Along track: distance between consecutive pings; straight runs end where the heading
-  // has turned 25 deg from the run's start.
-  std::vector<double> step, runs;
-  double run = 0, run_heading = 0;
-  bool have_prev = false;
-  NavSample prev;
-  for (const Ping& p : survey.pings) {
-    if (p.time < survey.nav.front().time || p.time > survey.nav.back().time) continue;
-    const NavSample n = interpolate_nav(survey.nav, p.time);
-    if (have_prev) {
-      const double ds = std::hypot(n.x - prev.x, n.y - prev.y);
-      step.push_back(ds);
-      g.track_length += ds;
-      const double turn = std::abs(std::remainder(n.heading_deg - run_heading, 360.0));
-      if (turn > 25 || p.time - prev.time > 10) {
-        if (run > 0) runs.push_back(run);
-        run = 0, run_heading = n.heading_deg;
-      } else {
-        run += ds;
-      }
-    } else {
-      run_heading = n.heading_deg;
-    }
-    prev = n, have_prev = true;
-  }
-  if (run > 0) runs.push_back(run);
-  g.along_spacing = median(step);
-  // The median of runs longer than two swath widths (turns and transits are short).
-  std::vector<double> long_runs;
-  for (double r : runs)
-    if (r > 2 * g.swath_width) long_runs.push_back(r);
-  g.line_length = long_runs.empty() ? median(runs) : median(long_runs);
+  measure_track(survey, g);
   g.footprint_along = g.line_length + g.ping_along_spread;
   return g;
 }
