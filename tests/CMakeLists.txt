@@ -37,6 +37,16 @@ endif()
 # Include direction in libslam/ (scripts/check_layers.sh, docs/architecture.md "Layers"):
 # an upward or sideways include fails the suite.
 add_test(NAME include_layers COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_layers.sh)
+# Function length in libslam/ (scripts/check_function_length.py): a function over 80 lines
+# fails the suite unless scripts/long_functions.txt lists it with its reason.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME function_length
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_function_length.py)
+else()
+  message(WARNING "python3 not found: the function_length test is not registered "
+                  "(scripts/deps.sh --tests installs it)")
+endif()
 
 # The QC report in a real browser: a small pockmarks survey simulated and run, its
 # report.html drawn again by `bathyslam report` (byte-identical), then opened in headless

@@ -44,10 +44,12 @@ long UncertaintyGrid::cell_of(double x, double y) const {
          static_cast<long>(std::min<double>(c, width - 1));
 }
 
-UncertaintyGrid grid_with_uncertainty(const std::vector<std::vector<Eigen::Vector3d>>& maps,
-                                      const std::vector<SoundingUncertainty>& unc, double cell,
-                                      double gate) {
-  UncertaintyGrid g;
+namespace {
+
+// The grid's extent and size from the soundings; false (g.refused set if too large) if there
+// is no grid to fill.
+bool frame_grid(const std::vector<std::vector<Eigen::Vector3d>>& maps, double cell,
+                UncertaintyGrid& g) {
   g.cell_size = cell;
   double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
   for (const auto& m : maps)
@@ -55,7 +57,7 @@ UncertaintyGrid grid_with_uncertainty(const std::vector<std::vector<Eigen::Vecto
       xmin = std::min(xmin, p.x()), xmax = std::max(xmax, p.x());
       ymin = std::min(ymin, p.y()), ymax = std::max(ymax, p.y());
     }
-  if (xmin > xmax || !(cell > 0)) return g;
+  if (xmin > xmax || !(cell > 0)) return false;
   g.x_min = std::floor(xmin / cell) * cell;
   g.y_max = std::ceil(ymax / cell) * cell;
   const double w = std::floor((xmax - g.x_min) / cell) + 1,
@@ -63,7 +65,7 @@ UncertaintyGrid grid_with_uncertainty(const std::vector<std::vector<Eigen::Vecto
   if (!(w * h <= kMaxDemCells)) {  // dem.tif's writer reports the same grid as the error
     g.refused = "grid of " + fixed(w, 0) + " x " + fixed(h, 0) + " cells exceeds the limit of " +
                 fixed(kMaxDemCells, 0) + " (raise output.dem_cell_size)";
-    return g;
+    return false;
   }
   g.width = static_cast<int>(w), g.height = static_cast<int>(h);
   const std::size_t N = static_cast<std::size_t>(g.width) * static_cast<std::size_t>(g.height);
@@ -71,101 +73,123 @@ UncertaintyGrid grid_with_uncertainty(const std::vector<std::vector<Eigen::Vecto
   g.thu.assign(N, UncertaintyGrid::kNoData), g.stddev.assign(N, UncertaintyGrid::kNoData);
   g.slope.assign(N, UncertaintyGrid::kNoData);
   g.count.assign(N, 0), g.outliers.assign(N, 0), g.order.assign(N, S44Order::kNone);
+  return true;
+}
 
-  // Soundings sorted by cell (counting sort: stable, so the order within a cell is fixed).
-  std::vector<std::uint32_t> start(N + 1, 0);
+// Soundings sorted by cell (counting sort: stable, so the order within a cell is fixed):
+// cell k holds refs[start[k] .. start[k + 1]).
+struct CellIndex {
+  std::vector<std::uint32_t> start;
+  std::vector<Ref> refs;
+};
+
+CellIndex sort_by_cell(const std::vector<std::vector<Eigen::Vector3d>>& maps,
+                       const UncertaintyGrid& g) {
+  const std::size_t N = static_cast<std::size_t>(g.width) * static_cast<std::size_t>(g.height);
+  CellIndex ci;
+  ci.start.assign(N + 1, 0);
   auto cell_of = [&](const Eigen::Vector3d& p) {
-    const int c = std::min(g.width - 1, static_cast<int>((p.x() - g.x_min) / cell));
-    const int r = std::min(g.height - 1, static_cast<int>((g.y_max - p.y()) / cell));
+    const int c = std::min(g.width - 1, static_cast<int>((p.x() - g.x_min) / g.cell_size));
+    const int r = std::min(g.height - 1, static_cast<int>((g.y_max - p.y()) / g.cell_size));
     return static_cast<std::size_t>(r) * g.width + c;
   };
   for (const auto& m : maps)
-    for (const auto& p : m) ++start[cell_of(p) + 1];
-  std::partial_sum(start.begin(), start.end(), start.begin());
-  std::vector<Ref> refs(start.back());
-  {
-    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
-    for (std::uint32_t s = 0; s < maps.size(); ++s)
-      for (std::uint32_t i = 0; i < maps[s].size(); ++i) refs[fill[cell_of(maps[s][i])]++] = {s, i};
-  }
+    for (const auto& p : m) ++ci.start[cell_of(p) + 1];
+  std::partial_sum(ci.start.begin(), ci.start.end(), ci.start.begin());
+  ci.refs.resize(ci.start.back());
+  std::vector<std::uint32_t> fill(ci.start.begin(), ci.start.end() - 1);
+  for (std::uint32_t s = 0; s < maps.size(); ++s)
+    for (std::uint32_t i = 0; i < maps[s].size(); ++i)
+      ci.refs[fill[cell_of(maps[s][i])]++] = {s, i};
+  return ci;
+}
 
-  // Pass 1: gate, weighted mean, and per cell the variance without the slope term plus the
-  // groups that the slope term needs (kept in flat arrays, one run per cell).
-  std::vector<double> var_no_slope(N, 0.0);
-  std::vector<Eigen::Vector2d> centroid_offset(
-      N, Eigen::Vector2d::Zero());  // weighted, from the centre
-  std::vector<std::uint32_t> group_start(N + 1, 0);
+// What pass 1 leaves for pass 2, per cell: the variance without the slope term, the weighted
+// centroid's offset from the cell centre, and the submap groups (one run per cell).
+struct CellEstimates {
+  std::vector<double> var_no_slope;
+  std::vector<Eigen::Vector2d> centroid_offset;
+  std::vector<std::uint32_t> group_start;
   std::vector<Group> groups;
-  std::vector<double> z, dev;
-  for (std::size_t k = 0; k < N; ++k) {
-    group_start[k] = static_cast<std::uint32_t>(groups.size());
-    const std::uint32_t b = start[k], e = start[k + 1];
-    if (b == e) continue;
-    z.clear();
-    for (std::uint32_t j = b; j < e; ++j) z.push_back(-maps[refs[j].submap][refs[j].index].z());
-    std::vector<double> zs = z;
-    const double med = median_of(zs);
-    dev.clear();
-    for (double v : z) dev.push_back(std::abs(v - med));
-    const double spread = 1.4826 * median_of(dev);
-    double W = 0, Wz = 0, Wthu = 0, own = 0;
-    Eigen::Vector2d Wxy(0, 0);
-    int kept = 0;
-    const std::size_t first_group = groups.size();
-    std::uint32_t current = ~0u;
-    for (std::uint32_t j = b; j < e; ++j) {
-      const Ref& r = refs[j];
-      const SoundingUncertainty& u = unc[r.submap];
-      const double v = u.var_z_shared[r.index] + u.var_z_own[r.index];
-      const double zi = z[j - b];
-      if (std::abs(zi - med) > gate * std::sqrt(v + spread * spread)) {
-        ++g.outliers[k];
-        continue;
-      }
-      const double wi = 1.0 / std::max(v, 1e-8);
-      W += wi, Wz += wi * zi, Wthu += wi * u.thu[r.index], ++kept;
-      Wxy += wi * maps[r.submap][r.index].head<2>();
-      own += wi * wi * u.var_z_own[r.index];
-      if (r.submap != current)
-        groups.push_back({}), current = r.submap;  // refs are by submap within a cell
-      Group& gr = groups.back();
-      gr.weight += wi;
-      gr.v_shared += wi * u.var_z_shared[r.index];
-      gr.v_h += wi * u.var_h[r.index];
-    }
-    if (kept == 0) continue;
-    const double mean = Wz / W;
-    double ss = 0;
-    double shared = 0;
-    for (std::size_t q = first_group; q < groups.size(); ++q) {
-      Group& gr = groups[q];
-      gr.v_shared /= gr.weight, gr.v_h /= gr.weight;
-      shared += gr.weight * gr.weight * gr.v_shared;
-      gr.weight /= W;  // from here on: the group's share of the cell's weight
-    }
-    var_no_slope[k] = (own + shared) / (W * W);
-    // Standard deviation of the kept soundings about the estimate.
-    int n_kept = 0;
-    for (std::uint32_t j = b; j < e; ++j) {
-      const Ref& r = refs[j];
-      const SoundingUncertainty& u = unc[r.submap];
-      const double v = u.var_z_shared[r.index] + u.var_z_own[r.index];
-      if (std::abs(z[j - b] - med) > gate * std::sqrt(v + spread * spread)) continue;
-      ss += (z[j - b] - mean) * (z[j - b] - mean), ++n_kept;
-    }
-    g.depth[k] = static_cast<float>(mean);
-    const double xc = g.x_min + (static_cast<double>(k % g.width) + 0.5) * cell;
-    const double yc = g.y_max - (static_cast<double>(k / g.width) + 0.5) * cell;
-    centroid_offset[k] = Wxy / W - Eigen::Vector2d(xc, yc);
-    g.thu[k] = static_cast<float>(Wthu / W);
-    g.stddev[k] = static_cast<float>(std::sqrt(ss / n_kept));
-    g.count[k] = kept;
-  }
-  group_start[N] = static_cast<std::uint32_t>(groups.size());
+};
 
-  // Pass 2: slope from the neighbouring cells (central differences where both exist); the
-  // mean moved from the soundings' centroid to the cell centre along it, and the horizontal
-  // uncertainty of each group through it.
+// Pass 1 for cell k: gate against the median, weighted mean, the groups the slope term needs,
+// standard deviation of the kept soundings.
+void estimate_cell(std::size_t k, const std::vector<std::vector<Eigen::Vector3d>>& maps,
+                   const std::vector<SoundingUncertainty>& unc, const CellIndex& ci, double gate,
+                   UncertaintyGrid& g, CellEstimates& est, std::vector<double>& z,
+                   std::vector<double>& dev) {
+  std::vector<Group>& groups = est.groups;
+  const double cell = g.cell_size;
+  const std::uint32_t b = ci.start[k], e = ci.start[k + 1];
+  if (b == e) return;
+  const std::vector<Ref>& refs = ci.refs;
+  z.clear();
+  for (std::uint32_t j = b; j < e; ++j) z.push_back(-maps[refs[j].submap][refs[j].index].z());
+  std::vector<double> zs = z;
+  const double med = median_of(zs);
+  dev.clear();
+  for (double v : z) dev.push_back(std::abs(v - med));
+  const double spread = 1.4826 * median_of(dev);
+  double W = 0, Wz = 0, Wthu = 0, own = 0;
+  Eigen::Vector2d Wxy(0, 0);
+  int kept = 0;
+  const std::size_t first_group = groups.size();
+  std::uint32_t current = ~0u;
+  for (std::uint32_t j = b; j < e; ++j) {
+    const Ref& r = refs[j];
+    const SoundingUncertainty& u = unc[r.submap];
+    const double v = u.var_z_shared[r.index] + u.var_z_own[r.index];
+    const double zi = z[j - b];
+    if (std::abs(zi - med) > gate * std::sqrt(v + spread * spread)) {
+      ++g.outliers[k];
+      continue;
+    }
+    const double wi = 1.0 / std::max(v, 1e-8);
+    W += wi, Wz += wi * zi, Wthu += wi * u.thu[r.index], ++kept;
+    Wxy += wi * maps[r.submap][r.index].head<2>();
+    own += wi * wi * u.var_z_own[r.index];
+    if (r.submap != current)
+      groups.push_back({}), current = r.submap;  // refs are by submap within a cell
+    Group& gr = groups.back();
+    gr.weight += wi;
+    gr.v_shared += wi * u.var_z_shared[r.index];
+    gr.v_h += wi * u.var_h[r.index];
+  }
+  if (kept == 0) return;
+  const double mean = Wz / W;
+  double ss = 0;
+  double shared = 0;
+  for (std::size_t q = first_group; q < groups.size(); ++q) {
+    Group& gr = groups[q];
+    gr.v_shared /= gr.weight, gr.v_h /= gr.weight;
+    shared += gr.weight * gr.weight * gr.v_shared;
+    gr.weight /= W;  // from here on: the group's share of the cell's weight
+  }
+  est.var_no_slope[k] = (own + shared) / (W * W);
+  // Standard deviation of the kept soundings about the estimate.
+  int n_kept = 0;
+  for (std::uint32_t j = b; j < e; ++j) {
+    const Ref& r = refs[j];
+    const SoundingUncertainty& u = unc[r.submap];
+    const double v = u.var_z_shared[r.index] + u.var_z_own[r.index];
+    if (std::abs(z[j - b] - med) > gate * std::sqrt(v + spread * spread)) continue;
+    ss += (z[j - b] - mean) * (z[j - b] - mean), ++n_kept;
+  }
+  g.depth[k] = static_cast<float>(mean);
+  const double xc = g.x_min + (static_cast<double>(k % g.width) + 0.5) * cell;
+  const double yc = g.y_max - (static_cast<double>(k / g.width) + 0.5) * cell;
+  est.centroid_offset[k] = Wxy / W - Eigen::Vector2d(xc, yc);
+  g.thu[k] = static_cast<float>(Wthu / W);
+  g.stddev[k] = static_cast<float>(std::sqrt(ss / n_kept));
+  g.count[k] = kept;
+}
+
+// Pass 2: slope from the neighbouring cells (central differences where both exist); the
+// mean moved from the soundings' centroid to the cell centre along it, and the horizontal
+// uncertainty of each group through it.
+void apply_slope(const CellEstimates& est, UncertaintyGrid& g) {
+  const double cell = g.cell_size;
   auto at = [&](int r, int c) -> const float* {
     if (r < 0 || c < 0 || r >= g.height || c >= g.width) return nullptr;
     const float* d = &g.depth[static_cast<std::size_t>(r) * g.width + c];
@@ -187,15 +211,37 @@ UncertaintyGrid grid_with_uncertainty(const std::vector<std::vector<Eigen::Vecto
       const double g2 = gx * gx + gy * gy;
       g.slope[k] = static_cast<float>(std::sqrt(g2));
       // gx = d depth / d east; rows run south, so gy = -d depth / d north.
-      corrected[k] = static_cast<float>(g.depth[k] - gx * centroid_offset[k].x() +
-                                        gy * centroid_offset[k].y());
-      double var = var_no_slope[k];
-      for (std::uint32_t q = group_start[k]; q < group_start[k + 1]; ++q)
-        var += groups[q].weight * groups[q].weight * g2 * groups[q].v_h;
+      corrected[k] = static_cast<float>(g.depth[k] - gx * est.centroid_offset[k].x() +
+                                        gy * est.centroid_offset[k].y());
+      double var = est.var_no_slope[k];
+      for (std::uint32_t q = est.group_start[k]; q < est.group_start[k + 1]; ++q)
+        var += est.groups[q].weight * est.groups[q].weight * g2 * est.groups[q].v_h;
       g.uncertainty[k] = static_cast<float>(kVertical95 * std::sqrt(var));
       g.order[k] = best_s44_order(g.depth[k], g.thu[k], g.uncertainty[k]);
     }
   g.depth = std::move(corrected);
+}
+
+}  // namespace
+
+UncertaintyGrid grid_with_uncertainty(const std::vector<std::vector<Eigen::Vector3d>>& maps,
+                                      const std::vector<SoundingUncertainty>& unc, double cell,
+                                      double gate) {
+  UncertaintyGrid g;
+  if (!frame_grid(maps, cell, g)) return g;
+  const CellIndex ci = sort_by_cell(maps, g);
+  const std::size_t N = ci.start.size() - 1;
+  CellEstimates est;
+  est.var_no_slope.assign(N, 0.0);
+  est.centroid_offset.assign(N, Eigen::Vector2d::Zero());
+  est.group_start.assign(N + 1, 0);
+  std::vector<double> z, dev;  // scratch
+  for (std::size_t k = 0; k < N; ++k) {
+    est.group_start[k] = static_cast<std::uint32_t>(est.groups.size());
+    estimate_cell(k, maps, unc, ci, gate, g, est, z, dev);
+  }
+  est.group_start[N] = static_cast<std::uint32_t>(est.groups.size());
+  apply_slope(est, g);
   return g;
 }
 
