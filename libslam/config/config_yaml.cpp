@@ -165,9 +165,11 @@ void fields(V& v, UncertaintyConfig& c) {
   v("sound_speed_sigma", c.sound_speed_sigma);
   v("surface_sound_speed_sigma", c.surface_sound_speed_sigma);
   v("heave_sigma", c.heave_sigma), v("vertical_reference_sigma", c.vertical_reference_sigma);
-  v("water_level_sigma", c.water_level_sigma);
+  v("water_level_sigma", c.water_level_sigma), v("variance_factors", c.variance_factors);
+  v("odometry_from_point_noise", c.odometry_from_point_noise);
+  v("compass_deviation_sigma", c.compass_deviation_sigma);
   v("grid_outlier_gate", c.grid_outlier_gate), v("write_soundings", c.write_soundings);
-  v("write_bag", c.write_bag);
+  v("write_bag", c.write_bag), v("vertical_datum_epsg", c.vertical_datum_epsg);
 }
 template <class V>
 void fields(V& v, PipelineConfig& c) {

@@ -29,6 +29,9 @@ struct Beam {
   float across = 0;  ///< [m] to starboard
   float depth = 0;   ///< [m] below the vehicle reference point
   int flag = 0;      ///< 0 valid, anything else rejected by the sonar / an earlier stage
+  /// [m] the sonar's own 1-sigma detection uncertainty, vertical and horizontal (.kmall
+  /// #MRZ detectionUncertaintyVer_m / Hor_m); 0 when the format does not carry it.
+  float sigma_vertical = 0, sigma_horizontal = 0;
 };
 
 struct Ping {

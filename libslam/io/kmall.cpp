@@ -138,6 +138,10 @@ struct KmallParser {
       b.depth = static_cast<float>(m.f32(o + 96) - z_water);
       b.across = m.f32(o + 100);
       b.along = m.f32(o + 104);
+      // The sonar's detection uncertainty (1 sigma, from its quality factor), where given.
+      const float sv = m.f32(o + 20), sh = m.f32(o + 24);
+      if (std::isfinite(sv) && std::isfinite(sh) && sv > 0 && sh >= 0)
+        b.sigma_vertical = sv, b.sigma_horizontal = sh;
       if (!std::isfinite(b.depth) || !std::isfinite(b.across) || !std::isfinite(b.along))
         b.flag = 2, b.depth = b.across = b.along = 0;
     }

@@ -9,8 +9,8 @@
 namespace slam {
 
 void write_bag(const std::filesystem::path& file, const GridRaster& depth,
-               const GridRaster& uncertainty, const GeoReference& geo,
-               const std::string& abstract) {
+               const GridRaster& uncertainty, const GeoReference& geo, const std::string& abstract,
+               int vertical_epsg) {
   if (!geo.valid)
     throw InputError::in_file(file.string(),
                               "BAG needs a coordinate reference system: the survey "
@@ -55,6 +55,20 @@ void write_bag(const std::filesystem::path& file, const GridRaster& depth,
   char** opts = nullptr;
   opts = CSLSetNameValue(opts, "VAR_ABSTRACT", abstract.c_str());
   opts = CSLSetNameValue(opts, "COMPRESS", "DEFLATE");
+  if (vertical_epsg > 0) {
+    OGRSpatialReference vertical;
+    char* wkt = nullptr;
+    if (vertical.importFromEPSG(vertical_epsg) != OGRERR_NONE || !vertical.IsVertical() ||
+        vertical.exportToWkt(&wkt) != OGRERR_NONE) {
+      CPLFree(wkt);
+      CSLDestroy(opts);
+      GDALClose(src);
+      throw InputError::in_file(file.string(), "EPSG:" + std::to_string(vertical_epsg) +
+                                                   " is not a vertical coordinate system");
+    }
+    opts = CSLSetNameValue(opts, "VAR_VERT_WKT", wkt);
+    CPLFree(wkt);
+  }
   CPLErrorReset();
   GDALDataset* out =
       err == CE_None ? bag->CreateCopy(tmp.c_str(), src, FALSE, opts, nullptr, nullptr) : nullptr;

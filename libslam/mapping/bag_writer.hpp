@@ -16,7 +16,10 @@ constexpr float kBagNoData = 1000000.0f;  ///< the BAG specification's no-data v
 /// `depth` (positive down, its nodata where empty) and `uncertainty` share size and corner.
 /// Throws InputError naming the file if `geo` is not valid or GDAL cannot write it (nothing
 /// is left behind).
+/// `vertical_epsg` is the EPSG code of the elevation's vertical CRS (e.g. 5829, Instantaneous
+/// Water Level height), written as the BAG's vertical reference system; 0: "unknown".
 void write_bag(const std::filesystem::path& file, const GridRaster& depth,
-               const GridRaster& uncertainty, const GeoReference& geo, const std::string& abstract);
+               const GridRaster& uncertainty, const GeoReference& geo, const std::string& abstract,
+               int vertical_epsg = 0);
 
 }  // namespace slam

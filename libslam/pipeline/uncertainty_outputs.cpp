@@ -95,7 +95,8 @@ std::vector<std::string> write_uncertainty_outputs(const fs::path& dir, const Su
     if (survey.geo.valid)
       write_bag(dir / "dem.bag", depth, unc, survey.geo,
                 "bathyslam optimised surface: uncertainty-weighted mean depth per cell, "
-                "uncertainty at 95 % from the pose-graph marginals and the sonar model");
+                "uncertainty at 95 % from the pose-graph marginals and the sonar model",
+                cfg.uncertainty.vertical_datum_epsg);
     else
       warnings.push_back("dem.bag not written: the survey has no georeference (BAG needs a CRS)");
   }
@@ -106,6 +107,13 @@ void uncertainty_json(JsonWriter& j, const UncertaintyResult& u) {
   if (!u.computed) return;
   j.begin_object("uncertainty").value("gauge", "relative to the fixed first submap");
   j.value("time_s", u.time_s, 3).value("message", u.message);
+  const VarianceFactors& f = u.variance_factors;
+  j.begin_object("variance_factors").value("estimated", f.estimated).value("message", f.message);
+  j.value("odometry_xy", f.odometry_xy, 4).value("odometry_yaw", f.odometry_yaw, 4);
+  j.value("loops", f.loops, 4).value("redundancy_odometry_xy", f.redundancy_odometry_xy, 2);
+  j.value("redundancy_odometry_yaw", f.redundancy_odometry_yaw, 2);
+  j.value("redundancy_loops", f.redundancy_loops, 2);
+  j.value("iterations", static_cast<long long>(f.iterations)).end_object();
   map_json(j, "dead_reckoning", u.dr, u.has_truth);
   map_json(j, "optimized", u.optimized, u.has_truth);
   j.begin_array("per_submap");

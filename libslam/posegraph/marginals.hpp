@@ -28,12 +28,50 @@ struct PoseMarginals {
   double time_s = 0;
 };
 
+/// The dead-reckoning error model the odometry edges are given in the covariance problem, in
+/// place of the information the solver used (which may be a pessimistic bound): white errors
+/// per edge growing with its track d, and two errors common to the whole survey that the
+/// solver does not model but that make dead reckoning drift coherently:
+///   x, y per axis: xy_per_sqrt_m^2 d + yaw_per_sqrt_m^2 d^3 / 3 (velocity noise; the lateral
+///     walk of the heading's random walk); yaw: yaw_per_sqrt_m^2 d + 2 yaw_sigma^2;
+///   z, roll, pitch: the edge's own;
+///   a DVL scale error s (sigma scale_sigma): the measured displacement is (1 + s) times the
+///     true one, horizontally;
+///   a heading-dependent compass deviation eps(yaw) = a cos(yaw) + b sin(yaw) (a, b each of
+///     sigma deviation_sigma): an edge's measured yaw change is off by eps(yaw_to) -
+///     eps(yaw_from) and its displacement turned by half of that.
+/// A constant heading bias turns every edge alike and is invisible in relative measurements.
+struct OdometryErrorModel {
+  double scale_sigma = 0;      ///< [-]
+  double deviation_sigma = 0;  ///< [rad] of each of a, b
+  double xy_per_sqrt_m = 0;    ///< [m/sqrt(m)]
+  double yaw_per_sqrt_m = 0;   ///< [rad/sqrt(m)]
+  double yaw_sigma = 0;        ///< [rad] heading noise per node
+  /// [m] per node index i: track from node i to node i + 1 (the odometry edge i -> i + 1);
+  /// other odometry edges, or when missing, use the horizontal distance of the measurement.
+  std::vector<double> track;
+};
+
+/// An odometry edge's covariance over e (6 x 6, x y z rx ry rz) under `model` for its track
+/// d [m] (z, roll, pitch: the edge's own), and the derivative (6 x 3) of its error over the
+/// survey terms (scale, a, b) given the yaws of its nodes [rad].
+Matrix6d odometry_model_covariance(const PoseGraphEdge& edge, double d,
+                                   const OdometryErrorModel& model);
+Eigen::Matrix<double, 6, 3> odometry_model_derivative(const PoseGraphEdge& edge, double yaw_from,
+                                                      double yaw_to);
+/// The track d of an odometry edge from node index a to b under `model` (header above).
+double odometry_model_track(const PoseGraphEdge& edge, int a, int b,
+                            const OdometryErrorModel& model);
+
 /// Covariances of the graph's poses as they are now (call after optimize_pose_graph), for
 /// the enabled edges, with the objective, loss and DOF of `options`. With
 /// `vertical_prior_sigma` > 0 every node also gets an absolute prior on its z at its current
 /// value: the vertical reference the odometry factors do not know of (an AUV's pressure
 /// depth, a ship's water level), which bounds z instead of letting it walk along the chain.
+/// With `odometry` set, the odometry (non-loop) edges follow that model instead of their own
+/// information (the solve is not affected: this is the covariance problem only).
 PoseMarginals pose_marginals(const PoseGraph& graph, const PoseGraphOptions& options,
-                             double vertical_prior_sigma = 0);
+                             double vertical_prior_sigma = 0,
+                             const OdometryErrorModel* odometry = nullptr);
 
 }  // namespace slam

@@ -1,11 +1,63 @@
 #include "uncertainty/sounding_uncertainty.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include "core/error.hpp"
 #include "uncertainty/horizontal_95.hpp"
 
 namespace slam {
+namespace {
+
+// The beams of each ping of a span that carry the sonar's own detection uncertainty (.kmall),
+// sorted across track, to find the beam a sounding came from: the one whose vehicle-frame
+// point is nearest to it (the sounding is that point, up to the centimetres a smoothing
+// filter may have moved it; farther than max_distance counts as not found).
+class DetectionBeams {
+ public:
+  DetectionBeams(const Survey& survey, std::size_t first, std::size_t last)
+      : survey_(survey), first_(first), beams_(last - first + 1), built_(last - first + 1, false) {}
+
+  const Beam* nearest(std::size_t ping, const Eigen::Vector3d& p_vehicle) {
+    const std::size_t k = ping - first_;
+    if (!built_[k]) build(k);
+    const auto& v = beams_[k];
+    if (v.empty()) return nullptr;
+    const auto at =
+        std::lower_bound(v.begin(), v.end(), std::make_pair(p_vehicle.y(), 0),
+                         [](const auto& a, const auto& b) { return a.first < b.first; });
+    const std::ptrdiff_t mid = at - v.begin();
+    const Beam* best = nullptr;
+    double best_d2 = kMaxDistance * kMaxDistance;
+    const auto lo = std::max<std::ptrdiff_t>(0, mid - 3);
+    const auto hi = std::min<std::ptrdiff_t>(static_cast<std::ptrdiff_t>(v.size()), mid + 3);
+    for (std::ptrdiff_t i = lo; i < hi; ++i) {
+      const Beam& b = survey_.pings[ping].beams[v[i].second];
+      const double d2 = (beam_point(b) - p_vehicle).squaredNorm();
+      if (d2 < best_d2) best_d2 = d2, best = &b;
+    }
+    return best;
+  }
+
+ private:
+  static constexpr double kMaxDistance = 0.5;  // [m]
+  void build(std::size_t k) {
+    built_[k] = true;
+    const std::vector<Beam>& beams = survey_.pings[first_ + k].beams;
+    for (std::size_t i = 0; i < beams.size(); ++i)
+      if (beams[i].sigma_vertical > 0)
+        beams_[k].emplace_back(beam_point(beams[i]).y(), static_cast<int>(i));
+    std::sort(beams_[k].begin(), beams_[k].end());
+  }
+  const Survey& survey_;
+  std::size_t first_;
+  std::vector<std::vector<std::pair<double, int>>> beams_;
+  std::vector<bool> built_;
+};
+
+}  // namespace
 
 Eigen::Matrix3d sound_speed_covariance(const Eigen::Vector3d& p, const UncertaintyConfig& c) {
   // Beam in the across-track plane: p = (along, -R sin(theta), -R cos(theta)).
@@ -39,6 +91,10 @@ SoundingUncertainty sounding_uncertainty(const Submap& m, const Survey& survey,
   u.thu.resize(n), u.tvu.resize(n), u.var_z_shared.resize(n), u.var_z_own.resize(n),
       u.var_h.resize(n);
   u.var_h_own.resize(n);
+  DetectionBeams detection(survey, first, last);
+  PointNoiseConfig no_detection_model = sonar;  // along-track and attitude terms only
+  no_detection_model.range_sigma = no_detection_model.range_sigma_rel = 0;
+  no_detection_model.beam_angle_sigma = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const std::size_t k = m.ping_of_point[i];
     if (k < first || k > last)
@@ -51,9 +107,20 @@ SoundingUncertainty sounding_uncertainty(const Submap& m, const Survey& survey,
     Eigen::Vector3d lever = p - T_sv.translation();
     lever.z() = 0;
     // Inside the submap frame: the sounding's own errors and the drift since the anchor.
+    // The sonar's detection part: its own per-beam uncertainty where the format carries it
+    // (vertical, and horizontal across track), else the model's range and beam-angle terms.
+    const Beam* detected = detection.nearest(k, p_vehicle);
+    Eigen::Matrix3d C_sonar;
+    if (detected) {
+      C_sonar = sonar_covariance(p_vehicle, no_detection_model);
+      C_sonar(1, 1) += detected->sigma_horizontal * detected->sigma_horizontal;
+      C_sonar(2, 2) += detected->sigma_vertical * detected->sigma_vertical;
+      ++u.from_detection;
+    } else {
+      C_sonar = sonar_covariance(p_vehicle, sonar);
+    }
     const Eigen::Matrix3d C_own_s =
-        R_sv * (sonar_covariance(p_vehicle, sonar) + sound_speed_covariance(p_vehicle, c)) *
-        R_sv.transpose();
+        R_sv * (C_sonar + sound_speed_covariance(p_vehicle, c)) * R_sv.transpose();
     const Eigen::Matrix3d C_dr_s =
         dead_reckoning_covariance(frames.track_from_anchor[k - first], lever, sonar);
     // The submap's pose: dp = dt + drot x (p_world - t) = [I, -[r]x] delta.

@@ -7,6 +7,8 @@
 //         + (heave, water level on z)
 //   J = [I, -[p - t]x]: the lever arm of yaw (and of roll and pitch, 6-DOF) on the beam.
 // THU is the 95 % radius of C_p's horizontal block, TVU 1.96 sqrt(C_p(z, z)).
+// C_sonar's range and beam-angle terms are replaced by the sonar's own per-beam detection
+// uncertainty where the beam carries one (Beam::sigma_vertical, sigma_horizontal: .kmall).
 #include <Eigen/Geometry>
 #include <vector>
 
@@ -28,6 +30,8 @@ struct SoundingUncertainty {
   std::vector<float> var_z_own;     ///< [m^2] sonar, sound speed, heave
   std::vector<float> var_h;         ///< [m^2] horizontal variance per axis (trace / 2)
   std::vector<float> var_h_own;     ///< [m^2] its sonar-only part
+  /// soundings whose detection uncertainty came from the sonar (.kmall), not the model
+  std::size_t from_detection = 0;
 };
 
 /// Covariance [m^2] of a vehicle-frame sounding p_vehicle (transducer at the origin) from

@@ -130,6 +130,35 @@ Coverage grid_coverage(const UncertaintyGrid& g,
   return c;
 }
 
+// Track along the navigation between consecutive anchors [m].
+std::vector<double> anchor_track(const Survey& survey, const std::vector<Submap>& submaps) {
+  std::vector<double> at(submaps.size(), 0.0);
+  double track = 0;
+  std::size_t nav_i = 1;
+  for (std::size_t s = 0; s < submaps.size(); ++s) {
+    for (; nav_i < survey.nav.size() && survey.nav[nav_i].time <= submaps[s].anchor_time; ++nav_i)
+      track += std::hypot(survey.nav[nav_i].x - survey.nav[nav_i - 1].x,
+                          survey.nav[nav_i].y - survey.nav[nav_i - 1].y);
+    at[s] = track;
+  }
+  return at;
+}
+
+// The odometry's error model for the covariances: the dead reckoning that point_noise states
+// (the vessel's DVL and heading specification) plus the compass deviation.
+OdometryErrorModel odometry_error_model(const Survey& survey, const std::vector<Submap>& submaps,
+                                        const UncertaintyInputs& in) {
+  OdometryErrorModel m;
+  m.scale_sigma = in.sonar.xy_per_m;
+  m.xy_per_sqrt_m = in.sonar.xy_per_sqrt_m;
+  m.yaw_per_sqrt_m = deg2rad(in.sonar.yaw_per_sqrt_m);
+  m.yaw_sigma = deg2rad(in.sonar.yaw_sigma);
+  m.deviation_sigma = deg2rad(in.config.compass_deviation_sigma);
+  const std::vector<double> at = anchor_track(survey, submaps);
+  for (std::size_t s = 0; s + 1 < at.size(); ++s) m.track.push_back(at[s + 1] - at[s]);
+  return m;
+}
+
 void compute_map(MapUncertainty& out, const Survey& survey, const std::vector<Submap>& submaps,
                  const std::vector<Eigen::Isometry3d>& T, const UncertaintyInputs& in) {
   const std::size_t n = submaps.size();
@@ -177,9 +206,21 @@ UncertaintyResult estimate_uncertainty(const Survey& survey, const std::vector<S
   }
   // Pose marginals: dead reckoning is the odometry chain alone; the optimised map the final
   // graph, unless the solution check replaced it by dead reckoning.
+  // The optimised map: the solver's own factor model (the model its estimate assumed), each
+  // group's horizontal covariance inflated by its a-posteriori variance factor where the
+  // solution's residuals say it is too small (posegraph/variance_factors). Dead reckoning:
+  // the odometry chain under the dead-reckoning error model of point_noise (coherent DVL
+  // scale and compass deviation included), which the solver's bound does not describe.
+  // The solved graph itself is not touched.
+  if (in.config.variance_factors && solution_used)
+    r.variance_factors = estimate_variance_factors(graph, in.graph);
+  const PoseGraph scaled = scale_horizontal_covariances(graph, r.variance_factors);
   const double z_prior = in.config.vertical_reference_sigma;
-  r.dr.marginals = pose_marginals(dead_reckoning_graph(graph, T_dr), in.graph, z_prior);
-  r.optimized.marginals = solution_used ? pose_marginals(graph, in.graph, z_prior) : r.dr.marginals;
+  const OdometryErrorModel model = odometry_error_model(survey, submaps, in);
+  const OdometryErrorModel* odometry = in.config.odometry_from_point_noise ? &model : nullptr;
+  r.dr.marginals = pose_marginals(dead_reckoning_graph(scaled, T_dr), in.graph, z_prior, odometry);
+  r.optimized.marginals =
+      solution_used ? pose_marginals(scaled, in.graph, z_prior) : r.dr.marginals;
   if (!r.dr.marginals.valid || !r.optimized.marginals.valid) {
     r.message = (!r.optimized.marginals.valid ? r.optimized.marginals : r.dr.marginals).message;
     return r;

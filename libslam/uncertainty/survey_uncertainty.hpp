@@ -11,6 +11,7 @@
 #include "core/survey.hpp"
 #include "posegraph/marginals.hpp"
 #include "posegraph/pose_graph.hpp"
+#include "posegraph/variance_factors.hpp"
 #include "submap/point_noise.hpp"
 #include "submap/submap.hpp"
 #include "uncertainty/s44.hpp"
@@ -52,6 +53,9 @@ struct UncertaintyResult {
   bool computed = false;
   std::string message;  ///< why not computed, or a caveat (rank-deficient graph)
   MapUncertainty dr, optimized;
+  /// The a-posteriori variance factors applied to the factor groups' horizontal covariances
+  /// for both maps' marginals (all 1 when not estimated).
+  VarianceFactors variance_factors;
   bool has_truth = false;
   std::vector<SubmapUncertainty> per_submap;
   double time_s = 0;  ///< [s]

@@ -2,9 +2,11 @@
 // ../shared/data/README.md (an independent reading of each file), then plausibility of
 // the georeferenced survey (zones, time order, soundings near their ping, track length).
 #include <GeographicLib/Geodesic.hpp>
+#include <algorithm>
 #include <cmath>
 #include <ctime>
 #include <sstream>
+#include <vector>
 
 #include "core/error.hpp"
 #include "core/georef.hpp"
@@ -186,6 +188,29 @@ TEST(Kmall, RecordTypesListedInReadme) {
   const VendorFile t = read_vendor_file(tampa);
   for (const char* type : {"SPO", "SKM", "IIP", "IOP", "SVP"}) EXPECT_GT(t.records.count(type), 0u);
   EXPECT_FALSE(t.attitude.empty());
+}
+
+TEST(Kmall, DetectionUncertaintiesOfTheSoundingsAreRead) {
+  // #MRZ soundings carry detectionUncertaintyVer_m / Hor_m (1 sigma, from the quality
+  // factor): every valid beam of the Tampa Bay file has them, and they are centimetres in
+  // 3-4 m of water.
+  REQUIRE_SAMPLE(tampa, "kongsberg-kmall/em2040_tampa_bay.kmall");
+  const VendorFile f = read_vendor_file(tampa);
+  long valid = 0, with = 0;
+  std::vector<float> v;
+  for (const VendorPing& p : f.pings)
+    for (const Beam& b : p.beams) {
+      if (b.flag != 0) continue;
+      ++valid;
+      if (b.sigma_vertical > 0) ++with, v.push_back(b.sigma_vertical);
+      EXPECT_GE(b.sigma_horizontal, 0.0f);
+    }
+  EXPECT_EQ(valid, 11473);
+  EXPECT_EQ(with, valid);
+  std::sort(v.begin(), v.end());
+  ASSERT_FALSE(v.empty());
+  EXPECT_GT(v[v.size() / 2], 0.001f);
+  EXPECT_LT(v[v.size() / 2], 0.2f);
 }
 
 TEST(KongsbergAll, InvestigatorDatagramsListedInReadme) {

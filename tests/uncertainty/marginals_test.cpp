@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "posegraph/variance_factors.hpp"
+
 namespace slam {
 namespace {
 
@@ -105,6 +107,78 @@ TEST_P(Marginals, NodeWithoutEdgesIsNotEstimated) {
   const PoseMarginals m = pose_marginals(g, options());
   ASSERT_TRUE(m.valid);
   EXPECT_FALSE(m.estimated[3]);
+}
+
+TEST_P(Marginals, OdometryModelScaleErrorGrowsLinearlyNotAsTheSquareRoot) {
+  // A DVL scale error s common to the survey: node k is off by s * k L along the track, so
+  // var(x_k) = (s k L)^2 (coherent), plus the white part k * xy^2 * L; across track nothing.
+  const double L = 100, s = 0.002, xy = 0.01;
+  OdometryErrorModel model;
+  model.scale_sigma = s;
+  model.xy_per_sqrt_m = xy;
+  const PoseMarginals m = pose_marginals(chain(5, L, 10.0, 1e-7), options(), 0, &model);
+  ASSERT_TRUE(m.valid) << m.message;
+  for (int k = 1; k < 5; ++k) {
+    EXPECT_NEAR(m.covariance[k](0, 0), std::pow(s * k * L, 2) + k * xy * xy * L, 1e-6) << k;
+    EXPECT_NEAR(m.covariance[k](1, 1), k * xy * xy * L, 1e-6) << k;
+  }
+}
+
+TEST_P(Marginals, OdometryModelCompassDeviationShowsOnReciprocalLines) {
+  // Out along +x (yaw 0), a turn, back along -x (yaw pi): the deviation eps = a cos(yaw) +
+  // b sin(yaw) differs by 2a between the lines, so the edge over the turn is off in yaw by
+  // -2a; on straight edges it cancels. With only a (sigma d) and no white noise, the yaw of
+  // the return nodes has variance (2 d)^2, the outbound nodes none.
+  const double d = 0.005;
+  PoseGraph g;
+  auto pose = [](double x, double y, double yaw) {
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    T.translation() = Eigen::Vector3d(x, y, 0);
+    return T;
+  };
+  const Eigen::Isometry3d P[4] = {pose(0, 0, 0), pose(100, 0, 0), pose(100, 50, kPi),
+                                  pose(0, 50, kPi)};
+  for (int i = 0; i < 4; ++i) g.nodes.push_back({i, P[i], i == 0});
+  for (int i = 0; i + 1 < 4; ++i) {
+    PoseGraphEdge e;
+    e.from = i, e.to = i + 1;
+    e.T_from_to = P[i].inverse() * P[i + 1];
+    e.information = Matrix6d::Identity() * 1e4;
+    g.edges.push_back(e);
+  }
+  OdometryErrorModel model;
+  model.deviation_sigma = d;
+  const PoseMarginals m = pose_marginals(g, options(), 0, &model);
+  ASSERT_TRUE(m.valid) << m.message;
+  EXPECT_NEAR(m.covariance[1](5, 5), 0.0, 1e-9);
+  EXPECT_NEAR(m.covariance[2](5, 5), 4 * d * d, 1e-8);
+  EXPECT_NEAR(m.covariance[3](5, 5), 4 * d * d, 1e-8);
+}
+
+TEST_P(Marginals, VarianceFactorsInflateLoopsThatDisagreeBeyondTheirSigmas) {
+  // Two loop closures 0 -> 4 and 0 -> 3 whose measurements are 1 m off sideways in
+  // opposite directions while they claim 0.1 m: the solution's residuals show the loops'
+  // sigmas too small, so their factor is well above 1; consistent loops keep factor 1.
+  PoseGraph g = chain(5, 10.0, 0.05, 1e-4, 0.1);
+  PoseGraphEdge second = g.edges.back();
+  second.to = 3;
+  second.T_from_to = along_x(30.0);
+  g.edges.push_back(second);
+  const VarianceFactors consistent = estimate_variance_factors(g, options());
+  EXPECT_DOUBLE_EQ(consistent.loops, 1.0);
+  g.edges[g.edges.size() - 2].T_from_to.translation().y() += 1.0;
+  g.edges.back().T_from_to.translation().y() -= 1.0;
+  optimize_pose_graph(g, options());
+  VarianceFactorOptions vce;
+  vce.min_redundancy = 0.5;
+  const VarianceFactors f = estimate_variance_factors(g, options(), vce);
+  ASSERT_TRUE(f.estimated) << f.message;
+  EXPECT_GT(f.loops, 10.0) << f.message;
+  // Applied to a copy: the marginals widen, the graph itself is unchanged.
+  const PoseMarginals before = pose_marginals(g, options());
+  const PoseMarginals after = pose_marginals(scale_horizontal_covariances(g, f), options());
+  EXPECT_GT(after.covariance[3](1, 1), before.covariance[3](1, 1));
 }
 
 INSTANTIATE_TEST_SUITE_P(Dofs, Marginals, ::testing::Values(Dof::kFour, Dof::kSix),

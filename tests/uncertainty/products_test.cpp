@@ -182,6 +182,37 @@ TEST(BagWriter, TwoBandsElevationUpAndTheCrs) {
   fs::remove(file);
 }
 
+// The BAG's XML metadata (GDAL domain xml:BAG), where the vertical reference system lives.
+std::string bag_xml(const fs::path& file) {
+  GDALDataset* ds = static_cast<GDALDataset*>(GDALOpen(file.c_str(), GA_ReadOnly));
+  if (!ds) return "";
+  char** md = ds->GetMetadata("xml:BAG");
+  std::string xml = md && md[0] ? md[0] : "";
+  GDALClose(ds);
+  return xml;
+}
+
+TEST(BagWriter, VerticalDatumIsWrittenOrUnknown) {
+  const fs::path file = fs::temp_directory_path() / "bathyslam_datum.bag";
+  fs::remove(file);
+  write_bag(file, tiny(35.0f), tiny(0.4f), make_georeference(-33.9, 151.2), "test", 5829);
+  const std::string xml = bag_xml(file);
+  EXPECT_NE(xml.find("Instantaneous Water Level"), std::string::npos) << xml.substr(0, 400);
+  EXPECT_NE(xml.find("5829"), std::string::npos);
+  fs::remove(file);
+  write_bag(file, tiny(35.0f), tiny(0.4f), make_georeference(-33.9, 151.2), "test", 0);
+  EXPECT_EQ(bag_xml(file).find("Instantaneous Water Level"), std::string::npos);
+  fs::remove(file);
+  // Not a vertical CRS (UTM 32N): refused with the code named, nothing written.
+  try {
+    write_bag(file, tiny(35.0f), tiny(0.4f), make_georeference(-33.9, 151.2), "test", 32632);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("EPSG:32632"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(file));
+}
+
 TEST(BagWriter, WithoutGeoreferenceItSaysWhyAndWritesNothing) {
   const fs::path dir = fs::temp_directory_path() / "bathyslam_bag_nogeo";
   fs::remove_all(dir);

@@ -103,6 +103,23 @@ TEST(SoundingUncertainty, ShipHeaveAddsToEverySounding) {
       1e-6);
 }
 
+TEST(SoundingUncertainty, SonarDetectionUncertaintyReplacesTheRangeAndAngleModel) {
+  // Beams that carry the sonar's own detection sigmas (.kmall) use them instead of the
+  // range / beam-angle model; beams without keep the model.
+  Survey s = one_ping_survey();
+  s.pings[0].beams[1].sigma_vertical = 0.04f;  // nadir
+  s.pings[0].beams[1].sigma_horizontal = 0.03f;
+  const Submap m = one_ping_submap(s);
+  PointNoiseConfig sonar = silent_sonar();
+  sonar.range_sigma = 0.5;  // would dominate if the model were used
+  const SoundingUncertainty u =
+      sounding_uncertainty(m, s, m.T_world_submap, Matrix6d::Zero(), sonar, silent_rest());
+  EXPECT_EQ(u.from_detection, 1u);
+  EXPECT_NEAR(u.tvu[1], 1.95996 * 0.04, 1e-4);
+  EXPECT_NEAR(u.thu[1], 1.95996 * 0.03, 1e-4);          // across track only: a flat error
+  EXPECT_GT(u.tvu[0] + u.thu[0], 1.95996 * 0.5 * 0.9);  // the outer beam: the model's 0.5 m range
+}
+
 // n soundings per submap in one cell, each with shared variance S and own variance O.
 SoundingUncertainty flat(std::size_t n, float S, float O) {
   SoundingUncertainty u;
