@@ -18,13 +18,22 @@ std::pair<double, double> truth_error(const SubmapSet& set, int a, int b,
   return {E.translation().norm(), rad2deg(Eigen::AngleAxisd(E.linear()).angle())};
 }
 
-PreparedSubmaps::PreparedSubmaps(const SubmapSet& set) : set_(set), clouds_(set.submaps.size()) {}
+PreparedSubmaps::PreparedSubmaps(const SubmapSet& set, std::size_t capacity)
+    : set_(set), capacity_(std::max<std::size_t>(2, capacity)), clouds_(set.submaps.size()) {}
 PreparedSubmaps::~PreparedSubmaps() = default;
 
 PreparedCloud& PreparedSubmaps::get(int submap, double voxel_size) {
   std::unique_ptr<PreparedCloud>& c = clouds_.at(submap);
-  if (!c || c->voxel_size() != voxel_size)
+  recent_.erase(std::remove(recent_.begin(), recent_.end(), submap), recent_.end());
+  recent_.push_back(submap);
+  if (!c || c->voxel_size() != voxel_size) {
     c = std::make_unique<PreparedCloud>(set_.submaps[submap].cloud, voxel_size);
+    ++prepared_;
+  }
+  while (recent_.size() > capacity_) {
+    clouds_[recent_.front()].reset();
+    recent_.erase(recent_.begin());
+  }
   return *c;
 }
 

@@ -3,6 +3,7 @@
 // target from a predicted relative pose, check the result, and score it against
 // the truth when the survey is simulated.
 #include <Eigen/Geometry>
+#include <cstddef>
 #include <memory>
 #include <string>
 #include <vector>
@@ -44,16 +45,24 @@ struct PairReport {
 
 /// Each submap's cloud prepared for registration (registration/prepared_cloud.hpp), on first
 /// use, and kept for the submap's later registrations; prepared again if a registration asks
-/// for another voxel_size. Not thread-safe (nor are the prepared clouds).
+/// for another voxel_size. At most `capacity` are kept: the least recently used is dropped
+/// and prepared again when needed (the answers do not change, only memory and time; a
+/// full-scale pockmarks submap holds about 23 MB prepared). Not thread-safe (nor are the
+/// prepared clouds).
 class PreparedSubmaps {
  public:
-  explicit PreparedSubmaps(const SubmapSet& set);
+  explicit PreparedSubmaps(const SubmapSet& set, std::size_t capacity = 4);
   ~PreparedSubmaps();
+  /// Valid until `capacity` other submaps have been asked for.
   PreparedCloud& get(int submap, double voxel_size);
+  std::size_t prepared() const { return prepared_; }  ///< preparations so far
 
  private:
   const SubmapSet& set_;
+  std::size_t capacity_;
   std::vector<std::unique_ptr<PreparedCloud>> clouds_;
+  std::vector<int> recent_;  ///< submaps held, most recently used last
+  std::size_t prepared_ = 0;
 };
 
 /// Registers pair.source onto pair.target from T_target_source_init and applies
