@@ -123,7 +123,8 @@ void fields(V& v, ValidationConfig& c) {
   v("loop_consistency", c.loop_consistency), v("loop_consistency_chi2", c.loop_consistency_chi2);
   v("pose_vote", c.pose_vote), v("vote_distance", c.vote_distance), v("vote_yaw", c.vote_yaw);
   v("solution_check", c.solution_check), v("check_folds", c.check_folds);
-  v("check_min_gain", c.check_min_gain);
+  v("check_min_gain", c.check_min_gain),
+      v("single_loop_vertical_only", c.single_loop_vertical_only);
   v("inject_wrong_loops", c.inject_wrong_loops), v("inject_seed", c.inject_seed);
 }
 template <class V>

@@ -71,10 +71,16 @@ struct ValidationConfig {
   /// Truth-free check of the solution (pipeline/solution_check.hpp): cross-validation over
   /// the loop closures in check_folds folds; a solution whose held-out loop pairs do not fit
   /// the seabed better than at dead reckoning by at least check_min_gain (or whose solved
-  /// loop pairs fit worse) is replaced by dead reckoning.
+  /// loop pairs fit worse; with a single loop, the solved pair must itself fit check_min_gain
+  /// better) is replaced by dead reckoning.
   bool solution_check = true;
   int check_folds = 5;           ///< [-]
   double check_min_gain = 0.01;  ///< [-] relative
+  /// A graph with a single loop cannot be cross-validated, and a registration always fits its
+  /// own pair better than dead reckoning did (on flat mud a pair 1.1 m wrong fits 12 % better,
+  /// docs/results.md): with this on, such a loop keeps only what a pair of overlapping swaths
+  /// shows on any seabed, the vertical offset; x, y and yaw stay at dead reckoning.
+  bool single_loop_vertical_only = true;
   /// Testing aid only (posegraph/loop_injection.hpp): after the real registrations, add this
   /// many wrong loop factors per accepted registration (3-8 m, 3-8 deg off, confident).
   double inject_wrong_loops = 0.0;  ///< [-] fraction; 0 = off

@@ -295,7 +295,14 @@ void IncrementalMapper::solve_and_check() {
     Progress solving("optimisation", 0, "solves");
     prune(&solving);
   }
+  const bool vertical_only = cfg_.validation.solution_check &&
+                             cfg_.validation.single_loop_vertical_only &&
+                             hold_single_loop_horizontal(graph_, T_dr_, cfg_.graph);
+  if (vertical_only)
+    say("solution check: a single loop cannot be cross-validated; it corrects the vertical "
+        "offset only (validation.single_loop_vertical_only)");
   out_.solution_check = check_solution(graph_, T_dr_, set_.submaps, cfg_);
+  out_.solution_check.vertical_only = vertical_only;
   if (out_.solution_check.ran) say("solution check: " + out_.solution_check.reason);
   if (!out_.solution_check.passed) {
     for (int i = 0; i < n_; ++i) graph_.nodes[i].T_world_node = T_dr_[i];

@@ -115,6 +115,7 @@ void solution_check_json(JsonWriter& j, const SolutionCheck& c) {
   j.value("folds", c.folds).value("improved_pairs", c.improved_pairs);
   j.value("consistency_dr", c.consistency_dr).value("consistency_held_out", c.consistency_held_out);
   j.value("consistency_solved", c.consistency_solved).value("passed", c.passed);
+  j.value("vertical_only", c.vertical_only);
   j.value("decision", c.decision).end_object();
 }
 

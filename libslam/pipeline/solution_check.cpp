@@ -37,6 +37,23 @@ std::string fixed(double v) {
 
 }  // namespace
 
+bool hold_single_loop_horizontal(PoseGraph& graph, const std::vector<Eigen::Isometry3d>& T_dr,
+                                 const PoseGraphOptions& options) {
+  PoseGraphEdge* loop = nullptr;
+  for (PoseGraphEdge& e : graph.edges) {
+    if (!e.enabled || !e.is_loop) continue;
+    if (loop) return false;  // more than one
+    loop = &e;
+  }
+  if (!loop) return false;
+  Eigen::Isometry3d T_from_to = T_dr[loop->from].inverse() * T_dr[loop->to];
+  T_from_to.translation().z() = loop->T_from_to.translation().z();
+  loop->T_from_to = T_from_to;
+  for (std::size_t i = 0; i < graph.nodes.size(); ++i) graph.nodes[i].T_world_node = T_dr[i];
+  optimize_pose_graph(graph, options);
+  return true;
+}
+
 SolutionCheck check_solution(const PoseGraph& graph, const std::vector<Eigen::Isometry3d>& T_dr,
                              const std::vector<Submap>& submaps, const PipelineConfig& cfg) {
   SolutionCheck c;
@@ -89,6 +106,16 @@ SolutionCheck check_solution(const PoseGraph& graph, const std::vector<Eigen::Is
     c.passed = false;
     c.reason = "the solved loop pairs fit the seabed worse than at dead reckoning (" +
                fixed(c.consistency_solved) + " vs " + fixed(c.consistency_dr) + " m)";
+  } else if (c.folds < 2 &&
+             c.consistency_solved > c.consistency_dr * (1 - cfg.validation.check_min_gain)) {
+    // One loop cannot be held out of its own solve, so the in-sample fit is all there is:
+    // it must show the correction, not merely not contradict it (on featureless mud a fit
+    // that moves the submaps by metres leaves the surface metric where it was).
+    c.passed = false;
+    c.reason = "a single loop pair, and it fits the seabed no better than at dead reckoning (" +
+               fixed(c.consistency_solved) + " vs " + fixed(c.consistency_dr) + " m; at least " +
+               std::to_string(static_cast<int>(std::round(100 * cfg.validation.check_min_gain))) +
+               " % better needed when there is nothing to hold out)";
   } else if (c.folds >= 2 &&
              c.consistency_held_out > c.consistency_dr * (1 - cfg.validation.check_min_gain)) {
     c.passed = false;
@@ -98,10 +125,15 @@ SolutionCheck check_solution(const PoseGraph& graph, const std::vector<Eigen::Is
         std::to_string(c.folds) + " folds; at least " +
         std::to_string(static_cast<int>(std::round(100 * cfg.validation.check_min_gain))) +
         " % better needed)";
+  } else if (c.folds < 2) {
+    c.reason = "a single loop pair, in-sample (nothing to hold out): it fits " +
+               fixed(c.consistency_solved) + " m vs " + fixed(c.consistency_dr) +
+               " m at dead reckoning";
   } else {
     c.reason = "held-out loop pairs fit " + fixed(c.consistency_held_out) + " m vs " +
                fixed(c.consistency_dr) + " m at dead reckoning (" +
-               std::to_string(c.improved_pairs) + " of " + std::to_string(c.loops) + " better)";
+               std::to_string(c.improved_pairs) + " of " + std::to_string(c.loops) +
+               " better; in-sample " + fixed(c.consistency_solved) + " m)";
   }
   if (!c.passed) c.decision = "dead reckoning";
   return c;

@@ -8,7 +8,8 @@
 // fit clearly better than at dead reckoning (validation.check_min_gain) does not generalise — its
 // registrations contradict the seabed — and the run falls back to dead reckoning, says so and
 // records the decision. The solved graph's own loop pairs (in-sample) must not fit worse than dead
-// reckoning either.
+// reckoning either; with a single loop, which cannot be held out, they must fit better by
+// check_min_gain.
 #include <Eigen/Geometry>
 #include <string>
 #include <vector>
@@ -27,10 +28,21 @@ struct SolutionCheck {
   /// Mean consistency RMS [m] of the held-out loop pairs: at dead reckoning, at the
   /// solutions without their fold, and at the full solution (in-sample).
   double consistency_dr = 0, consistency_held_out = 0, consistency_solved = 0;
+  /// The graph had a single loop and validation.single_loop_vertical_only: the loop was held
+  /// to dead reckoning in x, y and yaw before the check (hold_single_loop_horizontal).
+  bool vertical_only = false;
   bool passed = true;
   std::string decision = "optimized";  ///< optimized | dead reckoning
   std::string reason;
 };
+
+/// When `graph` has exactly one enabled loop: its measurement's x, y and yaw are replaced by
+/// dead reckoning's relative pose (its z kept, in the loop's frame) and the graph is solved
+/// again from dead reckoning, so the loop corrects only the vertical offset between its two
+/// submaps. Returns whether it did. Deterministic.
+bool hold_single_loop_horizontal(PoseGraph& graph,
+                                 const std::vector<Eigen::Isometry3d>& T_world_submap_dr,
+                                 const PoseGraphOptions& options);
 
 /// `graph` is solved (its node poses are the candidate solution); T_world_submap_dr are the
 /// dead-reckoning poses, `submaps` the clouds. Deterministic; the graph is not changed.
