@@ -35,6 +35,41 @@ std::string fixed(double v) {
   return s.str();
 }
 
+// The verdict on the consistencies gathered in `c`: passed and the reason.
+void judge(SolutionCheck& c, const ValidationConfig& v) {
+  const std::string min_gain =
+      std::to_string(static_cast<int>(std::round(100 * v.check_min_gain))) + " % better needed";
+  if (c.consistency_solved > c.consistency_dr) {
+    c.passed = false;
+    c.reason = "the solved loop pairs fit the seabed worse than at dead reckoning (" +
+               fixed(c.consistency_solved) + " vs " + fixed(c.consistency_dr) + " m)";
+  } else if (c.folds < 2 && c.consistency_solved > c.consistency_dr * (1 - v.check_min_gain)) {
+    // One loop cannot be held out of its own solve, so the in-sample fit is all there is:
+    // it must show the correction, not merely not contradict it. (It flatters a horizontal
+    // correction, which is why the pipeline keeps only the vertical one:
+    // hold_single_loop_horizontal.)
+    c.passed = false;
+    c.reason = "a single loop pair, and it fits the seabed no better than at dead reckoning (" +
+               fixed(c.consistency_solved) + " vs " + fixed(c.consistency_dr) + " m; at least " +
+               min_gain + " when there is nothing to hold out)";
+  } else if (c.folds >= 2 && c.consistency_held_out > c.consistency_dr * (1 - v.check_min_gain)) {
+    c.passed = false;
+    c.reason =
+        "loop pairs held out of the solve fit the seabed no better than at dead reckoning (" +
+        fixed(c.consistency_held_out) + " vs " + fixed(c.consistency_dr) + " m over " +
+        std::to_string(c.folds) + " folds; at least " + min_gain + ")";
+  } else if (c.folds < 2) {
+    c.reason = "a single loop pair, in-sample (nothing to hold out): it fits " +
+               fixed(c.consistency_solved) + " m vs " + fixed(c.consistency_dr) +
+               " m at dead reckoning";
+  } else {
+    c.reason = "held-out loop pairs fit " + fixed(c.consistency_held_out) + " m vs " +
+               fixed(c.consistency_dr) + " m at dead reckoning (" +
+               std::to_string(c.improved_pairs) + " of " + std::to_string(c.loops) +
+               " better; in-sample " + fixed(c.consistency_solved) + " m)";
+  }
+}
+
 }  // namespace
 
 bool hold_single_loop_horizontal(PoseGraph& graph, const std::vector<Eigen::Isometry3d>& T_dr,
@@ -102,39 +137,7 @@ SolutionCheck check_solution(const PoseGraph& graph, const std::vector<Eigen::Is
   c.consistency_dr = mean(fit_dr);
   c.consistency_held_out = mean(fit_cv);
   c.consistency_solved = mean(fit_solved);
-  if (c.consistency_solved > c.consistency_dr) {
-    c.passed = false;
-    c.reason = "the solved loop pairs fit the seabed worse than at dead reckoning (" +
-               fixed(c.consistency_solved) + " vs " + fixed(c.consistency_dr) + " m)";
-  } else if (c.folds < 2 &&
-             c.consistency_solved > c.consistency_dr * (1 - cfg.validation.check_min_gain)) {
-    // One loop cannot be held out of its own solve, so the in-sample fit is all there is:
-    // it must show the correction, not merely not contradict it (on featureless mud a fit
-    // that moves the submaps by metres leaves the surface metric where it was).
-    c.passed = false;
-    c.reason = "a single loop pair, and it fits the seabed no better than at dead reckoning (" +
-               fixed(c.consistency_solved) + " vs " + fixed(c.consistency_dr) + " m; at least " +
-               std::to_string(static_cast<int>(std::round(100 * cfg.validation.check_min_gain))) +
-               " % better needed when there is nothing to hold out)";
-  } else if (c.folds >= 2 &&
-             c.consistency_held_out > c.consistency_dr * (1 - cfg.validation.check_min_gain)) {
-    c.passed = false;
-    c.reason =
-        "loop pairs held out of the solve fit the seabed no better than at dead reckoning (" +
-        fixed(c.consistency_held_out) + " vs " + fixed(c.consistency_dr) + " m over " +
-        std::to_string(c.folds) + " folds; at least " +
-        std::to_string(static_cast<int>(std::round(100 * cfg.validation.check_min_gain))) +
-        " % better needed)";
-  } else if (c.folds < 2) {
-    c.reason = "a single loop pair, in-sample (nothing to hold out): it fits " +
-               fixed(c.consistency_solved) + " m vs " + fixed(c.consistency_dr) +
-               " m at dead reckoning";
-  } else {
-    c.reason = "held-out loop pairs fit " + fixed(c.consistency_held_out) + " m vs " +
-               fixed(c.consistency_dr) + " m at dead reckoning (" +
-               std::to_string(c.improved_pairs) + " of " + std::to_string(c.loops) +
-               " better; in-sample " + fixed(c.consistency_solved) + " m)";
-  }
+  judge(c, cfg.validation);
   if (!c.passed) c.decision = "dead reckoning";
   return c;
 }
