@@ -11,7 +11,7 @@ declare -A LAYER=(
   [uncertainty]=3
   [config]=4
   [pipeline]=5
-  [compare]=6 [report]=6
+  [compare]=6 [report]=6 [staged]=6
 )
 bad=0
 for dir in */; do

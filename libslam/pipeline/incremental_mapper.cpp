@@ -39,6 +39,23 @@ MapPlacement place(const std::vector<Submap>& submaps, const std::vector<Eigen::
   return m;
 }
 
+// Registrations in this process (bathyslam run).
+class LocalRegistration : public RegistrationSource {
+ public:
+  LocalRegistration(const PipelineConfig& config, const PipelineConfig& fine_only)
+      : cfg_(config), fine_only_(fine_only) {}
+  PairReport register_pair(const SubmapSet& set, PreparedSubmaps& prepared, const SubmapPair& pair,
+                           const Eigen::Isometry3d& T_init, double source_overlap,
+                           bool fine_only) override {
+    return slam::register_pair(set, prepared, pair, T_init, source_overlap,
+                               fine_only ? fine_only_ : cfg_);
+  }
+
+ private:
+  const PipelineConfig& cfg_;
+  const PipelineConfig& fine_only_;
+};
+
 }  // namespace
 
 std::string describe_pair(const SubmapPair& pair, const PairReport& rep) {
@@ -66,10 +83,20 @@ std::string describe_pair(const SubmapPair& pair, const PairReport& rep) {
   return msg.str();
 }
 
-IncrementalMapper::IncrementalMapper(const Survey& survey, const PipelineConfig& config, Log log)
-    : survey_(survey), cfg_(with_threads(config)), fine_only_(cfg_), log_(std::move(log)) {
+IncrementalMapper::IncrementalMapper(const Survey& survey, const PipelineConfig& config, Log log,
+                                     RegistrationSource* source)
+    : survey_(survey),
+      cfg_(with_threads(config)),
+      fine_only_(cfg_),
+      log_(std::move(log)),
+      source_(source) {
   fine_only_.coarse.method = CoarseMethod::kNone;
+  if (!source_) {
+    own_source_ = std::make_unique<LocalRegistration>(cfg_, fine_only_);
+    source_ = own_source_.get();
+  }
 }
+IncrementalMapper::~IncrementalMapper() = default;
 
 void IncrementalMapper::say(const std::string& s) const {
   if (log_) log_(s);
@@ -77,6 +104,15 @@ void IncrementalMapper::say(const std::string& s) const {
 
 void IncrementalMapper::build_submaps() {
   set_ = slam::build_submaps(survey_, cfg_);
+  after_submaps();
+}
+
+void IncrementalMapper::use_submaps(SubmapSet set) {
+  set_ = std::move(set);
+  after_submaps();
+}
+
+void IncrementalMapper::after_submaps() {
   prepared_ = std::make_unique<PreparedSubmaps>(set_);
   out_.spikes_removed = set_.spikes_removed;
   out_.filters = set_.filters;
@@ -161,7 +197,8 @@ PairReport IncrementalMapper::register_at(std::size_t k, const Eigen::Isometry3d
                                           const PipelineConfig& c) const {
   const Eigen::Isometry3d T_init =
       graph_.nodes[pairs_[k].target].T_world_node.inverse() * T_world_source;
-  return register_pair(set_, *prepared_, pairs_[k], T_init, source_overlap(k), c);
+  return source_->register_pair(set_, *prepared_, pairs_[k], T_init, source_overlap(k),
+                                &c == &fine_only_);
 }
 
 // Pair k registered from the relative pose of its nodes in the graph as solved so far.
@@ -239,7 +276,7 @@ bool IncrementalMapper::add_loop_factors(int j) {
 // Each submap's pose is predicted from the graph solved so far (its predecessor's
 // optimised pose plus odometry), so late crossings start from a corrected guess instead of
 // the full accumulated drift. Every registration is checked before it becomes a factor.
-void IncrementalMapper::register_incrementally() {
+bool IncrementalMapper::register_incrementally() {
   Progress registering("pair registration", pairs_.size(), "pairs");
   for (int j = 1; j < n_; ++j) {
     if (cfg_.overlap.predicted_poses) add_predicted_pairs(j);
@@ -247,16 +284,19 @@ void IncrementalMapper::register_incrementally() {
     registering.advance(pairs_of_source_[j].size());
     if (pairs_of_source_[j].empty()) continue;
     for (std::size_t k : pairs_of_source_[j]) out_.pairs[k] = register_from_graph(k);
+    if (source_->pending()) return false;  // staged: this batch is the next round
     if (cfg_.validation.pose_vote) vote(j);
+    if (source_->pending()) return false;
     if (add_loop_factors(j)) prune();
   }
   registering.finish();
+  return true;
 }
 
 // With large drift the first predictions were metres off; now they are decimetres off,
 // inside the fine registration's basin. Every loop is judged afresh, including those
 // switched off before.
-void IncrementalMapper::refinement_passes() {
+bool IncrementalMapper::refinement_passes() {
   for (int pass = 1; pass <= cfg_.refine_passes && !pairs_.empty(); ++pass) {
     graph_.edges.resize(static_cast<std::size_t>(std::max(0, n_ - 1)));  // the odometry factors
     std::fill(edge_of_pair_.begin(), edge_of_pair_.end(), -1);
@@ -265,12 +305,13 @@ void IncrementalMapper::refinement_passes() {
     for (std::size_t k = 0; k < pairs_.size(); ++k) {
       refining.advance();
       out_.pairs[k] = register_from_graph(k);
-      if (!out_.pairs[k].accepted) continue;
+      if (source_->pending() || !out_.pairs[k].accepted) continue;
       edge_of_pair_[k] = static_cast<int>(graph_.edges.size());
       graph_.edges.push_back(registration_edge(pairs_[k].target, pairs_[k].source,
                                                out_.pairs[k].registration, cfg_.validation));
       ++accepted;
     }
+    if (source_->pending()) return false;  // staged: this pass is the next round
     prune();
     refining.finish();
     int kept = 0;
@@ -279,6 +320,7 @@ void IncrementalMapper::refinement_passes() {
         std::to_string(pairs_.size()) + " pairs accepted from the solved poses, " +
         std::to_string(kept) + " kept by the graph");
   }
+  return true;
 }
 
 void IncrementalMapper::inject_wrong_loops() {

@@ -20,21 +20,43 @@ namespace slam {
 
 class Progress;
 
+/// Where the mapper's pair registrations come from: `register_pair` in this process (the
+/// default, `bathyslam run`), or results computed elsewhere (staged/: the rounds of
+/// plan / register-pairs / solve). `fine_only`: the pose vote's restarts, without coarse
+/// alignment. A source that does not have a result yet returns a placeholder and says so in
+/// pending(); the mapper then stops at the end of the current batch (the registrations that
+/// depend only on the graph solved so far).
+class RegistrationSource {
+ public:
+  virtual ~RegistrationSource() = default;
+  virtual PairReport register_pair(const SubmapSet& set, PreparedSubmaps& prepared,
+                                   const SubmapPair& pair, const Eigen::Isometry3d& T_init,
+                                   double source_overlap, bool fine_only) = 0;
+  virtual bool pending() const { return false; }
+};
+
 class IncrementalMapper {
  public:
-  IncrementalMapper(const Survey& survey, const PipelineConfig& config, Log log);
+  /// `source`: where registrations come from; nullptr = registered here (register_pair).
+  IncrementalMapper(const Survey& survey, const PipelineConfig& config, Log log,
+                    RegistrationSource* source = nullptr);
+  ~IncrementalMapper();
 
   /// 1. Submaps cut from dead reckoning and cleaned by the filters.
   void build_submaps();
+  /// 1 (staged): submaps built before (by build_submaps, read back from a store).
+  void use_submaps(SubmapSet set);
   /// 2. Candidate pairs from the swath footprints (widened by the odometry chain's
   ///    uncertainty when configured) and the graph's nodes and odometry factors.
   void find_pairs();
   /// 3. Every submap in time order: its pairs registered from the graph solved so far,
   ///    the pose vote when they disagree, the accepted ones added as loop factors and the
-  ///    graph solved and pruned.
-  void register_incrementally();
+  ///    graph solved and pruned. False if it stopped at a batch the RegistrationSource does
+  ///    not have yet (always true when registering here).
+  bool register_incrementally();
   /// 3b. config.refine_passes times: every pair registered again from the solved poses.
-  void refinement_passes();
+  ///     False as register_incrementally.
+  bool refinement_passes();
   /// Testing aid (validation.inject_wrong_loops): deliberately wrong loop factors.
   void inject_wrong_loops();
   /// 4. Final solve and pruning; the truth-free solution check (dead reckoning if it fails).
@@ -68,10 +90,14 @@ class IncrementalMapper {
   /// Returns whether any was added.
   bool add_loop_factors(int j);
 
+  void after_submaps();
+
   const Survey& survey_;
   const PipelineConfig cfg_;  ///< with_threads(config)
   PipelineConfig fine_only_;  ///< cfg_ without coarse alignment (pose vote restarts)
   Log log_;
+  RegistrationSource* source_;  ///< never null (own_source_ when registering here)
+  std::unique_ptr<RegistrationSource> own_source_;
   PipelineResult out_;
   SubmapSet set_;
   /// The submaps' clouds prepared once for all their registrations (after build_submaps).

@@ -12,15 +12,18 @@ double since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-}  // namespace
-
-PipelineResult run_pipeline(const Survey& survey, const PipelineConfig& cfg, const Log& log,
-                            const std::function<double(double, double)>& seabed) {
+// run_pipeline's stages; `submaps` null: built here. False if `source` stopped at a batch.
+bool run_stages(const Survey& survey, const PipelineConfig& cfg, const Log& log, SubmapSet* submaps,
+                RegistrationSource* source, PipelineResult& result,
+                const std::function<double(double, double)>& seabed) {
   const auto t_start = Clock::now();
-  IncrementalMapper mapper(survey, cfg, log);
+  IncrementalMapper mapper(survey, cfg, log, source);
   StageTimes& times = mapper.times();
   auto t0 = Clock::now();
-  mapper.build_submaps();
+  if (submaps)
+    mapper.use_submaps(std::move(*submaps));
+  else
+    mapper.build_submaps();
   times.submaps = since(t0);
 
   t0 = Clock::now();
@@ -28,8 +31,7 @@ PipelineResult run_pipeline(const Survey& survey, const PipelineConfig& cfg, con
   times.pairs = since(t0);
 
   t0 = Clock::now();
-  mapper.register_incrementally();
-  mapper.refinement_passes();
+  if (!mapper.register_incrementally() || !mapper.refinement_passes()) return false;
   times.registration = since(t0);
   mapper.inject_wrong_loops();
 
@@ -47,7 +49,23 @@ PipelineResult run_pipeline(const Survey& survey, const PipelineConfig& cfg, con
   mapper.estimate_uncertainty(seabed);  // 6. THU/TVU, grid, S-44 (uncertainty.enabled)
   times.uncertainty = since(t0);
   times.total = since(t_start);
-  return mapper.take_result();
+  result = mapper.take_result();
+  return true;
+}
+
+}  // namespace
+
+PipelineResult run_pipeline(const Survey& survey, const PipelineConfig& cfg, const Log& log,
+                            const std::function<double(double, double)>& seabed) {
+  PipelineResult result;
+  run_stages(survey, cfg, log, nullptr, nullptr, result, seabed);
+  return result;
+}
+
+bool run_pipeline_on(const Survey& survey, const PipelineConfig& cfg, const Log& log,
+                     SubmapSet submaps, RegistrationSource& source, PipelineResult& result,
+                     const std::function<double(double, double)>& seabed) {
+  return run_stages(survey, cfg, log, &submaps, &source, result, seabed);
 }
 
 }  // namespace slam

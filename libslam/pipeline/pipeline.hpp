@@ -54,4 +54,13 @@ using Log = std::function<void(const std::string&)>;
 PipelineResult run_pipeline(const Survey& survey, const PipelineConfig& config, const Log& log,
                             const std::function<double(double, double)>& seabed = nullptr);
 
+class RegistrationSource;  // pipeline/incremental_mapper.hpp
+
+/// The same stages on submaps built before (staged/: read back from the work directory's
+/// store) with the registrations from `source`. Returns false, leaving `result` alone, when
+/// the source does not have a batch yet (staged: the next round's registrations).
+bool run_pipeline_on(const Survey& survey, const PipelineConfig& config, const Log& log,
+                     SubmapSet submaps, RegistrationSource& source, PipelineResult& result,
+                     const std::function<double(double, double)>& seabed = nullptr);
+
 }  // namespace slam
