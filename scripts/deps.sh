@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages bathyslam needs, only those missing. Idempotent.
-# usage: scripts/deps.sh [--tests]
+# usage: scripts/deps.sh [--tests] [--cluster]
 set -euo pipefail
 PACKAGES=(
   cmake make g++ pkg-config
@@ -12,9 +12,15 @@ PACKAGES=(
 # With --tests also what only the test suite needs: the report_in_chromium test opens
 # report.html in headless Chromium, and the format check needs clang-format
 # (scripts/test.sh asks for these; the demo does not).
-if [ "${1:-}" = "--tests" ]; then
-  PACKAGES+=(chromium python3 clang-format)
-fi
+# With --cluster what the staged runs on cluster engines need (scripts/cluster/, and the ctest
+# cases labelled `cluster`): Slurm (slurmctld, slurmd, sbatch), munge and GNU parallel.
+for arg in "$@"; do
+  case "$arg" in
+    --tests) PACKAGES+=(chromium python3 clang-format) ;;
+    --cluster) PACKAGES+=(slurm-wlm munge parallel) ;;
+    *) echo "deps: unknown option $arg (--tests, --cluster)" >&2; exit 2 ;;
+  esac
+done
 missing=()
 for p in "${PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

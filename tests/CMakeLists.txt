@@ -67,3 +67,18 @@ endif()
 if(TARGET test_refine)
   target_link_libraries(test_refine PRIVATE Ceres::ceres)
 endif()
+
+# Staged runs on real cluster engines (label `cluster`): scripts/cluster/parallel.sh (GNU
+# parallel) and scripts/cluster/slurm_array.sh on a throw-away single-node Slurm, each checked
+# against `run`'s nav_corrected.csv within 1 cm. Skipped, loudly, where the packages are missing
+# (scripts/deps.sh --cluster installs slurm-wlm, munge and parallel).
+if(Python3_Interpreter_FOUND)
+  foreach(engine parallel slurm)
+    add_test(NAME cluster_${engine}
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/${engine}_equals_run.sh
+                     $<TARGET_FILE:bathyslam> ${PROJECT_SOURCE_DIR}
+                     ${CMAKE_CURRENT_BINARY_DIR}/cluster_${engine})
+    set_tests_properties(cluster_${engine} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600
+                         LABELS cluster RUN_SERIAL TRUE)
+  endforeach()
+endif()
