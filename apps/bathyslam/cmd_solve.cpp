@@ -48,7 +48,8 @@ RegisterCommand reg(
         }
         slam::RunInfo info;
         info.survey_path = survey_path;
-        info.command_line = "bathyslam solve --work " + shell_quoted(a->work) + " --out " + shell_quoted(a->out);
+        info.command_line =
+            "bathyslam solve --work " + shell_quoted(a->work) + " --out " + shell_quoted(a->out);
         if (!a->survey.empty()) info.command_line += " --survey " + shell_quoted(a->survey);
         if (a->quiet) info.command_line += " --quiet";
         std::cout << "solved " << a->work << " from " << o.results << " registrations\n";

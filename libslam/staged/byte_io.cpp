@@ -27,8 +27,7 @@ void ByteCursor::fail(const std::string& what) const { fail_at(pos_, what); }
 
 void ByteCursor::need(std::size_t n, const char* what) const {
   if (n > end_ - pos_)
-    fail(std::string(what) + " runs past the end of the data (" + std::to_string(end_) +
-         " bytes)");
+    fail(std::string(what) + " runs past the end of the data (" + std::to_string(end_) + " bytes)");
 }
 
 bool ByteCursor::get_bool(const char* what) {
@@ -58,8 +57,8 @@ std::uint64_t ByteCursor::get_count(const char* what, std::size_t record_bytes) 
 
 void ByteCursor::expect_header(const char* magic, std::uint32_t version, const char* kind) {
   if (bytes_.size() < 20 || bytes_.compare(0, 8, magic, 8) != 0)
-    fail_at(0, std::string("not a ") + kind + " (magic '" + std::string(magic, 7) +
-                   "' expected" + (bytes_.size() < 20 ? ", file too short" : "") + ")");
+    fail_at(0, std::string("not a ") + kind + " (magic '" + std::string(magic, 7) + "' expected" +
+                   (bytes_.size() < 20 ? ", file too short" : "") + ")");
   pos_ = 8;
   const auto v = get<std::uint32_t>("version");
   if (v != version)
@@ -74,8 +73,7 @@ void ByteCursor::expect_header(const char* magic, std::uint32_t version, const c
 }
 
 void ByteCursor::expect_end() {
-  if (pos_ != end_)
-    fail(std::to_string(end_ - pos_) + " unexpected bytes before the checksum");
+  if (pos_ != end_) fail(std::to_string(end_ - pos_) + " unexpected bytes before the checksum");
 }
 
 void put_pose(ByteWriter& w, const Eigen::Isometry3d& T) {

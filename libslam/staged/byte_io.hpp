@@ -16,8 +16,7 @@
 namespace slam {
 
 /// FNV-1a 64 of `n` bytes, continuing from `h`.
-std::uint64_t fnv1a64(const void* data, std::size_t n,
-                      std::uint64_t h = 14695981039346656037ull);
+std::uint64_t fnv1a64(const void* data, std::size_t n, std::uint64_t h = 14695981039346656037ull);
 
 class ByteWriter {
  public:

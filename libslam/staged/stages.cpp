@@ -224,7 +224,8 @@ SolveOutcome solve_stage(const fs::path& work, const Survey& survey, const Pipel
   o.next_round = latest + 1;
   o.requests = results.requests().size();
   fs::create_directories(round_dir(work, o.next_round));
-  write_manifest(manifest_file(work, o.next_round), {plan.plan_id, o.next_round, results.requests()});
+  write_manifest(manifest_file(work, o.next_round),
+                 {plan.plan_id, o.next_round, results.requests()});
   return o;
 }
 

@@ -30,7 +30,7 @@ PlanOutcome plan_stage(const std::string& survey_path, const Survey& survey,
 
 struct ShardOutcome {
   int round = 0, shard = 0, shards = 1;
-  std::size_t registered = 0;     ///< requests of this shard
+  std::size_t registered = 0;      ///< requests of this shard
   std::size_t round_requests = 0;  ///< in the round's manifest
   std::filesystem::path file;
 };

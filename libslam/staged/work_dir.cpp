@@ -40,9 +40,9 @@ void write_plan(const fs::path& work, const PlanRecord& p) {
   char id[17];
   std::snprintf(id, sizeof id, "%016" PRIx64, p.plan_id);
   std::ostream& os = f.stream();
-  os << kPlanHeader << "\nversion " << kPlanVersion << "\nplan " << id << "\nsubmaps "
-     << p.submaps << "\ntruth " << p.truth << "\nspikes_removed " << p.spikes_removed
-     << "\nfilters " << p.filters.stages.size() << "\n";
+  os << kPlanHeader << "\nversion " << kPlanVersion << "\nplan " << id << "\nsubmaps " << p.submaps
+     << "\ntruth " << p.truth << "\nspikes_removed " << p.spikes_removed << "\nfilters "
+     << p.filters.stages.size() << "\n";
   for (const FilterStageReport& s : p.filters.stages)
     os << "filter " << s.stage << " " << s.removed << " " << s.moved << " " << s.seconds << "\n";
   os << "survey " << p.survey << "\n";  // last: the rest of the line, spaces included
