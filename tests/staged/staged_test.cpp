@@ -151,7 +151,8 @@ TEST(ShardFile, RoundTripsAndRefusesDamage) {
   EXPECT_EQ(back.plan_id, s.plan_id);
   EXPECT_EQ(back.results[1].index, 3u);
   EXPECT_EQ(slam::request_key(back.results[1].request), slam::request_key(s.results[1].request));
-  EXPECT_EQ(back.results[1].report.registration.covariance, s.results[1].report.registration.covariance);
+  EXPECT_EQ(back.results[1].report.registration.covariance,
+            s.results[1].report.registration.covariance);
   EXPECT_EQ(back.results[1].report.verdict, s.results[1].report.verdict);
   EXPECT_EQ(back.results[1].report.outcome, slam::Verdict::kFewInliers);
   EXPECT_EQ(back.results[1].report.truth_nees, 1.0 / 7);
@@ -218,7 +219,9 @@ class StagedCli : public ::testing::Test {
   static fs::path work() { return *tmp_ / "work"; }
   static std::size_t files_in(const fs::path& dir) {
     std::size_t n = 0;
-    for (auto it = fs::recursive_directory_iterator(dir); it != fs::recursive_directory_iterator(); ++it) ++n;
+    for (auto it = fs::recursive_directory_iterator(dir); it != fs::recursive_directory_iterator();
+         ++it)
+      ++n;
     return n;
   }
   static TempDir* tmp_;
