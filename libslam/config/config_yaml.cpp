@@ -150,7 +150,7 @@ void fields(V& v, RefinementConfig& c) {
   v("heading_bias_walk", c.heading_bias_walk), v("depth_sigma", c.depth_sigma);
   v("depth_walk", c.depth_walk), v("scale_prior", c.scale_prior);
   v("depth_offset_prior", c.depth_offset_prior), v("deviation_prior", c.deviation_prior);
-  v("fix_loss_scale", c.fix_loss_scale);
+  v("fix_loss_scale", c.fix_loss_scale), v("holdout_every", c.holdout_every);
 }
 template <class V>
 void fields(V& v, ExportConfig& c) {
@@ -363,6 +363,10 @@ void validate_ranges(const PipelineConfig& c) {
   positive("refinement.depth_offset_prior", f.depth_offset_prior);
   positive("refinement.deviation_prior", f.deviation_prior);
   positive("refinement.fix_loss_scale", f.fix_loss_scale);
+  at_least("refinement.holdout_every", f.holdout_every, 0);
+  if (f.holdout_every == 1)
+    throw ConfigError("refinement.holdout_every",
+                      "must be 0 (no acceptance test) or at least 2 (1 holds out every pair)");
   if (c.validation.inject_wrong_loops > 1)
     throw ConfigError("validation.inject_wrong_loops", "must be a fraction 0 to 1");
 }

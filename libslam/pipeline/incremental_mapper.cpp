@@ -375,11 +375,16 @@ void IncrementalMapper::refine_trajectory() {
   out_.refinement =
       slam::refine_trajectory(survey_, set_.submaps, overlaps, out_.nav_corrected, survey_.fixes,
                               cfg_.refinement, cfg_.point_noise, cfg_.num_threads);
-  out_.nav_corrected = out_.refinement.nav;
-  out_.T_world_submap_opt = out_.refinement.T_world_submap;
   say("trajectory refinement: " + std::to_string(out_.refinement.knots) + " knots, " +
       std::to_string(out_.refinement.surface_residuals) + " sounding residuals, " +
-      std::to_string(out_.refinement.time_s) + " s");
+      std::to_string(out_.refinement.time_s) + " s; " + out_.refinement.acceptance.reason);
+  if (!out_.refinement.used()) {  // truth-free acceptance: not better, the graph's result stays
+    out_.warnings.push_back("trajectory refinement not used: " +
+                            out_.refinement.acceptance.reason);
+    return;
+  }
+  out_.nav_corrected = out_.refinement.nav;
+  out_.T_world_submap_opt = out_.refinement.T_world_submap;
 }
 
 void IncrementalMapper::evaluate(const std::function<double(double, double)>& seabed) {
@@ -387,7 +392,7 @@ void IncrementalMapper::evaluate(const std::function<double(double, double)>& se
   for (const Submap& t : set_.truth_submaps) T_truth.push_back(t.T_world_submap);
   const MapPlacement dr = place(set_.submaps, T_dr_, survey_.nav);
   MapPlacement opt = place(set_.submaps, out_.T_world_submap_opt, out_.nav_corrected);
-  if (out_.refinement.ran) opt.points = out_.refinement.world_points;  // every sounding by its ping
+  if (out_.refinement.used()) opt.points = out_.refinement.world_points;  // every sounding by its ping
   MapPlacement truth;
   if (survey_.nav_truth) truth = place(set_.truth_submaps, T_truth, *survey_.nav_truth);
   const SurveyMapMetrics m =

@@ -138,6 +138,12 @@ void refinement_json(JsonWriter& j, const PipelineResult& r) {
     j.value("surface_residuals", static_cast<long long>(f.surface_residuals));
     j.value("surface_rms_before", f.surface_rms_before)
         .value("surface_rms_after", f.surface_rms_after);
+    const RefinementAcceptance& a = f.acceptance;
+    j.begin_object("acceptance").value("used", f.used()).value("tested", a.tested);
+    j.value("holdout_pairs", a.holdout_pairs)
+        .value("holdout_soundings", static_cast<long long>(a.holdout_soundings));
+    j.value("holdout_rms_graph", a.rms_graph).value("holdout_rms_refined", a.rms_refined);
+    j.value("reason", a.reason).end_object();
     j.value("fixes", f.fixes_used)
         .value("fix_outliers", f.fix_outliers)
         .value("time_s", f.time_s, 3);
@@ -278,9 +284,9 @@ std::vector<std::string> write_run_outputs(const fs::path& dir, const Survey& su
     }
     f.commit();
   }
-  std::vector<std::vector<Eigen::Vector3d>> maps =
-      r.refinement.world_points;  // per ping, if refined
-  for (std::size_t i = 0; i < r.submaps.size() && !r.refinement.ran; ++i)
+  std::vector<std::vector<Eigen::Vector3d>> maps;  // per ping, if refined and kept
+  if (r.refinement.used()) maps = r.refinement.world_points;
+  for (std::size_t i = 0; i < r.submaps.size() && !r.refinement.used(); ++i)
     maps.push_back(world_points(r.submaps[i], r.T_world_submap_opt[i]));
   // THU and TVU of every sounding as vertex properties when they were computed.
   std::vector<std::vector<float>> thu, tvu;

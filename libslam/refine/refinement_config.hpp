@@ -46,6 +46,12 @@ struct RefinementConfig {
   double depth_offset_prior = 1.0;        ///< [m] sigma of the depth-sensor offset about 0
   double deviation_prior = 1.0;           ///< [deg] sigma of the compass deviation terms about 0
   double fix_loss_scale = 3.0;            ///< [sigma] Cauchy scale of absolute fixes
+  // --- acceptance (truth-free): keep the refined trajectory only if it is not worse ---
+  /// [-] every holdout_every-th accepted pair is left out of the refinement; the refined
+  /// trajectory is kept only if those pairs' soundings agree at least as well as at the
+  /// submap graph's trajectory (docs/configuration.md). 0: no test, always kept (default:
+  /// the test is not yet discriminative, docs/results.md); 1 is refused (nothing left).
+  int holdout_every = 0;
 };
 
 }  // namespace slam

@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <memory>
 
 #include "core/parallel.hpp"
@@ -100,6 +101,10 @@ class Refiner {
   std::vector<Correspondence> find_correspondences(double gate) const;
   /// [m] RMS point-to-plane distance of `cs` at the current trajectory.
   double surface_rms(const std::vector<Correspondence>& cs) const;
+  /// [m] per held-out sounding (a fixed sample of both directions of every held-out pair),
+  /// its point-to-plane distance at the current trajectory; NaN: nothing within `gate`.
+  std::vector<double> holdout_distances(double gate) const;
+  int holdout_pairs() const { return static_cast<int>(holdout_jobs_.size() / 2); }
   /// One solve of the trajectory against the correspondences `cs` and the fixes.
   ceres::Solver::Summary solve(const std::vector<Correspondence>& cs,
                                const std::vector<AbsoluteFix>& fixes,
@@ -128,6 +133,7 @@ class Refiner {
   std::vector<KnotInterp> ping_w_;               // per ping
   std::vector<std::vector<Eigen::Vector3d>> q_;  // per submap, per sounding: vehicle frame
   std::vector<std::pair<int, int>> jobs_;  // (target, source), both directions of every overlap
+  std::vector<std::pair<int, int>> holdout_jobs_;  // the same for the held-out pairs
 };
 
 Refiner::Refiner(const Survey& survey, const std::vector<Submap>& submaps,
@@ -147,7 +153,43 @@ Refiner::Refiner(const Survey& survey, const std::vector<Submap>& submaps,
   q_.resize(submaps.size());
   parallel_chunks(submaps.size(), threads,
                   [&](std::size_t s) { q_[s] = vehicle_points(submaps[s], survey); });
-  for (const auto& [a, b] : overlaps) jobs_.emplace_back(a, b), jobs_.emplace_back(b, a);
+  // Every holdout_every-th pair is held out of the residuals for the acceptance test.
+  const int every = cfg.holdout_every;
+  for (std::size_t i = 0; i < overlaps.size(); ++i) {
+    const auto [a, b] = overlaps[i];
+    auto& to = every > 0 && static_cast<int>(i % every) == every - 1 ? holdout_jobs_ : jobs_;
+    to.emplace_back(a, b), to.emplace_back(b, a);
+  }
+}
+
+std::vector<double> Refiner::holdout_distances(double gate) const {
+  std::vector<std::vector<double>> per_job(holdout_jobs_.size());
+  parallel_chunks(holdout_jobs_.size(), threads_, [&](std::size_t j) {
+    const auto [a, b] = holdout_jobs_[j];
+    const std::vector<Eigen::Vector3d> world_a = place_all(a), world_b = place_all(b);
+    const std::size_t n = world_b.size();
+    const std::size_t stride =
+        std::max<std::size_t>(1, n / (2 * std::max(1, cfg_.points_per_pair)));
+    if (world_a.empty()) {
+      per_job[j].assign((n + stride - 1) / stride, std::nan(""));
+      return;
+    }
+    const KdTree tree(world_a);
+    for (std::size_t i = 0; i < n; i += stride) {
+      double d2 = 0, d = std::nan("");
+      const int m = tree.nearest(world_b[i], gate * gate, &d2);
+      if (m >= 0) {
+        const LocalPlane plane = local_plane(tree, world_a, world_a[m], cfg_.normal_neighbors,
+                                             4 * cfg_.max_correspondence);
+        d = plane.neighbours == 0 ? std::sqrt(d2)
+                                  : std::abs(plane.normal.dot(world_b[i] - plane.centroid));
+      }
+      per_job[j].push_back(d);
+    }
+  });
+  std::vector<double> all;
+  for (const auto& v : per_job) all.insert(all.end(), v.begin(), v.end());
+  return all;
 }
 
 std::vector<Eigen::Vector3d> Refiner::place_all(std::size_t s) const {
@@ -373,6 +415,38 @@ DeadReckoningEstimate dead_reckoning_estimate(const TrajectoryModel& model) {
   return e;
 }
 
+// The held-out soundings at the graph's and the refined trajectory: those matched at either,
+// each distance clamped at `gate`; the refined one is kept if its RMS is not larger.
+RefinementAcceptance accept(const std::vector<double>& graph, const std::vector<double>& refined,
+                            int pairs, double gate) {
+  RefinementAcceptance a;
+  a.holdout_pairs = pairs;
+  double sg = 0, sr = 0;
+  for (std::size_t i = 0; i < graph.size() && i < refined.size(); ++i) {
+    if (std::isnan(graph[i]) && std::isnan(refined[i])) continue;
+    const double g = std::isnan(graph[i]) ? gate : std::min(graph[i], gate);
+    const double r = std::isnan(refined[i]) ? gate : std::min(refined[i], gate);
+    sg += g * g, sr += r * r, ++a.holdout_soundings;
+  }
+  if (a.holdout_soundings < 50) {
+    a.accepted = false;
+    a.reason = "too few held-out soundings to test (" + std::to_string(a.holdout_soundings) +
+               " in " + std::to_string(pairs) + " held-out pairs): the submap graph is kept";
+    return a;
+  }
+  a.tested = true;
+  a.rms_graph = std::sqrt(sg / static_cast<double>(a.holdout_soundings));
+  a.rms_refined = std::sqrt(sr / static_cast<double>(a.holdout_soundings));
+  a.accepted = a.rms_refined <= a.rms_graph;
+  char buf[160];
+  std::snprintf(buf, sizeof buf,
+                "held-out soundings %.4f m refined vs %.4f m graph (%zu in %d pairs)",
+                a.rms_refined, a.rms_graph, a.holdout_soundings, pairs);
+  a.reason = std::string(buf) +
+             (a.accepted ? ": refined trajectory kept" : ": worse, the submap graph is kept");
+  return a;
+}
+
 }  // namespace
 
 RefinementResult refine_trajectory(const Survey& survey, const std::vector<Submap>& submaps,
@@ -390,6 +464,10 @@ RefinementResult refine_trajectory(const Survey& survey, const std::vector<Subma
   Refiner refiner(survey, submaps, overlaps, nav_init, cfg, noise, threads);
   TrajectoryModel& model = refiner.model;
   out.knots = model.knots();
+
+  const bool test = cfg.holdout_every > 0;
+  const std::vector<double> holdout_graph =
+      test ? refiner.holdout_distances(cfg.min_correspondence) : std::vector<double>{};
 
   // Outer iterations: correspondences found again at the current trajectory, their gate
   // shrinking geometrically from max_correspondence to min_correspondence, then a solve.
@@ -416,6 +494,9 @@ RefinementResult refine_trajectory(const Survey& survey, const std::vector<Subma
   out.surface_rms_after = refiner.surface_rms(cs);
   out.fixes_used = static_cast<int>(fixes.size());
   out.fix_outliers = count_fix_outliers(model, fixes, cfg);
+  if (test)
+    out.acceptance = accept(holdout_graph, refiner.holdout_distances(cfg.min_correspondence),
+                            refiner.holdout_pairs(), cfg.min_correspondence);
 
   // Outputs: navigation, every sounding, anchor poses, the error model.
   out.nav.reserve(survey.nav.size());

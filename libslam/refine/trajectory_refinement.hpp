@@ -38,8 +38,24 @@ struct DeadReckoningEstimate {
   double velocity_bias_rms = 0;  ///< [m/s] RMS of the DVL velocity bias over the knots
 };
 
+/// The truth-free acceptance test: the held-out pairs' sounding disagreement at the submap
+/// graph's trajectory and at the refined one (refinement.holdout_every).
+struct RefinementAcceptance {
+  bool tested = false;   ///< held-out pairs with soundings in common were found
+  bool accepted = true;  ///< keep the refined trajectory (untested with holdout_every = 0)
+  int holdout_pairs = 0;
+  std::size_t holdout_soundings = 0;
+  /// [m] RMS point-to-plane distance of the held-out soundings, each clamped at
+  /// min_correspondence (a sounding that lost its match counts as that far)
+  double rms_graph = 0, rms_refined = 0;
+  std::string reason;
+};
+
 struct RefinementResult {
   bool ran = false;
+  RefinementAcceptance acceptance;
+  /// The run uses the refined trajectory (ran and accepted); otherwise the graph's.
+  bool used() const { return ran && acceptance.accepted; }
   bool converged = false;  ///< last solve converged
   int knots = 0;
   int outer_iterations = 0;

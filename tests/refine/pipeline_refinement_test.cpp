@@ -53,6 +53,8 @@ TEST(RefinementConfig, LossIsParsedIntoItsEnumWithTheAllowedValuesInTheError) {
   EXPECT_THROW(load_pipeline_config("", {"refinement.knot_spacing=0"}), ConfigError);
   EXPECT_THROW(load_pipeline_config("", {"refinement.min_correspondence=5"}), ConfigError);
   EXPECT_THROW(load_pipeline_config("", {"refinement.knots=3"}), ConfigError);
+  EXPECT_THROW(load_pipeline_config("", {"refinement.holdout_every=1"}), ConfigError);
+  EXPECT_EQ(load_pipeline_config("", {"refinement.holdout_every=4"}).refinement.holdout_every, 4);
   // Written back as it was read.
   const PipelineConfig c =
       load_pipeline_config("", {"refinement.enabled=true", "refinement.loss=huber"});

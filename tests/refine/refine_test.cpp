@@ -199,6 +199,30 @@ TEST(TrajectoryRefinement, RecoversScaleAndHeadingBiasWithFixes) {
   EXPECT_LE(r.fix_outliers, 3);  // of 55 fixes with Gaussian noise (3 sigma in 2-D: ~1 %)
 }
 
+// The acceptance test (refinement.holdout_every) keeps a good starting trajectory (the
+// truth) when the refinement is made wrong on purpose: told to trust the dead reckoning
+// blindly (scale held at 1 against a 0.4 % DVL scale error, tiny velocity and heading-walk
+// noise), it moves away from the truth and its held-out pairs agree worse.
+TEST(TrajectoryRefinement, AcceptanceRejectsARefinementWorseThanItsStart) {
+  const Synthetic s = synthetic(0.004, 0.0);
+  const std::vector<NavSample>& truth = *s.sim.survey.nav_truth;
+  RefinementConfig wrong;
+  wrong.holdout_every = 4;
+  wrong.scale_prior = 1e-9;
+  wrong.velocity_noise = 1e-4;
+  wrong.heading_bias_walk = 1e-5;
+  const RefinementResult r = refine_trajectory(s.sim.survey, s.submaps, s.overlaps, truth, {},
+                                               wrong, PointNoiseConfig{}, 2);
+  ASSERT_TRUE(r.ran);
+  const double start = nav_ate(truth, truth), refined = nav_ate(r.nav, truth);
+  ASSERT_GT(refined, start + 0.1) << "the wrong refinement is not worse: the test tests nothing";
+  EXPECT_TRUE(r.acceptance.tested) << r.acceptance.reason;
+  EXPECT_FALSE(r.acceptance.accepted) << r.acceptance.reason;
+  EXPECT_FALSE(r.used());
+  EXPECT_GT(r.acceptance.rms_refined, r.acceptance.rms_graph);
+  EXPECT_NE(r.acceptance.reason.find("the submap graph is kept"), std::string::npos);
+}
+
 TEST(TrajectoryRefinement, SameAnswerForAnyThreadCount) {
   const Synthetic s = synthetic(0.003, 0.0);
   RefinementConfig cfg;
