@@ -1,5 +1,6 @@
 // bathyslam import FILE... --out DIR: Kongsberg .all/.kmall, GSF or XTF files -> one interchange
-// survey directory (nav.csv, pings.csv, survey.yaml), georeferenced in one UTM zone.
+// survey directory (nav.csv, pings.csv or --format bin pings.bin, survey.yaml), georeferenced in
+// one UTM zone.
 #include <filesystem>
 #include <iostream>
 
@@ -56,7 +57,14 @@ RegisterCommand reg_import(
       sub.add_flag("--force", *force,
                    "write into a non-empty --out, replacing the survey files it holds (nav.csv, "
                    "pings.csv, survey.yaml, nav_truth.csv, sim.yaml, spikes.csv)");
-      return std::function<int()>([files, out, zone, force]() {
+      auto format = std::make_shared<std::string>("csv");
+      sub.add_option("--format", *format,
+                     "how the pings are written: csv (pings.csv) | bin (pings.bin, compact "
+                     "binary, docs/formats.md)")
+          ->check(CLI::IsMember({"csv", "bin"}));
+      return std::function<int()>([files, out, zone, force, format]() {
+        slam::PingsFormat f = slam::PingsFormat::kCsv;
+        slam::parse_enum(*format, &f);
         refuse_non_empty(*out, *force);
         slam::OutputDir dir(*out);  // locked; --out untouched unless the import succeeds
         slam::VendorReadOptions options;
@@ -79,7 +87,7 @@ RegisterCommand reg_import(
           for (const auto& f : report.files) names += (names.empty() ? "" : ", ") + f.path;
           throw slam::InputError("no readable pings in " + names);
         }
-        slam::write_survey_dir(survey, dir.staging());
+        slam::write_survey_dir(survey, dir.staging(), f);
         for (const std::string& f : slam::survey_dir_files()) dir.remove_on_commit(f);
         dir.commit();
         std::cout << "wrote " << *out << ": " << survey.pings.size() << " pings, "

@@ -1,11 +1,13 @@
 // bathyslam simulate --scene pockmarks|pipeline|random|dem:FILE --out DIR [--seed N] [--scale
 // small|full]
 //                    [--drift F] [--bias F] [--noise default|noisy] [--fixes none|usbl]
+//                    [--lines N --line-length L] [--format csv|bin]
 #include <chrono>
 #include <filesystem>
 #include <iostream>
 
 #include "command.hpp"
+#include "core/error.hpp"
 #include "core/output_dir.hpp"
 #include "io/survey_csv.hpp"
 #include "sim/simulator.hpp"
@@ -41,29 +43,39 @@ RegisterCommand reg(
                      "none | usbl (fixes.csv: USBL fixes every 5 s, 1 % of slant range, 5 % "
                      "outliers, gaps)")
           ->check(CLI::IsMember({"none", "usbl"}));
-      return [cfg, out]() {
+      auto format = std::make_shared<std::string>("csv");
+      sub.add_option("--lines", cfg->lines,
+                     "a long survey: this many parallel lines (with --line-length; blocks of 8 "
+                     "with cross lines every 480 m; pockmarks and pipeline scenes)")
+          ->check(CLI::Range(1, 1000000));
+      sub.add_option("--line-length", cfg->line_length, "[m] length of each --lines line")
+          ->check(CLI::Range(50.0, 1e6));
+      sub.add_option("--format", *format,
+                     "how the pings are written: csv (pings.csv) | bin (pings.bin, compact "
+                     "binary, docs/formats.md)")
+          ->check(CLI::IsMember({"csv", "bin"}));
+      return [cfg, out, format]() {
         const auto t0 = std::chrono::steady_clock::now();
         // A DEM is named by its absolute path: sim.yaml must rebuild the seabed from anywhere.
         if (cfg->scene.rfind("dem:", 0) == 0)
           cfg->scene =
               "dem:" + std::filesystem::absolute(cfg->scene.substr(4)).lexically_normal().string();
+        if ((cfg->lines > 0) != (cfg->line_length > 0))
+          throw slam::InputError("--lines and --line-length go together");
+        slam::PingsFormat f = slam::PingsFormat::kCsv;
+        slam::parse_enum(*format, &f);
         slam::OutputDir dir(*out);  // locked; --out untouched unless the command succeeds
-        const slam::SimulatedSurvey sim = slam::simulate(*cfg);
-        slam::write_simulation(sim, *cfg, dir.staging());
-        for (const std::string& f : slam::survey_dir_files())
-          dir.remove_on_commit(f);  // no stale file
+        // Streamed: each ping is written as it is made (a long survey is never held).
+        const slam::SimulationSummary sim = slam::simulate_to_dir(*cfg, dir.staging(), f);
+        for (const std::string& name : slam::survey_dir_files())
+          dir.remove_on_commit(name);  // no stale file
         dir.commit();
         const double s =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        double drift = 0;
-        for (std::size_t i = 0; i < sim.survey.nav.size(); ++i)
-          drift = std::max(drift, std::hypot(sim.survey.nav[i].x - (*sim.survey.nav_truth)[i].x,
-                                             sim.survey.nav[i].y - (*sim.survey.nav_truth)[i].y));
         std::cout << "simulated " << cfg->scene << " (" << cfg->scale << ", seed " << cfg->seed
-                  << "): " << sim.survey.pings.size() << " pings, "
-                  << sim.survey.sounding_count(false) << " soundings, " << sim.survey.nav.size()
-                  << " nav samples, max DR drift " << drift << " m, in " << s << " s -> " << *out
-                  << "\n";
+                  << "): " << sim.pings << " pings, " << sim.soundings << " soundings, "
+                  << sim.nav_samples << " nav samples, max DR drift " << sim.max_drift << " m, in "
+                  << s << " s -> " << *out << "\n";
         if (!sim.drawn.empty()) {
           std::cout << "drawn:";
           for (const auto& [key, value] : sim.drawn) std::cout << " " << key << "=" << value;

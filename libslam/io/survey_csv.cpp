@@ -12,6 +12,7 @@
 #include "core/text_format.hpp"
 #include "io/csv_reader.hpp"
 #include "io/fixes_csv.hpp"
+#include "io/pings_bin.hpp"
 #include "io/plausibility.hpp"
 
 namespace slam {
@@ -176,11 +177,17 @@ Survey read_survey_dir(const fs::path& dir, std::ostream* log) {
   if (fs::exists(dir / "survey.yaml")) s.geo = read_survey_yaml(dir / "survey.yaml");
   GateReport nav_gates, ping_gates, truth_gates;
   s.nav = read_nav_csv(dir / "nav.csv", s.geo, &s.nav_latlon, &nav_gates);
-  s.pings = read_pings_csv(dir / "pings.csv", ping_gates);
+  const bool has_bin = fs::exists(dir / "pings.bin");
+  if (has_bin && fs::exists(dir / "pings.csv"))
+    throw InputError::in_file(dir.string(),
+                              "holds both pings.csv and pings.bin: remove the one that is stale");
+  const fs::path pings_file = dir / (has_bin ? "pings.bin" : "pings.csv");
+  s.pings =
+      has_bin ? read_pings_bin(pings_file, &ping_gates) : read_pings_csv(pings_file, ping_gates);
   const double t0 = s.nav.front().time, t1 = s.nav.back().time;
   for (const Ping& p : s.pings)
     if (p.time < t0 || p.time > t1)
-      throw InputError::in_file((dir / "pings.csv").string(),
+      throw InputError::in_file(pings_file.string(),
                                 "ping " + std::to_string(p.id) + " at time " +
                                     std::to_string(p.time) + " is outside the nav.csv time span [" +
                                     std::to_string(t0) + ", " + std::to_string(t1) + "]");
@@ -237,13 +244,13 @@ void write_nav_csv(const fs::path& file, const std::vector<NavSample>& nav, bool
 }
 
 const std::vector<std::string>& survey_dir_files() {
-  static const std::vector<std::string> files = {"survey.yaml",   "nav.csv",  "pings.csv",
-                                                 "nav_truth.csv", "sim.yaml", "spikes.csv",
-                                                 "fixes.csv"};
+  static const std::vector<std::string> files = {"survey.yaml", "nav.csv",       "pings.csv",
+                                                 "pings.bin",   "nav_truth.csv", "sim.yaml",
+                                                 "spikes.csv",  "fixes.csv"};
   return files;
 }
 
-void write_survey_dir(const Survey& survey, const fs::path& dir) {
+void write_survey_nav(const Survey& survey, const fs::path& dir) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec || !fs::is_directory(dir))
@@ -259,28 +266,59 @@ void write_survey_dir(const Survey& survey, const fs::path& dir) {
   write_nav_csv(dir / "nav.csv", survey.nav, survey.nav_latlon, survey.geo);
   if (survey.nav_truth) write_nav_csv(dir / "nav_truth.csv", *survey.nav_truth, false, survey.geo);
   if (!survey.fixes.empty()) write_fixes_csv(dir / "fixes.csv", survey.fixes);
-  AtomicFile out(dir / "pings.csv");
-  auto& os = out.stream();
-  os << "ping,time,beam,along,across,depth,flag\n";
+}
+
+struct PingFileWriter::Impl {
+  // One of the two is used.
+  std::unique_ptr<AtomicFile> csv;
   std::string chunk;
-  chunk.reserve(1 << 20);
-  for (const Ping& p : survey.pings) {
-    for (const Beam& b : p.beams) {
-      append_int(chunk, p.id), chunk += ',';
-      append_fixed(chunk, p.time, 4), chunk += ',';
-      append_int(chunk, b.beam), chunk += ',';
-      append_fixed(chunk, b.along, 3), chunk += ',';
-      append_fixed(chunk, b.across, 3), chunk += ',';
-      append_fixed(chunk, b.depth, 3), chunk += ',';
-      append_int(chunk, b.flag), chunk += '\n';
-    }
-    if (chunk.size() > (1 << 20) - 4096) {
-      os << chunk;
-      chunk.clear();
-    }
+  std::unique_ptr<PingsBinWriter> bin;
+};
+
+PingFileWriter::PingFileWriter(const fs::path& dir, PingsFormat format, bool with_sigmas)
+    : impl_(std::make_unique<Impl>()) {
+  if (format == PingsFormat::kBinary) {
+    impl_->bin = std::make_unique<PingsBinWriter>(dir / "pings.bin", with_sigmas);
+    return;
   }
-  os << chunk;
-  out.commit();
+  impl_->csv = std::make_unique<AtomicFile>(dir / "pings.csv");
+  impl_->csv->stream() << "ping,time,beam,along,across,depth,flag\n";
+  impl_->chunk.reserve(1 << 20);
+}
+
+PingFileWriter::~PingFileWriter() = default;
+
+void PingFileWriter::add(const Ping& p) {
+  if (impl_->bin) return impl_->bin->add(p);
+  std::string& chunk = impl_->chunk;
+  for (const Beam& b : p.beams) {
+    append_int(chunk, p.id), chunk += ',';
+    append_fixed(chunk, p.time, 4), chunk += ',';
+    append_int(chunk, b.beam), chunk += ',';
+    append_fixed(chunk, b.along, 3), chunk += ',';
+    append_fixed(chunk, b.across, 3), chunk += ',';
+    append_fixed(chunk, b.depth, 3), chunk += ',';
+    append_int(chunk, b.flag), chunk += '\n';
+  }
+  if (chunk.size() > (1 << 20) - 4096) {
+    impl_->csv->stream() << chunk;
+    chunk.clear();
+  }
+}
+
+void PingFileWriter::commit() {
+  if (impl_->bin) return impl_->bin->commit();
+  impl_->csv->stream() << impl_->chunk;
+  impl_->chunk.clear();
+  impl_->csv->commit();
+}
+
+void write_survey_dir(const Survey& survey, const fs::path& dir, PingsFormat format) {
+  write_survey_nav(survey, dir);
+  PingFileWriter pings(dir, format,
+                       format == PingsFormat::kBinary && pings_have_sigmas(survey.pings));
+  for (const Ping& p : survey.pings) pings.add(p);
+  pings.commit();
 }
 
 }  // namespace slam

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/survey.hpp"
+#include "io/survey_csv.hpp"
 #include "sim/dead_reckoning.hpp"
 #include "sim/mbes_model.hpp"
 #include "sim/terrain.hpp"
@@ -31,6 +32,12 @@ struct SimulationConfig {
   /// none | usbl: absolute fixes in fixes.csv (sim/usbl_fixes.hpp): every 5 s, 1 % of the
   /// slant range from a ship near the AUV, 5 % outliers, three gaps
   std::string fixes = "none";
+  /// > 0: a long survey instead of the scene's own pattern (pockmarks and pipeline scenes):
+  /// `lines` parallel lines of `line_length` along x, in blocks of 8 with cross lines every
+  /// 480 m across each block; the seabed's features are spread over the whole area at the
+  /// scene's density. The scale still sets the sonar (beams, ping rate).
+  int lines = 0;
+  double line_length = 0;  ///< [m] with lines > 0
 };
 
 struct SimulatedSurvey {
@@ -47,6 +54,21 @@ struct SimulatedSurvey {
 };
 
 SimulatedSurvey simulate(const SimulationConfig& config);
+
+/// The seabed of a simulation (the scene, spread over the long survey's area if any).
+Terrain simulated_terrain(const SimulationConfig& config);
+
+struct SimulationSummary {
+  std::size_t pings = 0, soundings = 0, nav_samples = 0;
+  double max_drift = 0;  ///< [m] largest horizontal DR - truth distance
+  std::vector<std::pair<std::string, std::string>> drawn;  ///< as SimulatedSurvey::drawn
+};
+
+/// simulate() + write_simulation() without holding the pings: each ping is written (and its
+/// spike labels) as it is made, so memory does not grow with the soundings. Same files as
+/// write_simulation(simulate(config)) for the same format.
+SimulationSummary simulate_to_dir(const SimulationConfig& config, const std::filesystem::path& dir,
+                                  PingsFormat format = PingsFormat::kCsv);
 
 /// Writes the interchange directory plus sim.yaml (scene, scale, seed: enough to
 /// rebuild the true seabed for evaluation) and spikes.csv (labels of injected spikes).
