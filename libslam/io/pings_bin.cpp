@@ -1,11 +1,13 @@
 #include "io/pings_bin.hpp"
 
 #include <cmath>
+#include <charconv>
 #include <cstring>
 #include <limits>
 
 #include "core/error.hpp"
 #include "core/progress.hpp"
+#include "core/text_format.hpp"
 
 namespace slam {
 namespace {
@@ -40,6 +42,17 @@ T get(const char* p) {
   return v;
 }
 
+// A ping time as pings.csv carries it (0.1 ms): nav.csv has that resolution too, so a ping
+// at the very end of the navigation stays inside its span, and a survey written as CSV or
+// binary reads back the same.
+double as_in_csv(double t) {
+  std::string text;
+  append_fixed(text, t, 4);
+  double v = t;
+  std::from_chars(text.data(), text.data() + text.size(), v);
+  return v;
+}
+
 std::string header(bool sigmas, std::uint64_t pings, std::uint64_t beams) {
   std::string h(L::kMagic, sizeof(L::kMagic));
   put<std::uint32_t>(h, L::kVersion);
@@ -67,7 +80,7 @@ void PingsBinWriter::add(const Ping& p) {
         path_.string(), "ping " + std::to_string(p.id) + " has " + std::to_string(p.beams.size()) +
                             " beams (at most " + std::to_string(L::kMaxBeamsPerPing) + ")");
   put<std::int64_t>(buffer_, p.id);
-  put<double>(buffer_, p.time);
+  put<double>(buffer_, as_in_csv(p.time));
   put<std::uint32_t>(buffer_, static_cast<std::uint32_t>(p.beams.size()));
   for (const Beam& b : p.beams) {
     if (b.beam < 0 || b.beam > std::numeric_limits<std::uint16_t>::max() ||
