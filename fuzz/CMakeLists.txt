@@ -1,5 +1,5 @@
 # libFuzzer targets (option BATHYSLAM_BUILD_FUZZERS, clang only): one per vendor reader, the
-# interchange CSV survey, the YAML configuration and the g2o reader. Each target compiles the
+# interchange CSV survey, the binary pings (pings.bin), the YAML configuration and the g2o reader. Each target compiles the
 # sources under test itself with AddressSanitizer + UBSan; the rest of the library (Ceres,
 # GDAL, ...) is linked uninstrumented. Run: scripts/fuzz.sh
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
@@ -37,7 +37,8 @@ endforeach()
 set(FUZZ_OTHER_TARGETS
     "survey_csv:io/survey_csv.cpp io/csv_reader.cpp io/plausibility.cpp core/atomic_file.cpp core/georef.cpp core/survey.cpp"
     "g2o:posegraph/g2o_io.cpp posegraph/information.cpp posegraph/pose_graph.cpp posegraph/solver_threads.cpp posegraph/edge_residual.cpp posegraph/sesync_objective.cpp core/atomic_file.cpp"
-    "config_yaml:config/config_yaml.cpp")
+    "config_yaml:config/config_yaml.cpp"
+    "pings_bin:io/pings_bin.cpp io/plausibility.cpp core/atomic_file.cpp core/progress.cpp core/survey.cpp")
 foreach(entry ${FUZZ_OTHER_TARGETS})
   string(REPLACE ":" ";" parts "${entry}")
   list(GET parts 0 name)

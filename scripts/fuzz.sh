@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets (clang, AddressSanitizer + UBSan) in build-fuzz/ and runs each
 # for a fixed number of executions: the three vendor readers (seeded with the real sample
-# files, read in place), the interchange CSV survey, the YAML configuration (seeded with
-# configs/*.yaml) and the g2o reader (seeded with small shared graphs).
+# files, read in place), the interchange CSV survey, the binary pings (pings.bin), the YAML
+# configuration (seeded with configs/*.yaml) and the g2o reader (seeded with small shared graphs).
 # Usage: scripts/fuzz.sh [executions per target, default 200000] [target ...]
 #   env MAX_LEN: input size cap (default 4096 bytes: ~10x the executions of 128 KiB); BATHYSLAM_DATA: shared data folder.
 # Exit status 0: no finding; crashes land in $BUILD_DIR/crashes.
@@ -12,7 +12,7 @@ RUNS=${1:-200000}
 shift || true
 BUILD_DIR=${BUILD_DIR:-build-fuzz}
 DATA=${BATHYSLAM_DATA:-../shared/data}
-ALL=(kongsberg_all kmall gsf xtf survey_csv config_yaml g2o)
+ALL=(kongsberg_all kmall gsf xtf survey_csv pings_bin config_yaml g2o)
 if [ $# -gt 0 ]; then TARGETS=("$@"); else TARGETS=("${ALL[@]}"); fi
 # clang's libFuzzer runtime (Debian 12): clang-14 and libclang-rt-14-dev.
 if ! command -v clang++ >/dev/null || ! dpkg-query -W -f='${Status}' libclang-rt-14-dev 2>/dev/null |
@@ -37,6 +37,9 @@ printf 'time,x,y,depth,heading\n0,0,0,10,0\n1,1,0,10,0\n2,2,0,10,0\n\fping,time,
   > "$SEEDS/survey_csv/small"
 printf '\xef\xbb\xbftime,lat,lon,depth,heading,roll,pitch\n1600000000,51.1,2.9,0,10,0,0\n1600000001,51.10001,2.9,0,10,0,0\n\fping,time,beam,along,across,depth\n7,1600000000.5,3,0.1,-40,12,0\n' \
   > "$SEEDS/survey_csv/latlon"
+mkdir -p "$SEEDS/pings_bin"  # two pings of two and one beams (docs/formats.md, pings.bin)
+printf 'BSLMPNGS\x01\0\0\0\0\0\0\0\x02\0\0\0\0\0\0\0\x03\0\0\0\0\0\0\0''\x01\0\0\0\0\0\0\0\0\0\0\0\0\x20\x59\x40\x02\0\0\0''\0\0\0\0\0\0\0\0\0\0\x20\xc1\0\0\xa0\x41''\x01\0\0\0\0\0\0\0\0\0\x20\x41\0\0\xa0\x41''\x02\0\0\0\0\0\0\0\0\0\0\0\0\x60\x59\x40\x01\0\0\0''\0\0\x01\0\0\0\0\0\0\0\x20\xc1\0\0\xa8\x41' \
+  > "$SEEDS/pings_bin/small"
 printf 'registration.method=icp' > "$SEEDS/config_yaml/set"
 printf 'num_threads: 4\nregistration:\n  method: gicp\n  max_iterations: 30\n' > "$SEEDS/config_yaml/small"
 printf 'VERTEX_SE3:QUAT 0 0 0 0 0 0 0 1\nVERTEX_SE3:QUAT 1 1 0 0 0 0 0 1\nEDGE_SE3:QUAT 0 1 1 0 0 0 0 0 1 1 0 0 0 0 0 1 0 0 0 0 1 0 0 0 1 0 0 1 0 1\nFIX 0\n' \
@@ -51,6 +54,7 @@ seeds_of() {
     gsf) echo "$DATA/mbes/gsf" ;;
     xtf) echo "$DATA/mbes/xtf" ;;
     survey_csv) echo "$SEEDS/survey_csv" ;;
+    pings_bin) echo "$SEEDS/pings_bin" ;;
     config_yaml) echo "$SEEDS/config_yaml configs" ;;
     g2o) echo "$SEEDS/g2o" ;;
   esac
