@@ -7,7 +7,7 @@
 # of wall time and of peak RSS between consecutive sizes and from the first to the last.
 # Not in ctest (minutes to hours). State the machine load with the numbers: the load
 # average before and after each run is in the table.
-# Usage: bench/scale.sh [SIZE ...]   SIZE: 1e6 | 1e7 | 1e8 (default "1e6 1e7")
+# Usage: bench/scale.sh [SIZE ...]   SIZE: 1e6 | 1e7 | 3e7 | 1e8 (default "1e6 1e7")
 #   BIN (default build/bin/bathyslam), BENCH_DIR (default bench/out), SEED (default 1),
 #   KEEP=1 keeps the simulated surveys and run outputs.
 # Writes $BENCH_DIR/scale/scale_table.md.
@@ -27,8 +27,9 @@ pattern() {
   case $1 in
     1e6) echo "4 560" ;;
     1e7) echo "16 1400" ;;
+    3e7) echo "32 2000" ;;
     1e8) echo "48 4800" ;;
-    *) echo "bench/scale.sh: unknown size $1 (1e6, 1e7 or 1e8)" >&2; exit 2 ;;
+    *) echo "bench/scale.sh: unknown size $1 (1e6, 1e7, 3e7 or 1e8)" >&2; exit 2 ;;
   esac
 }
 
@@ -48,11 +49,12 @@ for size in "${SIZES[@]}"; do
   wall=$(awk -F': ' '/Elapsed \(wall clock\)/ {n = split($2, a, ":"); s = 0;
     for (i = 1; i <= n; i++) s = s * 60 + a[i]; print s}' "$WORK/time-$size.log")
   rss_kb=$(awk -F': ' '/Maximum resident set size/ {print $2}' "$WORK/time-$size.log")
+  cpu=$(awk -F': ' '/User time|System time/ {s += $2} END {print s}' "$WORK/time-$size.log")
   ate=$(awk -F'|' '/^\| dead reckoning/ && dr == "" {dr = $5} /^\| optimized/ && op == "" {op = $5}
     END {gsub(/ /, "", dr); gsub(/ /, "", op); print dr " -> " op}' "$WORK/run-$size.log")
   pairs=$(grep -o '[0-9]* submaps, [0-9]* overlapping pairs, [0-9]* registrations accepted' \
     "$WORK/run-$size.log")
-  rows+=("$size $soundings $wall $rss_kb $load0 $load1|$ate|$pairs|$lines x $length m")
+  rows+=("$size $soundings $wall $rss_kb $load0 $load1 $cpu|$ate|$pairs|$lines x $length m")
   echo "scale: $size: $soundings soundings, $wall s, $rss_kb kB peak, ATE $ate, $pairs" >&2
   [ "${KEEP:-0}" = 1 ] || rm -rf "$survey" "$out"
 done
@@ -62,27 +64,28 @@ done
     "shared with other sessions (load average before/after each run in the table); $(date -u +%F);" \
     "bathyslam $(git rev-parse --short HEAD 2>/dev/null || echo '?')"
   echo
-  echo "| target | lines x length | soundings | submaps, pairs | wall [s] | peak RSS [MB] | bytes / sounding | nav ATE DR -> optimised [m] | load before / after |"
-  echo "|---|---|---|---|---|---|---|---|---|"
+  echo "| target | lines x length | soundings | submaps, pairs | wall [s] | CPU [s] | peak RSS [MB] | bytes / sounding | nav ATE DR -> optimised [m] | load before / after |"
+  echo "|---|---|---|---|---|---|---|---|---|---|"
   for r in "${rows[@]}"; do
     IFS='|' read -r nums ate pairs pat <<< "$r"
-    read -r size soundings wall rss load0 load1 <<< "$nums"
-    awk -v size="$size" -v pat="$pat" -v n="$soundings" -v wall="$wall" -v rss="$rss" \
+    read -r size soundings wall rss load0 load1 cpu <<< "$nums"
+    awk -v size="$size" -v pat="$pat" -v n="$soundings" -v wall="$wall" -v rss="$rss" -v cpu="$cpu" \
       -v ate="$ate" -v l0="$load0" -v l1="$load1" \
       -v pairs="$(echo "$pairs" | sed 's/ overlapping pairs, / pairs, /; s/ registrations accepted/ accepted/')" \
-      'BEGIN {printf "| %s | %s | %d | %s | %.0f | %.0f | %.0f | %s | %s / %s |\n", size, pat, n,
-        pairs, wall, rss / 1024, rss * 1024 / n, ate, l0, l1}'
+      'BEGIN {printf "| %s | %s | %d | %s | %.0f | %.0f | %.0f | %.0f | %s | %s / %s |\n", size, pat, n,
+        pairs, wall, cpu, rss / 1024, rss * 1024 / n, ate, l0, l1}'
   done
   echo
   # Log-log slopes: d log(wall) / d log(soundings), and the same for peak RSS.
-  printf '%s\n' "${rows[@]}" | awk -F'|' '{split($1, v, " "); n++; s[n] = v[2]; w[n] = v[3]; m[n] = v[4]}
+  printf '%s\n' "${rows[@]}" | awk -F'|' '{split($1, v, " "); n++; s[n] = v[2]; w[n] = v[3]; m[n] = v[4]; c[n] = v[7]}
+    function slope(a, b, x) { return log(x[b] / x[a]) / log(s[b] / s[a]) }
+    function line(a, b) {
+      printf "log-log slope %s -> %s soundings: wall %.2f, CPU %.2f, peak RSS %.2f\n", s[a], s[b],
+        slope(a, b, w), slope(a, b, c), slope(a, b, m)
+    }
     END {
-      for (i = 2; i <= n; i++)
-        printf "log-log slope %s -> %s soundings: wall %.2f, peak RSS %.2f\n", s[i-1], s[i],
-          log(w[i] / w[i-1]) / log(s[i] / s[i-1]), log(m[i] / m[i-1]) / log(s[i] / s[i-1]);
-      if (n > 2)
-        printf "log-log slope %s -> %s soundings: wall %.2f, peak RSS %.2f\n", s[1], s[n],
-          log(w[n] / w[1]) / log(s[n] / s[1]), log(m[n] / m[1]) / log(s[n] / s[1]);
+      for (i = 2; i <= n; i++) line(i - 1, i);
+      if (n > 2) line(1, n);
     }'
 } > "$TABLE"
 cat "$TABLE"
