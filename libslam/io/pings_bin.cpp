@@ -1,7 +1,7 @@
 #include "io/pings_bin.hpp"
 
-#include <cmath>
 #include <charconv>
+#include <cmath>
 #include <cstring>
 #include <limits>
 
