@@ -8,6 +8,7 @@ PACKAGES=(
   libpcl-dev libopenmpi-dev
   libgeographiclib-dev libyaml-cpp-dev libgdal-dev
   libnanoflann-dev libtbb-dev libcli11-dev libgtest-dev
+  time  # /usr/bin/time -v: peak RSS in bench/ and scripts/
 )
 # With --tests also what only the test suite needs: the report_in_chromium test opens
 # report.html in headless Chromium, and the format check needs clang-format

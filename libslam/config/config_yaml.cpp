@@ -125,6 +125,7 @@ void fields(V& v, ValidationConfig& c) {
   v("solution_check", c.solution_check), v("check_folds", c.check_folds);
   v("check_min_gain", c.check_min_gain),
       v("single_loop_vertical_only", c.single_loop_vertical_only);
+  v("check_in_sample", c.check_in_sample);
   v("inject_wrong_loops", c.inject_wrong_loops), v("inject_seed", c.inject_seed);
 }
 template <class V>

@@ -76,6 +76,11 @@ struct ValidationConfig {
   bool solution_check = true;
   int check_folds = 5;           ///< [-]
   double check_min_gain = 0.01;  ///< [-] relative
+  /// With two folds or more, also refuse a solution whose own (in-sample) loop pairs fit the
+  /// seabed worse than at dead reckoning. Off: on fresh random surveys it refused four good
+  /// solutions (0.38-0.52 x DR) for in-sample fits 0.7-14 % worse, and caught nothing the
+  /// held-out test did not (docs/results.md, generalisation).
+  bool check_in_sample = false;
   /// A graph with a single loop cannot be cross-validated, and a registration always fits its
   /// own pair better than dead reckoning did (on flat mud a pair 1.1 m wrong fits 12 % better,
   /// docs/results.md): with this on, such a loop keeps only what a pair of overlapping swaths

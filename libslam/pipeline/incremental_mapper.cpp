@@ -379,8 +379,7 @@ void IncrementalMapper::refine_trajectory() {
       std::to_string(out_.refinement.surface_residuals) + " sounding residuals, " +
       std::to_string(out_.refinement.time_s) + " s; " + out_.refinement.acceptance.reason);
   if (!out_.refinement.used()) {  // truth-free acceptance: not better, the graph's result stays
-    out_.warnings.push_back("trajectory refinement not used: " +
-                            out_.refinement.acceptance.reason);
+    out_.warnings.push_back("trajectory refinement not used: " + out_.refinement.acceptance.reason);
     return;
   }
   out_.nav_corrected = out_.refinement.nav;
@@ -392,7 +391,8 @@ void IncrementalMapper::evaluate(const std::function<double(double, double)>& se
   for (const Submap& t : set_.truth_submaps) T_truth.push_back(t.T_world_submap);
   const MapPlacement dr = place(set_.submaps, T_dr_, survey_.nav);
   MapPlacement opt = place(set_.submaps, out_.T_world_submap_opt, out_.nav_corrected);
-  if (out_.refinement.used()) opt.points = out_.refinement.world_points;  // every sounding by its ping
+  if (out_.refinement.used())
+    opt.points = out_.refinement.world_points;  // every sounding by its ping
   MapPlacement truth;
   if (survey_.nav_truth) truth = place(set_.truth_submaps, T_truth, *survey_.nav_truth);
   const SurveyMapMetrics m =

@@ -39,7 +39,7 @@ std::string fixed(double v) {
 void judge(SolutionCheck& c, const ValidationConfig& v) {
   const std::string min_gain =
       std::to_string(static_cast<int>(std::round(100 * v.check_min_gain))) + " % better needed";
-  if (c.consistency_solved > c.consistency_dr) {
+  if (v.check_in_sample && c.folds >= 2 && c.consistency_solved > c.consistency_dr) {
     c.passed = false;
     c.reason = "the solved loop pairs fit the seabed worse than at dead reckoning (" +
                fixed(c.consistency_solved) + " vs " + fixed(c.consistency_dr) + " m)";

@@ -7,9 +7,9 @@
 // compared with their consistency at dead reckoning. A solution whose held-out pairs do not
 // fit clearly better than at dead reckoning (validation.check_min_gain) does not generalise — its
 // registrations contradict the seabed — and the run falls back to dead reckoning, says so and
-// records the decision. The solved graph's own loop pairs (in-sample) must not fit worse than dead
-// reckoning either; with a single loop, which cannot be held out, they must fit better by
-// check_min_gain.
+// records the decision. With a single loop, which cannot be held out, the solved pair itself
+// (in-sample) must fit better by check_min_gain; validation.check_in_sample also refuses a
+// cross-validated solution whose own loop pairs fit worse than at dead reckoning.
 #include <Eigen/Geometry>
 #include <string>
 #include <vector>
