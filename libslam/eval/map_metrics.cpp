@@ -25,6 +25,21 @@ MapMetrics evaluate_map(const std::vector<std::vector<Eigen::Vector3d>>& maps,
   return m;
 }
 
+namespace {
+
+// evaluate_map on a placement, its points built for the call when `make_points` is set.
+MapMetrics evaluate_placement(const MapPlacement& m, const ConsistencyConfig& config,
+                              const std::vector<Eigen::Vector3d>& truth_anchors,
+                              const std::vector<NavSample>* nav_truth,
+                              const std::function<double(double, double)>& seabed) {
+  if (!m.make_points)
+    return evaluate_map(m.points, config, m.anchors, truth_anchors, *m.nav, nav_truth, seabed);
+  const std::vector<std::vector<Eigen::Vector3d>> points = m.make_points();
+  return evaluate_map(points, config, m.anchors, truth_anchors, *m.nav, nav_truth, seabed);
+}
+
+}  // namespace
+
 SurveyMapMetrics evaluate_survey_maps(const MapPlacement& dr, const MapPlacement& evaluated,
                                       const MapPlacement* truth, const ConsistencyConfig& config,
                                       const std::function<double(double, double)>& seabed) {
@@ -33,14 +48,12 @@ SurveyMapMetrics evaluate_survey_maps(const MapPlacement& dr, const MapPlacement
   const std::vector<NavSample>* nav_truth = truth ? truth->nav : nullptr;
   const std::vector<Eigen::Vector3d> no_anchors;
   const std::vector<Eigen::Vector3d>& truth_anchors = truth ? truth->anchors : no_anchors;
-  out.dr = evaluate_map(dr.points, config, dr.anchors, truth_anchors, *dr.nav, nav_truth, seabed);
+  out.dr = evaluate_placement(dr, config, truth_anchors, nav_truth, seabed);
   progress.advance();
-  out.evaluated = evaluate_map(evaluated.points, config, evaluated.anchors, truth_anchors,
-                               *evaluated.nav, nav_truth, seabed);
+  out.evaluated = evaluate_placement(evaluated, config, truth_anchors, nav_truth, seabed);
   progress.advance();
   if (truth) {
-    out.truth = evaluate_map(truth->points, config, truth->anchors, truth->anchors, *truth->nav,
-                             nav_truth, seabed);
+    out.truth = evaluate_placement(*truth, config, truth->anchors, nav_truth, seabed);
     progress.advance();
   }
   progress.finish();

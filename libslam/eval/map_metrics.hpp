@@ -34,6 +34,10 @@ MapMetrics evaluate_map(const std::vector<std::vector<Eigen::Vector3d>>& maps,
 /// frame, the submaps' anchor positions and the navigation that placed them.
 struct MapPlacement {
   std::vector<std::vector<Eigen::Vector3d>> points;
+  /// Optional: builds the world points when this map is scored (used instead of `points`
+  /// when set); they are freed before the next map, so one map's points (24 B a sounding)
+  /// are in memory at a time instead of all three.
+  std::function<std::vector<std::vector<Eigen::Vector3d>>()> make_points;
   std::vector<Eigen::Vector3d> anchors;
   const std::vector<NavSample>* nav = nullptr;
 };

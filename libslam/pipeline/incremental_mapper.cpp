@@ -28,14 +28,20 @@ double track_between(const std::vector<NavSample>& nav, double t0, double t1) {
   return L + std::hypot(last.x - prev.x, last.y - prev.y);
 }
 
+// The map of `submaps` at poses `T`: anchors now, world points built when it is scored.
+// `submaps` and `T` must outlive the placement.
 MapPlacement place(const std::vector<Submap>& submaps, const std::vector<Eigen::Isometry3d>& T,
                    const std::vector<NavSample>& nav) {
   MapPlacement m;
   m.nav = &nav;
-  for (std::size_t i = 0; i < submaps.size(); ++i) {
-    m.points.push_back(world_points(submaps[i], T[i]));
-    m.anchors.push_back(T[i].translation());
-  }
+  for (std::size_t i = 0; i < submaps.size(); ++i) m.anchors.push_back(T[i].translation());
+  m.make_points = [&submaps, &T] {
+    std::vector<std::vector<Eigen::Vector3d>> points;
+    points.reserve(submaps.size());
+    for (std::size_t i = 0; i < submaps.size(); ++i)
+      points.push_back(world_points(submaps[i], T[i]));
+    return points;
+  };
   return m;
 }
 
@@ -387,12 +393,15 @@ void IncrementalMapper::refine_trajectory() {
 }
 
 void IncrementalMapper::evaluate(const std::function<double(double, double)>& seabed) {
+  prepared_.reset();  // registration is over: its prepared clouds (kd-trees, covariances) go
   std::vector<Eigen::Isometry3d> T_truth;
   for (const Submap& t : set_.truth_submaps) T_truth.push_back(t.T_world_submap);
   const MapPlacement dr = place(set_.submaps, T_dr_, survey_.nav);
   MapPlacement opt = place(set_.submaps, out_.T_world_submap_opt, out_.nav_corrected);
-  if (out_.refinement.used())
-    opt.points = out_.refinement.world_points;  // every sounding by its ping
+  if (out_.refinement.used()) {  // every sounding by its ping
+    opt.make_points = nullptr;
+    opt.points = out_.refinement.world_points;
+  }
   MapPlacement truth;
   if (survey_.nav_truth) truth = place(set_.truth_submaps, T_truth, *survey_.nav_truth);
   const SurveyMapMetrics m =
@@ -400,6 +409,9 @@ void IncrementalMapper::evaluate(const std::function<double(double, double)>& se
   out_.metrics_dr = m.dr;
   out_.metrics_optimized = m.evaluated;
   out_.metrics_truth = m.truth;
+  // The truth clouds (28 B a sounding) are not needed after this: registration has scored
+  // its pairs against their poses, and uncertainty uses the survey's true navigation.
+  std::vector<Submap>().swap(set_.truth_submaps);
 }
 
 void IncrementalMapper::estimate_uncertainty(const std::function<double(double, double)>& seabed) {

@@ -67,7 +67,9 @@ class IncrementalMapper {
   /// refinement at ping resolution (refine/), from the corrected navigation; the navigation,
   /// the submap poses at their anchors and the evaluated map then come from it.
   void refine_trajectory();
-  /// 5. Dead-reckoning, optimised and (simulated surveys) true maps scored side by side.
+  /// 5. Dead-reckoning, optimised and (simulated surveys) true maps scored side by side, one
+  ///    map's world points in memory at a time; frees the truth submaps and the registration's
+  ///    prepared clouds (unused after this).
   void evaluate(const std::function<double(double, double)>& seabed);
   /// 6. With uncertainty.enabled: pose marginals of the final graph and of dead reckoning,
   ///    THU/TVU per sounding, the grid with uncertainty, S-44 (uncertainty/survey_uncertainty).

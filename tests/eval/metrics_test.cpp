@@ -6,6 +6,7 @@
 #include "core/error.hpp"
 #include "core/pose.hpp"
 #include "eval/consistency.hpp"
+#include "eval/map_metrics.hpp"
 #include "eval/trajectory_error.hpp"
 
 namespace slam {
@@ -88,6 +89,43 @@ TEST(Consistency, UnknownModeIsAConfigError) {
   EXPECT_THROW(validate(c, "evaluation."), ConfigError);
   c.cell_size = 1;
   EXPECT_NO_THROW(validate(c, "evaluation."));
+}
+
+// Points built when a map is scored (MapPlacement::make_points, one map in memory at a time)
+// give exactly the numbers of points held up front, each map built once.
+TEST(SurveyMapMetrics, PointsBuiltOnDemandScoreAsPointsHeld) {
+  const std::vector<NavSample> nav = {{0.0, 0, 0, 0, 0, 0, 0}, {10.0, 20, 0, 0, 0, 0, 0}};
+  const std::vector<std::vector<Eigen::Vector3d>> dr_pts = {grid(0), grid(0.3)};
+  const std::vector<std::vector<Eigen::Vector3d>> opt_pts = {grid(0), grid(0.05)};
+  auto held = [&](const std::vector<std::vector<Eigen::Vector3d>>& pts) {
+    MapPlacement m;
+    m.points = pts;
+    m.anchors = {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 0, 0)};
+    m.nav = &nav;
+    return m;
+  };
+  int builds = 0;
+  auto built = [&](const std::vector<std::vector<Eigen::Vector3d>>& pts) {
+    MapPlacement m = held({});
+    m.make_points = [&builds, &pts] {
+      ++builds;
+      return pts;
+    };
+    return m;
+  };
+  const auto seabed = [](double, double) { return -30.0; };
+  const SurveyMapMetrics a = evaluate_survey_maps(held(dr_pts), held(opt_pts), nullptr, {}, seabed);
+  const SurveyMapMetrics b =
+      evaluate_survey_maps(built(dr_pts), built(opt_pts), nullptr, {}, seabed);
+  EXPECT_EQ(builds, 2);
+  EXPECT_NEAR(a.dr.consistency.rms, 0.3, 1e-5);
+  EXPECT_NEAR(a.evaluated.consistency.rms, 0.05, 1e-5);
+  EXPECT_EQ(a.dr.consistency.rms, b.dr.consistency.rms);
+  EXPECT_EQ(a.evaluated.consistency.rms, b.evaluated.consistency.rms);
+  EXPECT_EQ(a.dr.consistency.cells, b.dr.consistency.cells);
+  EXPECT_EQ(a.dr.height.rms, b.dr.height.rms);
+  EXPECT_EQ(a.evaluated.height.count, b.evaluated.height.count);
+  EXPECT_GT(b.evaluated.height.count, 0u);
 }
 
 TEST(TrajectoryError, RigidMotionIsAlignedAway) {
