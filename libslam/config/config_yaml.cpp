@@ -146,6 +146,7 @@ void fields(V& v, RefinementConfig& c) {
   v("outer_iterations", c.outer_iterations), v("max_iterations", c.max_iterations);
   v("points_per_pair", c.points_per_pair), v("max_correspondence", c.max_correspondence);
   v("min_correspondence", c.min_correspondence), v("normal_neighbors", c.normal_neighbors);
+  v("surface_model", c.surface_model);
   v("loss", c.loss), v("loss_scale", c.loss_scale), v("surface_sigma", c.surface_sigma);
   v("velocity_noise", c.velocity_noise), v("velocity_random_walk", c.velocity_random_walk);
   v("heading_bias_walk", c.heading_bias_walk), v("depth_sigma", c.depth_sigma);

@@ -41,6 +41,41 @@ struct SurfaceResidual {
   }
 };
 
+/// Sounding to triangle: a sounding of swath b against the triangle of three soundings of
+/// swath a (adjacent beams of two neighbouring pings around the matched position), every
+/// point placed by its own ping's pose: the other swath's surface interpolated, not a plane
+/// fitted to it (whose misfit of the seabed's relief is systematic, docs/results.md):
+///   r = n . (P_b - V_0) / sigma,   n = (V_1 - V_0) x (V_2 - V_0) / |...|  (z up at the start)
+/// the normal from the current vertices. sigma^2 = sum_i l_i^2 n^T S_i n + n^T S_b n +
+/// surface_sigma^2 (l_i: P_b's barycentric coordinates when the triangle was chosen).
+/// The vertices' pings lie in a's knot interval k, k+1. Parameter blocks as SurfaceResidual.
+struct TriangleResidual {
+  KnotInterp wv[3], wb;
+  Eigen::Vector3d qv[3], qb;
+  double inv_sigma = 1;
+
+  template <class T>
+  bool operator()(const T* a0, const T* a1, const T* b0, const T* b1, const T* dev, T* r) const {
+    using std::sqrt;
+    T v[3][3], pb[3];
+    for (int i = 0; i < 3; ++i) place_point(wv[i], a0, a1, dev, qv[i], v[i]);
+    place_point(wb, b0, b1, dev, qb, pb);
+    const T e1[3] = {v[1][0] - v[0][0], v[1][1] - v[0][1], v[1][2] - v[0][2]};
+    const T e2[3] = {v[2][0] - v[0][0], v[2][1] - v[0][1], v[2][2] - v[0][2]};
+    const T nx = e1[1] * e2[2] - e1[2] * e2[1];
+    const T ny = e1[2] * e2[0] - e1[0] * e2[2];
+    const T nz = e1[0] * e2[1] - e1[1] * e2[0];
+    const T len = sqrt(nx * nx + ny * ny + nz * nz);
+    r[0] = (nx * (pb[0] - v[0][0]) + ny * (pb[1] - v[0][1]) + nz * (pb[2] - v[0][2])) / len *
+           T(inv_sigma);
+    return true;
+  }
+  static ceres::CostFunction* Create(const TriangleResidual& s) {
+    return new ceres::AutoDiffCostFunction<TriangleResidual, 1, kKnotSize, kKnotSize, kKnotSize,
+                                           kKnotSize, 2>(new TriangleResidual(s));
+  }
+};
+
 /// Dead reckoning between knots k and k+1: the DR increment dp, corrected by the deviation
 /// terms (small angle: dp + J (dc a_cos + ds a_sin)), rotated by the mean heading
 /// correction, scaled by the speed-scale factor s, minus the displacement of the DVL

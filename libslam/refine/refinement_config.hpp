@@ -17,6 +17,19 @@ struct EnumNames<RefineLoss> {
   }
 };
 
+/// Surface of the other swath a sounding is compared with: a plane fitted to the matched
+/// sounding's normal_neighbors, or the triangle of the nearest soundings of two adjacent
+/// pings (the swath interpolated).
+enum class RefineSurface { kPlane, kTriangle };
+template <>
+struct EnumNames<RefineSurface> {
+  static const std::vector<std::pair<RefineSurface, const char*>>& list() {
+    static const std::vector<std::pair<RefineSurface, const char*>> l = {
+        {RefineSurface::kPlane, "plane"}, {RefineSurface::kTriangle, "triangle"}};
+    return l;
+  }
+};
+
 struct RefinementConfig {
   bool enabled = false;  ///< run it after the pose graph (off: submap graph result)
   /// [s] time between trajectory knots. Seconds, not metres: every error the model carries
@@ -33,9 +46,10 @@ struct RefinementConfig {
   double max_correspondence = 1.5;
   double min_correspondence = 0.5;
   int normal_neighbors = 30;  ///< [-] neighbours of the surface point for its plane
+  RefineSurface surface_model = RefineSurface::kPlane;
   RefineLoss loss = RefineLoss::kCauchy;
   double loss_scale = 3.0;      ///< [sigma] residuals are whitened, so in standard deviations
-  double surface_sigma = 0.02;  ///< [m] added in quadrature to the sonar noise (plane model)
+  double surface_sigma = 0.02;  ///< [m] added in quadrature to the sonar noise (both surface models)
   // --- dead-reckoning error model (priors of the factors between knots) ---
   double velocity_noise = 0.015;          ///< [m/sqrt(s)] position random walk of white DVL noise
   double velocity_random_walk = 0.00005;  ///< [m/s/sqrt(s)] DVL velocity-bias random walk

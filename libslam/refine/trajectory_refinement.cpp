@@ -17,13 +17,46 @@ namespace slam {
 namespace {
 
 using refine_detail::SurfaceResidual;
+using refine_detail::TriangleResidual;
 
 // One sounding-to-surface correspondence: sounding b of the source swath against the plane
-// of the target swath at its sounding a.
+// of the target swath at its sounding a (`residual`), or against a triangle of the target's
+// soundings (`triangle`, refinement.surface_model: triangle).
 struct Correspondence {
   std::uint32_t ping_a = 0, ping_b = 0;
+  bool is_triangle = false;
   SurfaceResidual residual;
+  TriangleResidual triangle;
+
+  // Residual at the trajectory `m` (whitened) and its parameter blocks' knots.
+  double value(const TrajectoryModel& m) const {
+    double r = 0;
+    const auto& k = m.knot;
+    if (is_triangle) {
+      const TriangleResidual& f = triangle;
+      f(k[f.wv[0].k].data(), k[f.wv[0].k + 1].data(), k[f.wb.k].data(), k[f.wb.k + 1].data(),
+        m.deviation.data(), &r);
+    } else {
+      const SurfaceResidual& f = residual;
+      f(k[f.wa.k].data(), k[f.wa.k + 1].data(), k[f.wb.k].data(), k[f.wb.k + 1].data(),
+        m.deviation.data(), &r);
+    }
+    return r;
+  }
+  double inv_sigma() const { return is_triangle ? triangle.inv_sigma : residual.inv_sigma; }
 };
+
+// Three soundings of a target swath around a position and its barycentric coordinates there.
+struct SurfaceTriangle {
+  int v[3] = {-1, -1, -1};
+  Eigen::Vector3d l = Eigen::Vector3d::Zero();
+  bool ok() const { return v[0] >= 0; }
+};
+
+// 2-D cross product of the horizontal parts.
+double cross_xy(const Eigen::Vector3d& u, const Eigen::Vector3d& w) {
+  return u.x() * w.y() - u.y() * w.x();
+}
 
 // Soundings of every submap in the level vehicle frame of their own ping (DR poses undone).
 std::vector<Eigen::Vector3d> vehicle_points(const Submap& m, const Survey& survey) {
@@ -117,6 +150,9 @@ class Refiner {
                                                   const std::vector<Eigen::Vector3d>& world_a,
                                                   const std::vector<Eigen::Vector3d>& world_b,
                                                   double gate) const;
+  SurfaceTriangle triangle_at(int a, const KdTree& tree_a,
+                              const std::vector<Eigen::Vector3d>& world_a, int ia,
+                              const Eigen::Vector3d& p) const;
   void add_states(ceres::Problem& problem, bool free_gauge);
   void add_priors(ceres::Problem& problem);
   void add_motion_residuals(ceres::Problem& problem);
@@ -242,6 +278,27 @@ std::vector<Correspondence> Refiner::job_correspondences(
     c.ping_b = submaps_[b].ping_of_point[ib];
     const KnotInterp &wa = ping_w_[c.ping_a], &wb = ping_w_[c.ping_b];
     if (std::abs(wa.k - wb.k) <= 1) continue;  // would share a knot block (same stretch)
+    if (cfg_.surface_model == RefineSurface::kTriangle) {
+      const SurfaceTriangle t = triangle_at(a, tree_a, world_a, ia, world_b[ib]);
+      if (!t.ok()) continue;
+      const Eigen::Vector3d &v0 = world_a[t.v[0]], &v1 = world_a[t.v[1]], &v2 = world_a[t.v[2]];
+      const Eigen::Vector3d nrm = (v1 - v0).cross(v2 - v0).normalized();
+      c.is_triangle = true;
+      TriangleResidual& f = c.triangle;
+      double var = nrm.dot(world_covariance(q_[b][ib], wb.yaw_dr, noise_) * nrm) +
+                   cfg_.surface_sigma * cfg_.surface_sigma;
+      for (int i = 0; i < 3; ++i) {
+        const KnotInterp& wv = ping_w_[submaps_[a].ping_of_point[t.v[i]]];
+        f.wv[i] = wv;
+        f.qv[i] = q_[a][t.v[i]];
+        var += t.l[i] * t.l[i] * nrm.dot(world_covariance(f.qv[i], wv.yaw_dr, noise_) * nrm);
+      }
+      f.wb = wb;
+      f.qb = q_[b][ib];
+      f.inv_sigma = 1.0 / std::sqrt(var);
+      out.push_back(c);
+      continue;
+    }
     const LocalPlane plane = local_plane(tree_a, world_a, world_a[ia], cfg_.normal_neighbors,
                                          4 * cfg_.max_correspondence);
     if (plane.neighbours == 0) continue;
@@ -260,15 +317,57 @@ std::vector<Correspondence> Refiner::job_correspondences(
   return out;
 }
 
+// The triangle of target a's soundings under position p, ia the sounding nearest to p:
+// among the nearest soundings of p on ia's ping and on the nearest other ping of the same
+// knot interval (adjacent beams of adjacent pings), the three, on both pings, whose
+// horizontal triangle contains p best (largest smallest barycentric coordinate; p a
+// quarter of the triangle outside it at most). None if the swath has no such triangle.
+SurfaceTriangle Refiner::triangle_at(int a, const KdTree& tree_a,
+                                     const std::vector<Eigen::Vector3d>& world_a, int ia,
+                                     const Eigen::Vector3d& p) const {
+  constexpr int kCandidates = 12;
+  int idx[kCandidates];
+  double d2[kCandidates];
+  const int found = tree_a.knn(p, kCandidates, idx, d2);
+  const std::vector<std::uint32_t>& ping = submaps_[a].ping_of_point;
+  const std::uint32_t pa = ping[ia];
+  const int ka = ping_w_[pa].k;
+  std::int64_t other = -1;
+  for (int i = 0; i < found && other < 0; ++i)
+    if (ping[idx[i]] != pa && ping_w_[ping[idx[i]]].k == ka) other = ping[idx[i]];
+  SurfaceTriangle best;
+  if (other < 0) return best;
+  std::vector<int> cand;
+  for (int i = 0; i < found; ++i)
+    if (ping[idx[i]] == pa || ping[idx[i]] == other) cand.push_back(idx[i]);
+  double best_score = -0.25;
+  const std::size_t n = cand.size();
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j)
+      for (std::size_t k = j + 1; k < n; ++k) {
+        const int v[3] = {cand[i], cand[j], cand[k]};
+        const bool on_pa = ping[v[0]] == pa || ping[v[1]] == pa || ping[v[2]] == pa;
+        const bool on_other = ping[v[0]] == other || ping[v[1]] == other || ping[v[2]] == other;
+        if (!on_pa || !on_other) continue;
+        const Eigen::Vector3d &A = world_a[v[0]], &B = world_a[v[1]], &C = world_a[v[2]];
+        const double d = cross_xy(B - A, C - A);
+        if (std::abs(d) < 1e-3) continue;  // [m^2] degenerate (beams of one ping in a line)
+        const double lb = cross_xy(p - A, C - A) / d, lc = cross_xy(B - A, p - A) / d;
+        const Eigen::Vector3d l(1 - lb - lc, lb, lc);
+        if (l.minCoeff() <= best_score) continue;
+        best_score = l.minCoeff();
+        // Counter-clockwise seen from above: the normal points up.
+        best.v[0] = v[0], best.v[1] = d > 0 ? v[1] : v[2], best.v[2] = d > 0 ? v[2] : v[1];
+        best.l = d > 0 ? l : Eigen::Vector3d(l[0], l[2], l[1]);
+      }
+  return best;
+}
+
 double Refiner::surface_rms(const std::vector<Correspondence>& cs) const {
   double s = 0;
   for (const Correspondence& c : cs) {
-    double r = 0;
-    const auto &ka = model.knot, &kb = model.knot;
-    const SurfaceResidual& f = c.residual;
-    f(ka[f.wa.k].data(), ka[f.wa.k + 1].data(), kb[f.wb.k].data(), kb[f.wb.k + 1].data(),
-      model.deviation.data(), &r);
-    s += r * r / (f.inv_sigma * f.inv_sigma);
+    const double r = c.value(model);
+    s += r * r / (c.inv_sigma() * c.inv_sigma());
   }
   return cs.empty() ? 0.0 : std::sqrt(s / static_cast<double>(cs.size()));
 }
@@ -374,6 +473,13 @@ void Refiner::add_fix_residuals(ceres::Problem& problem, const std::vector<Absol
 void Refiner::add_surface_residuals(ceres::Problem& problem, const std::vector<Correspondence>& cs,
                                     ceres::LossFunction* loss) {
   for (const Correspondence& c : cs) {
+    if (c.is_triangle) {
+      const TriangleResidual& f = c.triangle;
+      problem.AddResidualBlock(TriangleResidual::Create(f), loss, model.knot[f.wv[0].k].data(),
+                               model.knot[f.wv[0].k + 1].data(), model.knot[f.wb.k].data(),
+                               model.knot[f.wb.k + 1].data(), model.deviation.data());
+      continue;
+    }
     const SurfaceResidual& f = c.residual;
     problem.AddResidualBlock(SurfaceResidual::Create(f), loss, model.knot[f.wa.k].data(),
                              model.knot[f.wa.k + 1].data(), model.knot[f.wb.k].data(),

@@ -87,6 +87,49 @@ TEST(RefineFactors, SurfaceResidualJacobiansMatchNumeric) {
   }
 }
 
+TEST(RefineFactors, TriangleResidualJacobiansMatchNumeric) {
+  std::mt19937 rng(9);
+  for (int trial = 0; trial < 5; ++trial) {
+    TriangleResidual t;
+    const KnotInterp w0 = random_interp(rng);
+    for (int i = 0; i < 3; ++i) {
+      t.wv[i] = w0;
+      t.wv[i].u = std::min(1.0, w0.u + 0.05 * i);  // two pings of one knot interval
+    }
+    t.qv[0] = {0.1, -20, -25};
+    t.qv[1] = {0.1, -20.3, -25.05};
+    t.qv[2] = {-1.5, -20.1, -24.9};
+    t.wb = random_interp(rng);
+    t.qb = {-0.5, 15, -24};
+    t.inv_sigma = 20;
+    std::unique_ptr<ceres::CostFunction> cost(TriangleResidual::Create(t));
+    expect_jacobians_match(*cost,
+                           {random_vec(rng, 4, 50), random_vec(rng, 4, 50), random_vec(rng, 4, 50),
+                            random_vec(rng, 4, 50), random_vec(rng, 2, 0.01)});
+  }
+}
+
+// A triangle residual is the distance from the sounding to the triangle's plane: zero for a
+// point on it, its offset along the normal otherwise (here a horizontal triangle).
+TEST(RefineFactors, TriangleResidualIsTheDistanceToTheTriangle) {
+  TriangleResidual t;
+  for (KnotInterp& w : t.wv) w.u = 0.3;
+  t.wb.u = 0.6;
+  t.qv[0] = {0, 0, -20};
+  t.qv[1] = {1, 0, -20};
+  t.qv[2] = {0, 1, -20};
+  t.qb = {0.25, 0.25, -19.9};
+  t.inv_sigma = 10;
+  const std::array<double, 4> k0{0, 0, 0, 0}, k1{0, 0, 0, 0};
+  const std::array<double, 2> dev{0, 0};
+  double r = 0;
+  t(k0.data(), k1.data(), k0.data(), k1.data(), dev.data(), &r);
+  EXPECT_NEAR(r, 0.1 * 10, 1e-9);
+  t.qb.z() = -20;
+  t(k0.data(), k1.data(), k0.data(), k1.data(), dev.data(), &r);
+  EXPECT_NEAR(r, 0, 1e-12);
+}
+
 TEST(RefineFactors, DeadReckoningAndFixJacobiansMatchNumeric) {
   std::mt19937 rng(8);
   KnotInterval iv;

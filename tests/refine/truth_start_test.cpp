@@ -106,6 +106,7 @@ TEST(TruthStart, DISABLED_Ablation) {
       {"gate-1.5", [](RefinementConfig& c) { c.max_correspondence = c.min_correspondence = 1.5; }},
       {"weights-uniform", [](RefinementConfig& c) { c.surface_sigma = 1.0; }},
       {"points-x4", [](RefinementConfig& c) { c.points_per_pair *= 4; }},
+      {"triangle", [](RefinementConfig& c) { c.surface_model = RefineSurface::kTriangle; }},
   };
   const char* pick = std::getenv("TRUTH_START_VARIANTS");  // names, space separated
   std::vector<Variant> chosen;
