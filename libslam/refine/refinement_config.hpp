@@ -49,7 +49,7 @@ struct RefinementConfig {
   RefineSurface surface_model = RefineSurface::kPlane;
   RefineLoss loss = RefineLoss::kCauchy;
   double loss_scale = 3.0;      ///< [sigma] residuals are whitened, so in standard deviations
-  double surface_sigma = 0.02;  ///< [m] added in quadrature to the sonar noise (both surface models)
+  double surface_sigma = 0.02;  ///< [m] added in quadrature to the sonar noise (either model)
   // --- dead-reckoning error model (priors of the factors between knots) ---
   double velocity_noise = 0.015;          ///< [m/sqrt(s)] position random walk of white DVL noise
   double velocity_random_walk = 0.00005;  ///< [m/s/sqrt(s)] DVL velocity-bias random walk

@@ -6,9 +6,10 @@
 // a random walk and deviation, DVL velocity-bias random walk, depth offset) and by
 // sounding-to-surface residuals between the overlapping swaths the graph accepted: every
 // sounding placed by its own ping's pose, point-to-plane against the other swath's local
-// surface, robust loss, correspondences re-found for a few outer iterations. Optional
-// absolute fixes (USBL/LBL/GNSS) make the map absolute. Ceres, sparse Cholesky
-// (SuiteSparse); the answer does not depend on the thread count.
+// surface (a fitted plane, or a triangle of its soundings: refinement.surface_model),
+// robust loss, correspondences re-found for a few outer iterations. Optional absolute fixes
+// (USBL/LBL/GNSS) make the map absolute. Ceres, sparse Cholesky (SuiteSparse); the
+// answer does not depend on the thread count.
 #include <Eigen/Geometry>
 #include <cmath>
 #include <string>
