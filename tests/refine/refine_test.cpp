@@ -5,6 +5,7 @@
 
 #include <random>
 
+#include "config/config_yaml.hpp"
 #include "core/pose.hpp"
 #include "eval/trajectory_error.hpp"
 #include "refine/refine_factors.hpp"
@@ -128,6 +129,22 @@ TEST(RefineFactors, TriangleResidualIsTheDistanceToTheTriangle) {
   t.qb.z() = -20;
   t(k0.data(), k1.data(), k0.data(), k1.data(), dev.data(), &r);
   EXPECT_NEAR(r, 0, 1e-12);
+}
+
+// refinement.surface_model: plane by default, triangle when asked, any other value a
+// ConfigError naming the key and the allowed values.
+TEST(RefinementConfig, SurfaceModelIsParsedAtTheEdge) {
+  EXPECT_EQ(load_pipeline_config("").refinement.surface_model, RefineSurface::kPlane);
+  const PipelineConfig c = load_pipeline_config("", {"refinement.surface_model=triangle"});
+  EXPECT_EQ(c.refinement.surface_model, RefineSurface::kTriangle);
+  try {
+    load_pipeline_config("", {"refinement.surface_model=mesh"});
+    FAIL() << "no error";
+  } catch (const std::exception& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("refinement.surface_model"), std::string::npos) << what;
+    EXPECT_NE(what.find("triangle"), std::string::npos) << what;
+  }
 }
 
 TEST(RefineFactors, DeadReckoningAndFixJacobiansMatchNumeric) {
