@@ -30,6 +30,17 @@ TrajectoryModel::TrajectoryModel(const std::vector<NavSample>& nav_dr, double kn
   for (std::size_t k = 0; k < times_.size(); ++k)
     knot[k] = {nav_at_knot_[k].x, nav_at_knot_[k].y, 0, 0};
 
+  // Prefix sums of the DR increments weighted by the heading's cos / sin (mid-step heading).
+  cum_cos_.assign(nav_.size(), Eigen::Vector2d::Zero());
+  cum_sin_.assign(nav_.size(), Eigen::Vector2d::Zero());
+  for (std::size_t i = 0; i + 1 < nav_.size(); ++i) {
+    const Eigen::Vector2d d = xy(nav_[i + 1]) - xy(nav_[i]);
+    const double h = deg2rad(
+        interpolate_nav({nav_[i], nav_[i + 1]}, 0.5 * (nav_[i].time + nav_[i + 1].time)).heading_deg);
+    cum_cos_[i + 1] = cum_cos_[i] + std::cos(h) * d;
+    cum_sin_[i + 1] = cum_sin_[i] + std::sin(h) * d;
+  }
+
   // Each interval's DR increment, split at the nav samples inside it.
   intervals_.resize(times_.size() - 1);
   std::size_t j = 0;  // first nav sample after the interval's start
@@ -53,6 +64,17 @@ TrajectoryModel::TrajectoryModel(const std::vector<NavSample>& nav_dr, double kn
   }
 }
 
+void TrajectoryModel::cumulative_at(double t, Eigen::Vector2d& a_cos,
+                                    Eigen::Vector2d& a_sin) const {
+  const auto it = std::upper_bound(nav_.begin(), nav_.end(), t,
+                                   [](double v, const NavSample& n) { return v < n.time; });
+  const std::size_t i = std::clamp<std::size_t>(it - nav_.begin(), 1, nav_.size() - 1) - 1;
+  const double span = nav_[i + 1].time - nav_[i].time;
+  const double f = span > 0 ? std::clamp((t - nav_[i].time) / span, 0.0, 1.0) : 0.0;
+  a_cos = cum_cos_[i] + f * (cum_cos_[i + 1] - cum_cos_[i]);
+  a_sin = cum_sin_[i] + f * (cum_sin_[i + 1] - cum_sin_[i]);
+}
+
 KnotInterp TrajectoryModel::at(double t) const {
   t = std::clamp(t, times_.front(), times_.back());
   KnotInterp w;
@@ -62,6 +84,12 @@ KnotInterp TrajectoryModel::at(double t) const {
   const NavSample n = interpolate_nav(nav_, t);
   w.d0 = xy(n) - xy(nav_at_knot_[w.k]);
   w.d1 = xy(n) - xy(nav_at_knot_[w.k + 1]);
+  Eigen::Vector2d c, s, c0, s0, c1, s1;
+  cumulative_at(t, c, s);
+  cumulative_at(times_[w.k], c0, s0);
+  cumulative_at(times_[w.k + 1], c1, s1);
+  w.a0_cos = c - c0, w.a0_sin = s - s0;
+  w.a1_cos = c - c1, w.a1_sin = s - s1;
   w.yaw_dr = heading_to_yaw(n.heading_deg);
   w.z_dr = -n.depth;
   w.cos_h = std::cos(deg2rad(n.heading_deg));

@@ -12,13 +12,19 @@
 //
 // Interpolation at time t, u = (t - t_k) / (t_k+1 - t_k), in x, y, z, yaw (not SE(3): roll
 // and pitch are the sensor's, and the soundings are already in the level vehicle frame):
-//   p_xy(t) = (1-u) [p_k + R(beta_k + dev) (p_dr(t) - p_dr(t_k))]
-//           +    u  [p_k+1 + R(beta_k+1 + dev) (p_dr(t) - p_dr(t_k+1))]
+//   p_xy(t) = (1-u) [p_k + R(beta_k) (d_k(t) + J (dc A_k^cos(t) + ds A_k^sin(t)))]
+//           +    u  [p_k+1 + R(beta_k+1) (d_k+1(t) + J (dc A_k+1^cos(t) + ds A_k+1^sin(t)))]
 //   yaw(t)  = yaw_dr(t) + (1-u) beta_k + u beta_k+1 + dev,   dev = dc cos h(t) + ds sin h(t)
 //   z(t)    = z_dr(t) + (1-u) c_k + u c_k+1
-// so the dead reckoning's own shape between knots (turns, the sway of every ping) is kept,
-// each knot pulling it by its own correction. The scale factor is not applied inside a knot
-// interval (0.1 % of 15 m is 1.5 cm); the dead-reckoning factors carry it.
+// with d_j(t) = p_dr(t) - p_dr(t_j) the DR displacement from knot j and A_j^cos(t) its
+// increments weighted by cos h along the DR path (A^sin by sin h), J = Rz(90 deg): the
+// deviation rotates every DR increment by its own heading's term (small angle), as the
+// dead-reckoning factors do, not the whole displacement by the deviation at t (in a turn
+// the heading and so the deviation change within a knot interval: up to 0.5 deg over
+// 15 m, i.e. several cm). The dead reckoning's own shape between knots (turns, the sway of
+// every ping) is kept, each knot pulling it by its own correction. The scale factor is not
+// applied inside a knot interval: its linear part cancels between the two knots' terms;
+// the dead-reckoning factors carry it.
 #include <Eigen/Core>
 #include <array>
 #include <cmath>
@@ -36,6 +42,10 @@ struct KnotInterp {
   double u = 0;                                  ///< [-] in [0, 1]
   Eigen::Vector2d d0 = Eigen::Vector2d::Zero();  ///< [m] p_dr(t) - p_dr(t_k)
   Eigen::Vector2d d1 = Eigen::Vector2d::Zero();  ///< [m] p_dr(t) - p_dr(t_k+1)
+  /// [m] A_k^cos(t), A_k^sin(t): the DR increments from t_k to t weighted by cos h / sin h
+  Eigen::Vector2d a0_cos = Eigen::Vector2d::Zero(), a0_sin = Eigen::Vector2d::Zero();
+  /// [m] the same from t_k+1 to t (minus those from t to t_k+1)
+  Eigen::Vector2d a1_cos = Eigen::Vector2d::Zero(), a1_sin = Eigen::Vector2d::Zero();
   double yaw_dr = 0;                             ///< [rad]
   double z_dr = 0;                               ///< [m] minus the DR depth
   double cos_h = 1, sin_h = 0;                   ///< of the DR heading (deviation terms)
@@ -51,12 +61,14 @@ void place_point(const KnotInterp& w, const T* knot0, const T* knot1, const T* d
   using std::sin;
   const T dev = deviation[0] * w.cos_h + deviation[1] * w.sin_h;
   const T u(w.u), v(1.0 - w.u);
-  const T a0 = knot0[3] + dev, a1 = knot1[3] + dev;
-  const T c0 = cos(a0), s0 = sin(a0), c1 = cos(a1), s1 = sin(a1);
-  const T x = v * (knot0[0] + c0 * w.d0.x() - s0 * w.d0.y()) +
-              u * (knot1[0] + c1 * w.d1.x() - s1 * w.d1.y());
-  const T y = v * (knot0[1] + s0 * w.d0.x() + c0 * w.d0.y()) +
-              u * (knot1[1] + s1 * w.d1.x() + c1 * w.d1.y());
+  // DR displacement from each knot with its increments turned by their deviation (J e).
+  const T e0x = w.d0.x() - (deviation[0] * w.a0_cos.y() + deviation[1] * w.a0_sin.y());
+  const T e0y = w.d0.y() + (deviation[0] * w.a0_cos.x() + deviation[1] * w.a0_sin.x());
+  const T e1x = w.d1.x() - (deviation[0] * w.a1_cos.y() + deviation[1] * w.a1_sin.y());
+  const T e1y = w.d1.y() + (deviation[0] * w.a1_cos.x() + deviation[1] * w.a1_sin.x());
+  const T c0 = cos(knot0[3]), s0 = sin(knot0[3]), c1 = cos(knot1[3]), s1 = sin(knot1[3]);
+  const T x = v * (knot0[0] + c0 * e0x - s0 * e0y) + u * (knot1[0] + c1 * e1x - s1 * e1y);
+  const T y = v * (knot0[1] + s0 * e0x + c0 * e0y) + u * (knot1[1] + s1 * e1x + c1 * e1y);
   const T yaw = T(w.yaw_dr) + v * knot0[3] + u * knot1[3] + dev;
   const T cy = cos(yaw), sy = sin(yaw);
   p_world[0] = x + cy * q_vehicle.x() - sy * q_vehicle.y();
@@ -108,6 +120,10 @@ class TrajectoryModel {
   std::vector<double> times_;
   std::vector<KnotInterval> intervals_;
   std::vector<NavSample> nav_at_knot_;  ///< DR at each knot time
+  /// [m] per DR sample, the increments before it weighted by cos h / sin h (prefix sums)
+  std::vector<Eigen::Vector2d> cum_cos_, cum_sin_;
+  /// The prefix sums at time t (linear within a DR step, as the position is).
+  void cumulative_at(double t, Eigen::Vector2d& a_cos, Eigen::Vector2d& a_sin) const;
 };
 
 }  // namespace slam

@@ -56,6 +56,8 @@ KnotInterp random_interp(std::mt19937& rng) {
   w.u = 0.5 + 0.4 * U(rng);
   w.d0 = {6 * U(rng), 6 * U(rng)};
   w.d1 = {6 * U(rng), 6 * U(rng)};
+  w.a0_cos = {4 * U(rng), 4 * U(rng)}, w.a0_sin = {4 * U(rng), 4 * U(rng)};
+  w.a1_cos = {4 * U(rng), 4 * U(rng)}, w.a1_sin = {4 * U(rng), 4 * U(rng)};
   w.yaw_dr = 3 * U(rng);
   w.z_dr = -40 + U(rng);
   const double h = 3 * U(rng);
@@ -186,6 +188,42 @@ TEST(TrajectoryModel, ReproducesDeadReckoningAtItsStates) {
   }
   EXPECT_LT(worst, 1e-9);
   EXPECT_LT(worst_h, 1e-9);
+}
+
+// At the true error states the model must place the vehicle on the truth, turns included:
+// a dead reckoning with a constant compass bias and a large heading-dependent deviation (no
+// noise, no walks), knots at the true positions, beta = the bias, deviation = the true terms.
+// The deviation changes with the heading inside a knot interval in every turn; rotating the
+// whole displacement from a knot by the deviation at t (instead of every DR increment by its
+// own) put the turns up to 0.096 m off here: the bias found with a noise-free survey started
+// at the truth (docs/results.md).
+TEST(TrajectoryModel, PlacesTheTruthAtTheTrueErrorStates) {
+  SimulationConfig sc;
+  sc.seed = 11;
+  const SimulatedSurvey sim = simulate(sc);
+  const std::vector<NavSample>& truth = *sim.survey.nav_truth;
+  DeadReckoningConfig dr;
+  dr.speed_scale_error = 0;
+  dr.heading_bias = 0.3;
+  dr.heading_bias_walk = 0;
+  dr.deviation_cos = 1.0;
+  dr.deviation_sin = -0.6;
+  dr.velocity_noise = dr.heading_noise = dr.depth_noise = 0;
+  const std::vector<NavSample> nav_dr = dead_reckon(truth, dr, 4);
+  TrajectoryModel model(nav_dr, 10.0);
+  model.initialise(truth);
+  for (auto& k : model.knot) k[3] = deg2rad(dr.heading_bias);  // yaw = yaw_dr + bias + dev
+  model.deviation = {deg2rad(dr.deviation_cos), deg2rad(dr.deviation_sin)};
+  double worst = 0, worst_h = 0;
+  for (const NavSample& n : truth) {
+    const NavSample m = model.nav_at(n.time);
+    worst = std::max(worst, std::hypot(m.x - n.x, m.y - n.y));
+    worst_h = std::max(worst_h, std::abs(wrap_angle(deg2rad(m.heading_deg - n.heading_deg))));
+  }
+  // Left: the deviation taken at the DR heading instead of the true one (1.2 deg amplitude
+  // times the ~1.5 deg heading error) over a knot interval, a few mm.
+  EXPECT_LT(worst, 0.01);
+  EXPECT_LT(rad2deg(worst_h), 0.05);
 }
 
 // A small pockmarks survey whose dead reckoning has a known DVL scale error and compass bias

@@ -19,6 +19,7 @@
 #include "pipeline/pipeline.hpp"
 #include "pipeline/survey_defaults.hpp"
 #include "refine/trajectory_refinement.hpp"
+#include "sim/dead_reckoning.hpp"
 #include "sim/mbes_model.hpp"
 #include "sim/simulator.hpp"
 
@@ -33,12 +34,29 @@ struct DevSurvey {
 };
 
 // `noise_free`: the pings simulated again at their times with a noise-free sonar.
-DevSurvey dev_survey(const std::string& scene, std::uint64_t seed, bool noise_free = false) {
+// `dr_exact`: the dead reckoning made again with only its systematic errors (scale, initial
+// compass bias, deviation, velocity-bias walk if any): no white velocity, heading or depth
+// noise and no heading-bias walk, so the truth with the true error states zeroes every DR
+// factor but the velocity-bias walk.
+DevSurvey dev_survey(const std::string& scene, std::uint64_t seed, bool noise_free = false,
+                     bool dr_exact = false) {
   DevSurvey d;
   SimulationConfig sc;
   sc.scene = scene;
   sc.seed = seed;
   d.sim = simulate(sc);
+  if (std::getenv("TRUTH_START_SMOOTH")) {  // no relief shorter than a few metres
+    d.sim.terrain.ripples.clear();
+    d.sim.terrain.boulders.clear();
+    d.sim.terrain.index();
+  }
+  if (dr_exact) {
+    DeadReckoningConfig& c = d.sim.dead_reckoning;
+    c.velocity_noise = c.heading_noise = c.depth_noise = c.heading_bias_walk = 0;
+    if (std::getenv("TRUTH_START_DR_NO_VRW")) c.velocity_random_walk = 0;
+    if (std::getenv("TRUTH_START_DR_NO_DEVIATION")) c.deviation_cos = c.deviation_sin = 0;
+    d.sim.survey.nav = dead_reckon(*d.sim.survey.nav_truth, c, seed);
+  }
   if (noise_free) {
     MbesConfig m = d.sim.mbes;
     m.range_noise = m.range_noise_rel = m.angle_noise = 0;
@@ -91,6 +109,12 @@ TEST(TruthStart, DISABLED_RefinementStaysAtTheTruth) {
 
 TEST(TruthStart, DISABLED_Ablation) {
   using Variant = std::pair<const char*, std::function<void(RefinementConfig&)>>;
+  const auto on_triangle = [](std::function<void(RefinementConfig&)> f) {
+    return [f](RefinementConfig& c) {
+      c.surface_model = RefineSurface::kTriangle;
+      f(c);
+    };
+  };
   const std::vector<Variant> variants = {
       {"default", [](RefinementConfig&) {}},
       {"dr-factors-weak(x100)", [](RefinementConfig& c) { c.velocity_noise *= 100; }},
@@ -107,6 +131,12 @@ TEST(TruthStart, DISABLED_Ablation) {
       {"weights-uniform", [](RefinementConfig& c) { c.surface_sigma = 1.0; }},
       {"points-x4", [](RefinementConfig& c) { c.points_per_pair *= 4; }},
       {"triangle", [](RefinementConfig& c) { c.surface_model = RefineSurface::kTriangle; }},
+      {"tri-knots-5s", on_triangle([](RefinementConfig& c) { c.knot_spacing = 5; })},
+      {"tri-knots-20s", on_triangle([](RefinementConfig& c) { c.knot_spacing = 20; })},
+      {"tri-loss-L2", on_triangle([](RefinementConfig& c) { c.loss_scale = 1e6; })},
+      {"tri-dr-weak(x100)", on_triangle([](RefinementConfig& c) { c.velocity_noise *= 100; })},
+      {"tri-vrw-x5", on_triangle([](RefinementConfig& c) { c.velocity_random_walk *= 5; })},
+      {"tri-vrw-tight", on_triangle([](RefinementConfig& c) { c.velocity_random_walk = 1e-8; })},
   };
   const char* pick = std::getenv("TRUTH_START_VARIANTS");  // names, space separated
   std::vector<Variant> chosen;
@@ -124,8 +154,9 @@ TEST(TruthStart, DISABLED_Ablation) {
       surveys.emplace_back(t.substr(0, t.find(':')), std::stoi(t.substr(t.find(':') + 1)));
   }
   const bool noise_free = std::getenv("TRUTH_START_NOISE_FREE") != nullptr;
+  const bool dr_exact = std::getenv("TRUTH_START_DR_EXACT") != nullptr;
   for (const auto& [scene, seed] : surveys) {
-    const DevSurvey d = dev_survey(scene, seed, noise_free);
+    const DevSurvey d = dev_survey(scene, seed, noise_free, dr_exact);
     std::printf("%s-%d: %zu pairs, truth scale error %.4f %%\n", scene.c_str(), seed,
                 d.overlaps.size(), 100 * d.sim.dead_reckoning.speed_scale_error);
     for (const auto& [name, apply] : chosen) {
