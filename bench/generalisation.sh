@@ -72,9 +72,18 @@ dr, opt, gt = m['maps']['dead_reckoning'], m['maps']['optimized'], m['maps'].get
 nees = m.get('factor_nees', {}).get('mean', float('nan'))
 decision = m.get('solution_check', {}).get('decision', '')
 floor = gt.get('consistency_rms', float('nan'))
+# The refinement (when it ran): the submap graph's result of the same run, whether the
+# refined trajectory was kept, its DVL scale error estimate against the simulated one.
+g, ref = m['maps'].get('submap_graph'), m.get('refinement', {})
+truth_scale = ref.get('truth', {}).get('dvl_scale_error', float('nan'))
+extra = ['-', '-', '-', '-']
+if g and ref.get('ran'):
+    extra = ['%.3f' % g['nav_ate_rms'], '%.3f' % (g['consistency_rms'] / floor),
+             'kept' if ref['acceptance']['used'] else 'rejected',
+             '%.3f / %.3f' % (100 * ref['estimate']['dvl_scale_error'], 100 * truth_scale)]
 print('\t'.join(str(x) for x in [name, seabed, platform, '%.3f' % dr['nav_ate_rms'], '%.3f' % opt['nav_ate_rms'],
       '%.3f' % (opt['nav_ate_rms'] / dr['nav_ate_rms']), '%.3f' % (opt['consistency_rms'] / floor),
-      '%d/%d' % (m['pairs_accepted'], m['pairs']), '%.2f' % nees, decision, '%.1f' % wall, '%d' % (rss // 1024)]))
+      '%d/%d' % (m['pairs_accepted'], m['pairs']), '%.2f' % nees, decision, '%.1f' % wall, '%d' % (rss // 1024)] + extra))
 PY
   tail -1 "$ROWS"
 done
@@ -84,8 +93,8 @@ import sys, statistics
 rows = [l.rstrip('\n').split('\t') for l in open(sys.argv[1]) if l.strip()]
 ok = [r for r in rows if len(r) > 2]
 print('Configuration: %s; scale %s; %d surveys (%d failed to run)\n' % (sys.argv[2], sys.argv[3], len(rows), len(rows) - len(ok)))
-print('| survey | seabed | platform | DR nav ATE [m] | nav ATE [m] | ratio | consistency / floor | pairs accepted | factor NEES mean | check | time [s] | peak RSS [MB] |')
-print('|---|---|---|---|---|---|---|---|---|---|---|---|')
+print('| survey | seabed | platform | DR nav ATE [m] | nav ATE [m] | ratio | consistency / floor | pairs accepted | factor NEES mean | check | time [s] | peak RSS [MB] | submap graph nav ATE [m] | graph consistency / floor | refinement | DVL scale error est / truth [%] |')
+print('|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|')
 for r in rows:
     print('| ' + ' | '.join(r) + ' |' if len(r) > 2 else '| %s | run failed |' % r[0])
 def q(v, p):

@@ -25,9 +25,6 @@ MapMetrics evaluate_map(const std::vector<std::vector<Eigen::Vector3d>>& maps,
   return m;
 }
 
-namespace {
-
-// evaluate_map on a placement, its points built for the call when `make_points` is set.
 MapMetrics evaluate_placement(const MapPlacement& m, const ConsistencyConfig& config,
                               const std::vector<Eigen::Vector3d>& truth_anchors,
                               const std::vector<NavSample>* nav_truth,
@@ -37,8 +34,6 @@ MapMetrics evaluate_placement(const MapPlacement& m, const ConsistencyConfig& co
   const std::vector<std::vector<Eigen::Vector3d>> points = m.make_points();
   return evaluate_map(points, config, m.anchors, truth_anchors, *m.nav, nav_truth, seabed);
 }
-
-}  // namespace
 
 SurveyMapMetrics evaluate_survey_maps(const MapPlacement& dr, const MapPlacement& evaluated,
                                       const MapPlacement* truth, const ConsistencyConfig& config,

@@ -42,6 +42,12 @@ struct MapPlacement {
   const std::vector<NavSample>* nav = nullptr;
 };
 
+/// evaluate_map on one placement, its points built for the call when `make_points` is set.
+MapMetrics evaluate_placement(const MapPlacement& m, const ConsistencyConfig& config,
+                              const std::vector<Eigen::Vector3d>& truth_anchors,
+                              const std::vector<NavSample>* nav_truth,
+                              const std::function<double(double, double)>& seabed);
+
 /// The maps every report puts side by side: dead reckoning, the evaluated (optimised) one
 /// and the truth (simulated surveys; `truth` null otherwise). Truth-based fields of dr and
 /// evaluated are filled when truth is given; `seabed` (optional) gives the height error.

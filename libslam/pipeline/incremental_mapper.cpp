@@ -381,6 +381,7 @@ void IncrementalMapper::refine_trajectory() {
   out_.refinement =
       slam::refine_trajectory(survey_, set_.submaps, overlaps, out_.nav_corrected, survey_.fixes,
                               cfg_.refinement, cfg_.point_noise, cfg_.num_threads);
+  if (out_.refinement.ran) T_graph_ = out_.T_world_submap_opt, nav_graph_ = out_.nav_corrected;
   say("trajectory refinement: " + std::to_string(out_.refinement.knots) + " knots, " +
       std::to_string(out_.refinement.surface_residuals) + " sounding residuals, " +
       std::to_string(out_.refinement.time_s) + " s; " + out_.refinement.acceptance.reason);
@@ -409,6 +410,13 @@ void IncrementalMapper::evaluate(const std::function<double(double, double)>& se
   out_.metrics_dr = m.dr;
   out_.metrics_optimized = m.evaluated;
   out_.metrics_truth = m.truth;
+  if (!T_graph_.empty())  // the refinement ran: the graph's map beside it (itself if not kept)
+    out_.metrics_graph =
+        out_.refinement.used()
+            ? evaluate_placement(place(set_.submaps, T_graph_, nav_graph_), cfg_.evaluation,
+                                 truth.anchors, survey_.nav_truth ? &*survey_.nav_truth : nullptr,
+                                 seabed)
+            : out_.metrics_optimized;
   // The truth clouds (28 B a sounding) are not needed after this: registration has scored
   // its pairs against their poses, and uncertainty uses the survey's true navigation.
   std::vector<Submap>().swap(set_.truth_submaps);

@@ -106,6 +106,9 @@ class IncrementalMapper {
   std::unique_ptr<PreparedSubmaps> prepared_;
   int n_ = 0;
   std::vector<Eigen::Isometry3d> T_dr_;  ///< dead-reckoning submap poses
+  /// The submap graph's result when the refinement ran (scored beside it: metrics_graph).
+  std::vector<Eigen::Isometry3d> T_graph_;
+  std::vector<NavSample> nav_graph_;
   std::vector<Footprint> footprints_;    ///< at dead reckoning
   std::vector<double> track_;            ///< [m] between consecutive anchors
   std::vector<SubmapPair> pairs_;

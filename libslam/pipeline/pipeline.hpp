@@ -43,6 +43,9 @@ struct PipelineResult {
   /// directory); empty otherwise.
   std::vector<std::pair<std::string, double>> dead_reckoning_truth;
   MapMetrics metrics_dr, metrics_optimized, metrics_truth;  ///< truth: simulated surveys only
+  /// The submap graph's map when the refinement ran (kept or not), scored the same way, so
+  /// one run compares the two (metrics.json maps.submap_graph); invalid otherwise.
+  MapMetrics metrics_graph;
   UncertaintyResult uncertainty;  ///< uncertainty.enabled: THU/TVU, grid, S-44
   StageTimes times;
   std::vector<std::string> warnings;  ///< e.g. "no overlapping pairs found"

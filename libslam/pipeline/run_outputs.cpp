@@ -204,6 +204,7 @@ MetricsJson metrics_json_document(const PipelineResult& r) {
   json_metrics(j, "dead_reckoning", r.metrics_dr);
   json_metrics(j, "optimized", r.metrics_optimized);
   if (r.metrics_truth.valid) json_metrics(j, "ground_truth", r.metrics_truth);
+  if (r.metrics_graph.valid) json_metrics(j, "submap_graph", r.metrics_graph);
   j.end_object();
   uncertainty_json(j, r.uncertainty);
   j.begin_array("warnings");
