@@ -138,6 +138,15 @@ class Refiner {
   /// its point-to-plane distance at the current trajectory; NaN: nothing within `gate`.
   std::vector<double> holdout_distances(double gate) const;
   int holdout_pairs() const { return static_cast<int>(holdout_jobs_.size() / 2); }
+  /// The held-out pairs join the residuals (after the test: the kept trajectory uses them).
+  void restore_holdout() {
+    jobs_.insert(jobs_.end(), holdout_jobs_.begin(), holdout_jobs_.end());
+    holdout_jobs_.clear();
+  }
+  /// [m] distance of p from target a's surface (the configured model) near its sounding ia,
+  /// `nearest` (the distance to ia) where the model has no surface there.
+  double surface_distance(int a, const KdTree& tree_a, const std::vector<Eigen::Vector3d>& world_a,
+                          int ia, const Eigen::Vector3d& p, double nearest) const;
   /// One solve of the trajectory against the correspondences `cs` and the fixes.
   ceres::Solver::Summary solve(const std::vector<Correspondence>& cs,
                                const std::vector<AbsoluteFix>& fixes,
@@ -214,12 +223,7 @@ std::vector<double> Refiner::holdout_distances(double gate) const {
     for (std::size_t i = 0; i < n; i += stride) {
       double d2 = 0, d = std::nan("");
       const int m = tree.nearest(world_b[i], gate * gate, &d2);
-      if (m >= 0) {
-        const LocalPlane plane = local_plane(tree, world_a, world_a[m], cfg_.normal_neighbors,
-                                             4 * cfg_.max_correspondence);
-        d = plane.neighbours == 0 ? std::sqrt(d2)
-                                  : std::abs(plane.normal.dot(world_b[i] - plane.centroid));
-      }
+      if (m >= 0) d = surface_distance(a, tree, world_a, m, world_b[i], std::sqrt(d2));
       per_job[j].push_back(d);
     }
   });
@@ -361,6 +365,20 @@ SurfaceTriangle Refiner::triangle_at(int a, const KdTree& tree_a,
         best.l = d > 0 ? l : Eigen::Vector3d(l[0], l[2], l[1]);
       }
   return best;
+}
+
+double Refiner::surface_distance(int a, const KdTree& tree_a,
+                                 const std::vector<Eigen::Vector3d>& world_a, int ia,
+                                 const Eigen::Vector3d& p, double nearest) const {
+  if (cfg_.surface_model == RefineSurface::kTriangle) {
+    const SurfaceTriangle t = triangle_at(a, tree_a, world_a, ia, p);
+    if (!t.ok()) return nearest;
+    const Eigen::Vector3d &v0 = world_a[t.v[0]], &v1 = world_a[t.v[1]], &v2 = world_a[t.v[2]];
+    return std::abs((v1 - v0).cross(v2 - v0).normalized().dot(p - v0));
+  }
+  const LocalPlane plane =
+      local_plane(tree_a, world_a, world_a[ia], cfg_.normal_neighbors, 4 * cfg_.max_correspondence);
+  return plane.neighbours == 0 ? nearest : std::abs(plane.normal.dot(p - plane.centroid));
 }
 
 double Refiner::surface_rms(const std::vector<Correspondence>& cs) const {
@@ -600,9 +618,27 @@ RefinementResult refine_trajectory(const Survey& survey, const std::vector<Subma
   out.surface_rms_after = refiner.surface_rms(cs);
   out.fixes_used = static_cast<int>(fixes.size());
   out.fix_outliers = count_fix_outliers(model, fixes, cfg);
-  if (test)
+  if (test) {
     out.acceptance = accept(holdout_graph, refiner.holdout_distances(cfg.min_correspondence),
                             refiner.holdout_pairs(), cfg.min_correspondence);
+    // Kept: solved again with every pair (as cross-validation refits on all the data),
+    // from the tested trajectory, at the final gate.
+    if (out.acceptance.accepted) {
+      refiner.restore_holdout();
+      for (int again = 0; again < 2; ++again) {
+        cs = refiner.find_correspondences(cfg.min_correspondence);
+        const ceres::Solver::Summary summary =
+            refiner.solve(cs, fixes, surface_loss.get(), fix_loss.get());
+        out.final_cost = summary.final_cost;
+        out.converged = summary.termination_type == ceres::CONVERGENCE;
+        out.solver_iterations += static_cast<int>(summary.iterations.size()) - 1;
+        out.message = summary.BriefReport();
+      }
+      out.surface_residuals = cs.size();
+      out.surface_rms_after = refiner.surface_rms(cs);
+      out.fix_outliers = count_fix_outliers(model, fixes, cfg);
+    }
+  }
 
   // Outputs: navigation, every sounding, anchor poses, the error model.
   out.nav.reserve(survey.nav.size());
