@@ -9,6 +9,7 @@
 # Environment:
 #   RANDOM_SEEDS   random-scene seeds              (default "1 2 3 4 5 6 7 8 9 10")
 #   SCENE_SEEDS    pockmarks / pipeline seeds      (default "1 2 3 4 5 6 7 8 9 10")
+#   SCENES         scenes run on SCENE_SEEDS       (default "pockmarks pipeline")
 #   SCALE          scale of every survey           (default full)
 #   DEMS           seabed grids for dem: scenes    (default both files in $BATHYSLAM_DATA/seabed)
 #   BENCH_DIR      work directory                  (default bench/out/generalisation)
@@ -36,7 +37,8 @@ surveys=()
 for s in $RANDOM_SEEDS; do surveys+=("random:$s"); done
 i=0
 for f in $DEMS; do i=$((i + 1)); [ -f "$f" ] && surveys+=("dem:$f:$i"); done
-for s in $SCENE_SEEDS; do surveys+=("pockmarks:$s" "pipeline:$s"); done
+SCENES=${SCENES:-pockmarks pipeline}
+for s in $SCENE_SEEDS; do for sc in $SCENES; do surveys+=("$sc:$s"); done; done
 
 for sv in "${surveys[@]}"; do
   case "$sv" in
