@@ -6,6 +6,7 @@
 #include "core/error.hpp"
 #include "eval/trajectory_error.hpp"
 #include "pipeline/pipeline.hpp"
+#include "pipeline/run_outputs.hpp"
 #include "sim/simulator.hpp"
 
 namespace slam {
@@ -35,6 +36,13 @@ TEST(PipelineRefinement, RefinedNavigationBeatsTheSubmapGraph) {
   EXPECT_LT(refined, 0.82 * graph)
       << "DR " << dr << " m, graph " << graph << " m, refined " << refined << " m";
   EXPECT_NEAR(r.metrics_optimized.nav_ate.ate_rms, refined, 1e-9);  // the metrics use it
+  // The graph's map scored beside it in the same run is the run without the refinement.
+  ASSERT_TRUE(r.metrics_graph.valid);
+  EXPECT_FALSE(g.metrics_graph.valid);
+  EXPECT_NEAR(r.metrics_graph.nav_ate.ate_rms, graph, 1e-9);
+  EXPECT_NEAR(r.metrics_graph.consistency.rms, g.metrics_optimized.consistency.rms, 1e-9);
+  EXPECT_NE(metrics_json(r).find("\"submap_graph\""), std::string::npos);
+  EXPECT_EQ(metrics_json(g).find("\"submap_graph\""), std::string::npos);
   // Every submap point placed by its own ping: the refined map has as many points.
   ASSERT_EQ(r.refinement.world_points.size(), r.submaps.size());
   for (std::size_t i = 0; i < r.submaps.size(); ++i)
