@@ -321,6 +321,34 @@ TEST(TrajectoryRefinement, AcceptanceRejectsARefinementWorseThanItsStart) {
   EXPECT_NE(r.acceptance.reason.find("the submap graph is kept"), std::string::npos);
 }
 
+// The other side of the acceptance test: started at dead reckoning with a 0.4 % DVL scale
+// error, the refinement is better and should be kept; the kept trajectory is then solved
+// again with every pair, the held-out ones included (more residuals than without them).
+// Fails today, so disabled (the target of the open work, docs/results.md issue 13): the
+// refined navigation is 3.2 x closer to the truth (0.221 against 0.704 m) but its held-out
+// soundings disagree 4 % more (0.2163 against 0.2075 m), so the graph (here: DR) is kept.
+TEST(TrajectoryRefinement, DISABLED_AcceptanceKeepsARefinementBetterThanItsStart) {
+  const Synthetic s = synthetic(0.004, 0.0);
+  RefinementConfig cfg;
+  cfg.outer_iterations = 5;
+  cfg.velocity_random_walk = 1e-5;
+  cfg.holdout_every = 4;
+  cfg.surface_model = RefineSurface::kTriangle;
+  const RefinementResult r = refine_trajectory(s.sim.survey, s.submaps, s.overlaps,
+                                               s.sim.survey.nav, {}, cfg, PointNoiseConfig{}, 2);
+  ASSERT_TRUE(r.ran);
+  EXPECT_TRUE(r.acceptance.tested) << r.acceptance.reason;
+  EXPECT_TRUE(r.used()) << r.acceptance.reason;
+  EXPECT_LT(r.acceptance.rms_refined, r.acceptance.rms_graph);
+  const double before = nav_ate(s.sim.survey.nav, *s.sim.survey.nav_truth);
+  EXPECT_LT(nav_ate(r.nav, *s.sim.survey.nav_truth), 0.25 * before);
+  cfg.holdout_every = 0;
+  const RefinementResult all = refine_trajectory(s.sim.survey, s.submaps, s.overlaps,
+                                                 s.sim.survey.nav, {}, cfg, PointNoiseConfig{}, 2);
+  const double share = static_cast<double>(r.surface_residuals) / all.surface_residuals;
+  EXPECT_GT(share, 0.9) << r.surface_residuals << " of " << all.surface_residuals;
+}
+
 TEST(TrajectoryRefinement, SameAnswerForAnyThreadCount) {
   const Synthetic s = synthetic(0.003, 0.0);
   RefinementConfig cfg;
