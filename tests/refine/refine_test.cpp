@@ -56,6 +56,8 @@ KnotInterp random_interp(std::mt19937& rng) {
   w.u = 0.5 + 0.4 * U(rng);
   w.d0 = {6 * U(rng), 6 * U(rng)};
   w.d1 = {6 * U(rng), 6 * U(rng)};
+  w.a0_cos = {4 * U(rng), 4 * U(rng)}, w.a0_sin = {4 * U(rng), 4 * U(rng)};
+  w.a1_cos = {4 * U(rng), 4 * U(rng)}, w.a1_sin = {4 * U(rng), 4 * U(rng)};
   w.yaw_dr = 3 * U(rng);
   w.z_dr = -40 + U(rng);
   const double h = 3 * U(rng);
@@ -188,6 +190,42 @@ TEST(TrajectoryModel, ReproducesDeadReckoningAtItsStates) {
   EXPECT_LT(worst_h, 1e-9);
 }
 
+// At the true error states the model must place the vehicle on the truth, turns included:
+// a dead reckoning with a constant compass bias and a large heading-dependent deviation (no
+// noise, no walks), knots at the true positions, beta = the bias, deviation = the true terms.
+// The deviation changes with the heading inside a knot interval in every turn; rotating the
+// whole displacement from a knot by the deviation at t (instead of every DR increment by its
+// own) put the turns up to 0.096 m off here: the bias found with a noise-free survey started
+// at the truth (docs/results.md).
+TEST(TrajectoryModel, PlacesTheTruthAtTheTrueErrorStates) {
+  SimulationConfig sc;
+  sc.seed = 11;
+  const SimulatedSurvey sim = simulate(sc);
+  const std::vector<NavSample>& truth = *sim.survey.nav_truth;
+  DeadReckoningConfig dr;
+  dr.speed_scale_error = 0;
+  dr.heading_bias = 0.3;
+  dr.heading_bias_walk = 0;
+  dr.deviation_cos = 1.0;
+  dr.deviation_sin = -0.6;
+  dr.velocity_noise = dr.heading_noise = dr.depth_noise = 0;
+  const std::vector<NavSample> nav_dr = dead_reckon(truth, dr, 4);
+  TrajectoryModel model(nav_dr, 10.0);
+  model.initialise(truth);
+  for (auto& k : model.knot) k[3] = deg2rad(dr.heading_bias);  // yaw = yaw_dr + bias + dev
+  model.deviation = {deg2rad(dr.deviation_cos), deg2rad(dr.deviation_sin)};
+  double worst = 0, worst_h = 0;
+  for (const NavSample& n : truth) {
+    const NavSample m = model.nav_at(n.time);
+    worst = std::max(worst, std::hypot(m.x - n.x, m.y - n.y));
+    worst_h = std::max(worst_h, std::abs(wrap_angle(deg2rad(m.heading_deg - n.heading_deg))));
+  }
+  // Left: the deviation taken at the DR heading instead of the true one (1.2 deg amplitude
+  // times the ~1.5 deg heading error) over a knot interval, a few mm.
+  EXPECT_LT(worst, 0.01);
+  EXPECT_LT(rad2deg(worst_h), 0.05);
+}
+
 // A small pockmarks survey whose dead reckoning has a known DVL scale error and compass bias
 // (no random walks), cut into submaps at dead reckoning.
 struct Synthetic {
@@ -281,6 +319,34 @@ TEST(TrajectoryRefinement, AcceptanceRejectsARefinementWorseThanItsStart) {
   EXPECT_FALSE(r.used());
   EXPECT_GT(r.acceptance.rms_refined, r.acceptance.rms_graph);
   EXPECT_NE(r.acceptance.reason.find("the submap graph is kept"), std::string::npos);
+}
+
+// The other side of the acceptance test: started at dead reckoning with a 0.4 % DVL scale
+// error, the refinement is better and should be kept; the kept trajectory is then solved
+// again with every pair, the held-out ones included (more residuals than without them).
+// Fails today, so disabled (the target of the open work, docs/results.md issue 13): the
+// refined navigation is 3.2 x closer to the truth (0.221 against 0.704 m) but its held-out
+// soundings disagree 4 % more (0.2163 against 0.2075 m), so the graph (here: DR) is kept.
+TEST(TrajectoryRefinement, DISABLED_AcceptanceKeepsARefinementBetterThanItsStart) {
+  const Synthetic s = synthetic(0.004, 0.0);
+  RefinementConfig cfg;
+  cfg.outer_iterations = 5;
+  cfg.velocity_random_walk = 1e-5;
+  cfg.holdout_every = 4;
+  cfg.surface_model = RefineSurface::kTriangle;
+  const RefinementResult r = refine_trajectory(s.sim.survey, s.submaps, s.overlaps,
+                                               s.sim.survey.nav, {}, cfg, PointNoiseConfig{}, 2);
+  ASSERT_TRUE(r.ran);
+  EXPECT_TRUE(r.acceptance.tested) << r.acceptance.reason;
+  EXPECT_TRUE(r.used()) << r.acceptance.reason;
+  EXPECT_LT(r.acceptance.rms_refined, r.acceptance.rms_graph);
+  const double before = nav_ate(s.sim.survey.nav, *s.sim.survey.nav_truth);
+  EXPECT_LT(nav_ate(r.nav, *s.sim.survey.nav_truth), 0.25 * before);
+  cfg.holdout_every = 0;
+  const RefinementResult all = refine_trajectory(s.sim.survey, s.submaps, s.overlaps,
+                                                 s.sim.survey.nav, {}, cfg, PointNoiseConfig{}, 2);
+  const double share = static_cast<double>(r.surface_residuals) / all.surface_residuals;
+  EXPECT_GT(share, 0.9) << r.surface_residuals << " of " << all.surface_residuals;
 }
 
 TEST(TrajectoryRefinement, SameAnswerForAnyThreadCount) {
