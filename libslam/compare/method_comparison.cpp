@@ -130,6 +130,11 @@ PairMethodResult dead_reckoning_row(const SubmapSet& set, const SubmapPair& pair
   dr.consistency_rms = pair_consistency(p.A, p.A.T_world_submap, p.B, p.T_init, cfg.evaluation);
   std::tie(dr.translation_error, dr.rotation_error) =
       truth_error(set, pair.target, pair.source, p.T_init);
+  if (!set.truth_submaps.empty()) {
+    const Eigen::Isometry3d E = p.T_true.inverse() * p.T_init;
+    dr.error = E.translation();
+    dr.error_yaw_deg = rad2deg(std::atan2(E.linear()(1, 0), E.linear()(0, 0)));
+  }
   return dr;
 }
 
@@ -151,6 +156,11 @@ PairMethodResult method_row(const SubmapSet& set, PreparedSubmaps& prepared, con
   const Eigen::Isometry3d T = r.converged ? rep.registration.T_target_source : p.T_init;
   r.consistency_rms = pair_consistency(p.A, p.A.T_world_submap, p.B, T, cfg.evaluation);
   std::tie(r.translation_error, r.rotation_error) = truth_error(set, pair.target, pair.source, T);
+  if (has_truth) {
+    const Eigen::Isometry3d E = p.T_true.inverse() * T;
+    r.error = E.translation();
+    r.error_yaw_deg = rad2deg(std::atan2(E.linear()(1, 0), E.linear()(0, 0)));
+  }
   // PCL's methods estimate no covariance (they return the "unknown" one): no NEES.
   const bool has_covariance = !is_pcl_method(parsed);
   const bool four_dof = cfg.registration.four_dof;
@@ -309,7 +319,8 @@ std::string comparison_csv(const ComparisonResult& r) {
 std::string comparison_pairs_csv(const ComparisonResult& r) {
   std::ostringstream o;
   o << "target,source,overlap,method,converged,accepted,verdict,consistency_rms,"
-       "translation_error,rotation_error_deg,nees,nees_factor,iterations,inlier_ratio,time_s\n";
+       "translation_error,rotation_error_deg,nees,nees_factor,iterations,inlier_ratio,time_s,"
+       "error_x,error_y,error_z,error_yaw_deg\n";
   for (const PairMethodResult& p : r.rows) {
     std::string verdict = p.verdict;
     for (char& ch : verdict)
@@ -319,7 +330,9 @@ std::string comparison_pairs_csv(const ComparisonResult& r) {
       << csv_num(p.consistency_rms, 6) << "," << csv_num(p.translation_error, 4) << ","
       << csv_num(p.rotation_error, 4) << "," << csv_num(p.nees, 3) << ","
       << csv_num(p.nees_factor, 3) << "," << p.iterations << "," << csv_num(p.inlier_ratio, 3)
-      << "," << csv_num(p.time_s, 4) << "\n";
+      << "," << csv_num(p.time_s, 4) << "," << csv_num(p.error.x(), 4) << ","
+      << csv_num(p.error.y(), 4) << "," << csv_num(p.error.z(), 4) << ","
+      << csv_num(p.error_yaw_deg, 4) << "\n";
   }
   return o.str();
 }

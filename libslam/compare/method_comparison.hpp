@@ -24,6 +24,10 @@ struct PairMethodResult {
   double consistency_rms = 0;     ///< [m] consistency error of the two submaps with this result
   double translation_error = -1;  ///< [m] vs the true relative pose; -1 unknown
   double rotation_error = -1;     ///< [deg]
+  /// Signed error of the result against the truth, E = T_true^-1 T_result in the target's
+  /// frame (0 when the truth is unknown): the sign shows a bias that the norms above hide.
+  Eigen::Vector3d error = Eigen::Vector3d::Zero();  ///< [m]
+  double error_yaw_deg = 0;                         ///< [deg]
   /// e^T C^-1 e over the estimated DOF (accepted pairs with known truth, else -1): with the
   /// registration's own covariance, and with the factor's (scaled, floored: what the graph uses).
   double nees = -1, nees_factor = -1;

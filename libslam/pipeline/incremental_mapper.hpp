@@ -109,8 +109,8 @@ class IncrementalMapper {
   /// The submap graph's result when the refinement ran (scored beside it: metrics_graph).
   std::vector<Eigen::Isometry3d> T_graph_;
   std::vector<NavSample> nav_graph_;
-  std::vector<Footprint> footprints_;    ///< at dead reckoning
-  std::vector<double> track_;            ///< [m] between consecutive anchors
+  std::vector<Footprint> footprints_;  ///< at dead reckoning
+  std::vector<double> track_;          ///< [m] between consecutive anchors
   std::vector<SubmapPair> pairs_;
   std::vector<std::vector<std::size_t>> pairs_of_source_;
   std::vector<int> edge_of_pair_;  ///< graph edge of pair k, -1 none

@@ -35,8 +35,9 @@ TrajectoryModel::TrajectoryModel(const std::vector<NavSample>& nav_dr, double kn
   cum_sin_.assign(nav_.size(), Eigen::Vector2d::Zero());
   for (std::size_t i = 0; i + 1 < nav_.size(); ++i) {
     const Eigen::Vector2d d = xy(nav_[i + 1]) - xy(nav_[i]);
-    const double h = deg2rad(
-        interpolate_nav({nav_[i], nav_[i + 1]}, 0.5 * (nav_[i].time + nav_[i + 1].time)).heading_deg);
+    const double h =
+        deg2rad(interpolate_nav({nav_[i], nav_[i + 1]}, 0.5 * (nav_[i].time + nav_[i + 1].time))
+                    .heading_deg);
     cum_cos_[i + 1] = cum_cos_[i] + std::cos(h) * d;
     cum_sin_[i + 1] = cum_sin_[i] + std::sin(h) * d;
   }

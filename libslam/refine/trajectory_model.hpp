@@ -46,9 +46,9 @@ struct KnotInterp {
   Eigen::Vector2d a0_cos = Eigen::Vector2d::Zero(), a0_sin = Eigen::Vector2d::Zero();
   /// [m] the same from t_k+1 to t (minus those from t to t_k+1)
   Eigen::Vector2d a1_cos = Eigen::Vector2d::Zero(), a1_sin = Eigen::Vector2d::Zero();
-  double yaw_dr = 0;                             ///< [rad]
-  double z_dr = 0;                               ///< [m] minus the DR depth
-  double cos_h = 1, sin_h = 0;                   ///< of the DR heading (deviation terms)
+  double yaw_dr = 0;            ///< [rad]
+  double z_dr = 0;              ///< [m] minus the DR depth
+  double cos_h = 1, sin_h = 0;  ///< of the DR heading (deviation terms)
 };
 
 /// World position of a point at q_vehicle (level vehicle frame: x forward, y port, z up)

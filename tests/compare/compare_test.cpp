@@ -63,7 +63,16 @@ TEST(Compare, GicpBeatsDeadReckoningOnTruthAndConsistency) {
     accepted += p.accepted;
     if (p.nees_factor >= 0) nees_sum += p.nees_factor;
     ++n;
+    // The signed error is the same transform as the norms: its translation has their length,
+    // and its yaw is part of the rotation angle.
+    EXPECT_NEAR(p.error.norm(), p.translation_error, 1e-9);
+    EXPECT_LE(std::abs(p.error_yaw_deg), p.rotation_error + 1e-9);
   }
+  // Dead reckoning's signed errors are those of the pair as navigated, not zero.
+  double dr_error = 0;
+  for (const PairMethodResult& p : r.rows)
+    if (p.method == "initial (DR)") dr_error = std::max(dr_error, p.error.head<2>().norm());
+  EXPECT_GT(dr_error, 1.0);
   EXPECT_NEAR(gicp.mean_nees_factor, nees_sum / accepted, 1e-9);
   EXPECT_NEAR(gicp.consistency_rms_all, std::sqrt(sum / n), 1e-12);
   EXPECT_NEAR(gicp.consistency_rms_without_worst, std::sqrt((sum - worst) / (n - 1)), 1e-12);
