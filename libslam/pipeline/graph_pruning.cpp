@@ -9,12 +9,13 @@ namespace slam {
 double loop_chi2_bound(PoseGraphOptions::Dof dof) { return chi2_bound_999(dof); }
 
 PrunedSolve solve_and_prune(PoseGraph& graph, const PoseGraphOptions& options,
-                            const LoopConsistencyOptions& consistency, Progress* progress) {
+                            const LoopConsistencyOptions& consistency, Progress* progress,
+                            LoopConsistencyCache* cache) {
   PrunedSolve out;
   if (consistency.enabled) {
     LoopConsistencyOptions c = consistency;
     c.dof = options.dof;
-    out.consistency = check_loop_consistency(graph, c);
+    out.consistency = check_loop_consistency(graph, c, cache);
     for (const LoopVerdict& v : out.consistency.loops) {
       if (v.kept) continue;
       graph.edges[v.edge].enabled = false;

@@ -34,9 +34,10 @@ double loop_chi2_bound(PoseGraphOptions::Dof dof);
 /// pairwise consistent loops (compared in options.dof). Then solves `graph`; while some
 /// enabled loop edge has chi2 above loop_chi2_bound, the worst is switched off and the graph
 /// solved again from the same start. The node poses of the final solve are written back.
-/// `progress` (optional) counts the solves.
+/// `progress` (optional) counts the solves; `cache` (optional) keeps the pairwise values
+/// between calls on the same growing graph (LoopConsistencyCache).
 PrunedSolve solve_and_prune(PoseGraph& graph, const PoseGraphOptions& options,
-                            const LoopConsistencyOptions& consistency,
-                            Progress* progress = nullptr);
+                            const LoopConsistencyOptions& consistency, Progress* progress = nullptr,
+                            LoopConsistencyCache* cache = nullptr);
 
 }  // namespace slam

@@ -172,7 +172,8 @@ void IncrementalMapper::prune(Progress* progress) {
   LoopConsistencyOptions consistency;
   consistency.enabled = cfg_.validation.loop_consistency;
   consistency.max_cycle_chi2 = cfg_.validation.loop_consistency_chi2;
-  const PrunedSolve r = solve_and_prune(graph_, cfg_.graph, consistency, progress);
+  consistency.num_threads = cfg_.num_threads;
+  const PrunedSolve r = solve_and_prune(graph_, cfg_.graph, consistency, progress, &consistency_);
   out_.graph = r.summary;
   for (std::size_t k = 0; k < pairs_.size(); ++k)
     if (edge_of_pair_[k] >= 0 && graph_.edges[edge_of_pair_[k]].enabled)

@@ -14,6 +14,7 @@
 #include "pipeline/pair_registration.hpp"
 #include "pipeline/pipeline.hpp"
 #include "pipeline/submap_builder.hpp"
+#include "posegraph/loop_consistency.hpp"
 #include "posegraph/pose_graph.hpp"
 
 namespace slam {
@@ -115,6 +116,9 @@ class IncrementalMapper {
   std::vector<std::vector<std::size_t>> pairs_of_source_;
   std::vector<int> edge_of_pair_;  ///< graph edge of pair k, -1 none
   PoseGraph graph_;
+  /// Pairwise loop consistency values kept between the solves of the growing graph (one per
+  /// submap with new loops): each pair is computed once, not once per solve.
+  LoopConsistencyCache consistency_;
   std::vector<Footprint> footprint_now_;  ///< at footprint_pose_ (predicted pairs)
   std::vector<Eigen::Isometry3d> footprint_pose_;
 };

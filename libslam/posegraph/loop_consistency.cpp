@@ -2,7 +2,12 @@
 
 #include <Eigen/Cholesky>
 #include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
 #include <sstream>
+
+#include "core/parallel.hpp"
 
 namespace slam {
 namespace {
@@ -166,7 +171,64 @@ class CliqueSearch {
   double best_cost_ = 1e300;
 };
 
+// What a cached value was computed from: an edge's content.
+struct EdgeKey {
+  int from = 0, to = 0;
+  Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+  Matrix6d information = Matrix6d::Zero();
+  bool operator==(const EdgeKey& o) const {
+    return from == o.from && to == o.to && T == o.T && information == o.information;
+  }
+  bool operator!=(const EdgeKey& o) const { return !(*this == o); }
+};
+EdgeKey key_of(const PoseGraphEdge& e) {
+  return {e.from, e.to, e.T_from_to.matrix(), e.information};
+}
+
+constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
+
 }  // namespace
+
+struct LoopConsistencyCache::State {
+  PoseGraphOptions::Dof dof = PoseGraphOptions::Dof::kFour;
+  std::vector<int> node_ids;
+  std::vector<EdgeKey> odometry;             ///< the enabled odometry edges, in edge order
+  std::vector<std::optional<EdgeKey>> loop;  ///< by edge index: the loop its row was computed for
+  /// By edge index k: chi2 with the loop edges l < k (kUnknown: not computed).
+  std::vector<std::vector<double>> chi2;
+  std::size_t computed = 0;
+
+  // Drops everything that `graph` (checked in `dof`) no longer matches.
+  void sync(const PoseGraph& graph, PoseGraphOptions::Dof d) {
+    std::vector<int> ids;
+    for (const PoseGraphNode& n : graph.nodes) ids.push_back(n.id);
+    std::vector<EdgeKey> odo;
+    for (const PoseGraphEdge& e : graph.edges)
+      if (e.enabled && !e.is_loop) odo.push_back(key_of(e));
+    if (d != dof || ids != node_ids || odo != odometry) {
+      dof = d, node_ids = std::move(ids), odometry = std::move(odo);
+      loop.clear(), chi2.clear();
+    }
+    const std::size_t n = graph.edges.size();
+    loop.resize(n), chi2.resize(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      const PoseGraphEdge& e = graph.edges[k];
+      if (!e.enabled || !e.is_loop) continue;
+      const EdgeKey key = key_of(e);
+      if (loop[k] && *loop[k] == key) continue;
+      loop[k] = key;  // new or replaced: its row and column are stale
+      chi2[k].assign(k, kUnknown);
+      for (std::size_t l = k + 1; l < n; ++l)
+        if (!chi2[l].empty()) chi2[l][k] = kUnknown;
+    }
+  }
+};
+
+LoopConsistencyCache::LoopConsistencyCache() : state_(std::make_unique<State>()) {}
+LoopConsistencyCache::~LoopConsistencyCache() = default;
+LoopConsistencyCache::LoopConsistencyCache(LoopConsistencyCache&&) noexcept = default;
+LoopConsistencyCache& LoopConsistencyCache::operator=(LoopConsistencyCache&&) noexcept = default;
+std::size_t LoopConsistencyCache::computed() const { return state_->computed; }
 
 double chi2_bound_999(PoseGraphOptions::Dof dof) {
   return dof == PoseGraphOptions::Dof::kFour ? 18.47 : 22.46;  // chi2 99.9 %, 4 / 6 dof
@@ -178,7 +240,8 @@ double loop_pair_chi2(const PoseGraph& graph, int edge_k, int edge_l, PoseGraphO
 }
 
 LoopConsistencyResult check_loop_consistency(const PoseGraph& graph,
-                                             const LoopConsistencyOptions& options) {
+                                             const LoopConsistencyOptions& options,
+                                             LoopConsistencyCache* cache) {
   LoopConsistencyResult out;
   std::vector<int> loops;
   for (std::size_t k = 0; k < graph.edges.size(); ++k)
@@ -193,14 +256,36 @@ LoopConsistencyResult check_loop_consistency(const PoseGraph& graph,
   const double bound =
       options.max_cycle_chi2 > 0 ? options.max_cycle_chi2 : chi2_bound_999(options.dof);
 
+  // Pair values: from the cache where it has them, the others computed (in parallel: each
+  // is independent, so the thread count does not change them).
+  LoopConsistencyCache local;
+  LoopConsistencyCache::State& st = *(cache ? cache : &local)->state_;
+  st.sync(graph, options.dof);
+  std::vector<std::pair<int, int>> missing;  // (i, j), i < j: loops[j]'s row
+  for (int j = 0; j < m; ++j)
+    for (int i = 0; i < j; ++i)
+      if (std::isnan(st.chi2[loops[j]][loops[i]])) missing.emplace_back(i, j);
+  if (!missing.empty()) {
+    const OdometryTree tree(graph);
+    constexpr std::size_t kPairsPerChunk = 16;
+    parallel_chunks((missing.size() + kPairsPerChunk - 1) / kPairsPerChunk, options.num_threads,
+                    [&](std::size_t c) {
+                      const std::size_t end = std::min(missing.size(), (c + 1) * kPairsPerChunk);
+                      for (std::size_t p = c * kPairsPerChunk; p < end; ++p) {
+                        const auto [i, j] = missing[p];
+                        st.chi2[loops[j]][loops[i]] = pair_chi2(graph, tree, graph.edges[loops[i]],
+                                                                graph.edges[loops[j]], options.dof);
+                      }
+                    });
+    st.computed += missing.size();
+  }
+
   // Consistency graph; pairs without an odometry path count as consistent (unknown).
-  const OdometryTree tree(graph);
   std::vector<std::vector<double>> chi2(m, std::vector<double>(m, 0.0));
   std::vector<std::vector<char>> adj(m, std::vector<char>(m, 0));
   for (int i = 0; i < m; ++i)
     for (int j = i + 1; j < m; ++j) {
-      const double d =
-          pair_chi2(graph, tree, graph.edges[loops[i]], graph.edges[loops[j]], options.dof);
+      const double d = st.chi2[loops[j]][loops[i]];
       chi2[i][j] = chi2[j][i] = std::max(0.0, d);
       adj[i][j] = adj[j][i] = d < bound;
       if (d >= 0) {

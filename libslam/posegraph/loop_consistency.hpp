@@ -15,6 +15,7 @@
 // itself, so its residual after a (robust) solve understates its error, while PCM compares raw
 // measurements only. The two odometry paths are composed independently, so a shared stretch is
 // counted twice: the check is conservative (lenient) there, never stricter than the truth.
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,7 @@ struct LoopConsistencyOptions {
   PoseGraphOptions::Dof dof = PoseGraphOptions::Dof::kFour;  ///< components compared
   double max_cycle_chi2 = 0;        ///< [-] pairwise bound; 0 = chi2_bound_999(dof)
   long max_search_nodes = 2000000;  ///< exact clique search budget, then the best found so far
+  int num_threads = 1;  ///< pair values computed in parallel; the answer does not depend on it
 };
 
 struct LoopVerdict {
@@ -55,8 +57,32 @@ struct LoopConsistencyResult {
 /// endpoints are not connected by odometry edges.
 double loop_pair_chi2(const PoseGraph& graph, int edge_k, int edge_l, PoseGraphOptions::Dof dof);
 
-/// Checks all enabled loop edges (is_loop) of `graph`; does not modify it.
+/// The pairwise cycle chi2 values of one graph's loops, kept between checks of a graph that
+/// grows (the pipeline checks once per new submap: without it every check recomputes all
+/// pairs, each through the odometry between them, O(loops^2 x nodes) per check). A pair's
+/// chi2 depends only on its two measurements, the odometry and the DOF compared; each entry
+/// is checked against the edges' content, so an edge replaced at the same index (refinement
+/// passes) or changed odometry recomputes. The answers are those of a check without it.
+class LoopConsistencyCache {
+ public:
+  LoopConsistencyCache();
+  ~LoopConsistencyCache();
+  LoopConsistencyCache(LoopConsistencyCache&&) noexcept;
+  LoopConsistencyCache& operator=(LoopConsistencyCache&&) noexcept;
+  std::size_t computed() const;  ///< pair chi2 values computed so far (not found in the cache)
+  struct State;
+
+ private:
+  friend LoopConsistencyResult check_loop_consistency(const PoseGraph&,
+                                                      const LoopConsistencyOptions&,
+                                                      LoopConsistencyCache*);
+  std::unique_ptr<State> state_;
+};
+
+/// Checks all enabled loop edges (is_loop) of `graph`; does not modify it. `cache`
+/// (optional) keeps pair values between calls on the same growing graph.
 LoopConsistencyResult check_loop_consistency(const PoseGraph& graph,
-                                             const LoopConsistencyOptions& options);
+                                             const LoopConsistencyOptions& options,
+                                             LoopConsistencyCache* cache = nullptr);
 
 }  // namespace slam

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 #include <set>
 
@@ -194,6 +195,64 @@ TEST(LoopConsistency, MutuallyConsistentOutliersLoseToTheLargerSet) {
   const LoopConsistencyResult r = check_loop_consistency(g, {});
   EXPECT_EQ(r.clique_size, loops);
   EXPECT_EQ(r.rejected, wrong);
+}
+
+// Verdicts with the cache equal those without, field by field.
+void expect_same(const LoopConsistencyResult& a, const LoopConsistencyResult& b) {
+  EXPECT_EQ(a.rejected, b.rejected);
+  EXPECT_EQ(a.clique_size, b.clique_size);
+  ASSERT_EQ(a.loops.size(), b.loops.size());
+  for (std::size_t i = 0; i < a.loops.size(); ++i) {
+    EXPECT_EQ(a.loops[i].edge, b.loops[i].edge);
+    EXPECT_EQ(a.loops[i].checked, b.loops[i].checked);
+    EXPECT_EQ(a.loops[i].consistent, b.loops[i].consistent);
+    EXPECT_EQ(a.loops[i].worst_chi2, b.loops[i].worst_chi2);  // bit for bit
+    EXPECT_EQ(a.loops[i].reason, b.loops[i].reason);
+  }
+}
+
+// The pipeline's use: the graph grows one loop at a time (with a wrong one among them) and is
+// checked after each; then a loop is replaced at the same index (a refinement pass). With the
+// cache every pair is computed once, and the verdicts are those of a fresh check each time.
+TEST(LoopConsistency, CacheOnAGrowingGraphGivesTheFreshVerdicts) {
+  std::mt19937 rng(5);
+  PoseGraph full = survey_graph(4, 6, rng);
+  const Eigen::Isometry3d wrong = full.nodes[0].T_world_node.inverse() *
+                                  full.nodes[11].T_world_node * make_pose(5, 0, 0, 0, 0, 0.1);
+  full.edges.push_back(edge(0, 11, wrong, diag_information(0.1, 0.01), true));
+  PoseGraph g = full;
+  g.edges.clear();
+  LoopConsistencyCache cache;
+  LoopConsistencyOptions options;
+  options.num_threads = 2;
+  int loops = 0;
+  for (const PoseGraphEdge& e : full.edges) {
+    g.edges.push_back(e);
+    if (!e.is_loop) continue;
+    ++loops;
+    expect_same(check_loop_consistency(g, options, &cache), check_loop_consistency(g, {}));
+  }
+  ASSERT_GE(loops, 8);
+  EXPECT_EQ(cache.computed(), static_cast<std::size_t>(loops * (loops - 1) / 2));
+  const LoopConsistencyResult last = check_loop_consistency(g, options, &cache);
+  EXPECT_EQ(last.rejected, std::vector<int>{static_cast<int>(g.edges.size()) - 1});
+
+  // Replace the first loop by a wrong measurement: its pairs (loops - 1) are computed again.
+  std::size_t first = 0;
+  while (!g.edges[first].is_loop) ++first;
+  g.edges[first].T_from_to = g.edges[first].T_from_to * make_pose(4, 3, 0, 0, 0, 0.2);
+  const std::size_t before = cache.computed();
+  const LoopConsistencyResult replaced = check_loop_consistency(g, options, &cache);
+  expect_same(replaced, check_loop_consistency(g, {}));
+  EXPECT_EQ(cache.computed() - before, static_cast<std::size_t>(loops - 1));
+  EXPECT_NE(std::find(replaced.rejected.begin(), replaced.rejected.end(), static_cast<int>(first)),
+            replaced.rejected.end());
+
+  // Changed odometry: everything is computed again, still the fresh verdicts.
+  g.edges[0].T_from_to = g.edges[0].T_from_to * make_pose(0.3, 0, 0, 0, 0, 0);
+  expect_same(check_loop_consistency(g, options, &cache), check_loop_consistency(g, {}));
+  EXPECT_EQ(cache.computed() - before,
+            static_cast<std::size_t>(loops - 1 + loops * (loops - 1) / 2));
 }
 
 TEST(LoopConsistency, SearchBudgetIsReported) {
