@@ -22,9 +22,9 @@ void write_map_ply(const std::filesystem::path& file,
   std::size_t n = 0;
   for (const auto& m : maps) n += m.size();
   for (const PlyFloatProperty& p : extra) {
-    bool same = p.values && p.values->size() == maps.size();
+    bool same = p.values.size() == maps.size();
     for (std::size_t s = 0; same && s < maps.size(); ++s)
-      same = (*p.values)[s].size() == maps[s].size();
+      same = p.values[s] && p.values[s]->size() == maps[s].size();
     if (!same)
       throw std::invalid_argument("write_map_ply: property " + p.name + " has the wrong shape");
   }
@@ -45,7 +45,7 @@ void write_map_ply(const std::filesystem::path& file,
       std::memcpy(w, maps[s][i].data(), 24);
       std::memcpy(w + 24, &id, 4);
       for (std::size_t e = 0; e < extra.size(); ++e)
-        std::memcpy(w + 28 + 4 * e, &(*extra[e].values)[s][i], 4);
+        std::memcpy(w + 28 + 4 * e, &(*extra[e].values[s])[i], 4);
       w += stride;
     }
     os.write(buf.data(), static_cast<std::streamsize>(buf.size()));

@@ -13,8 +13,9 @@ namespace slam {
 
 /// An extra float vertex property of the PLY: one value per point of every submap.
 struct PlyFloatProperty {
-  std::string name;                                         ///< e.g. "thu"
-  const std::vector<std::vector<float>>* values = nullptr;  ///< same shape as the maps
+  std::string name;  ///< e.g. "thu"
+  /// One vector per map (submap), each as long as its points; not copied (the caller's).
+  std::vector<const std::vector<float>*> values;
 };
 
 /// Binary little-endian PLY with double x, y, z, an int submap id and the `extra` float

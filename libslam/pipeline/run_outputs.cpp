@@ -290,11 +290,11 @@ std::vector<std::string> write_run_outputs(const fs::path& dir, const Survey& su
   for (std::size_t i = 0; i < r.submaps.size() && !r.refinement.used(); ++i)
     maps.push_back(world_points(r.submaps[i], r.T_world_submap_opt[i]));
   // THU and TVU of every sounding as vertex properties when they were computed.
-  std::vector<std::vector<float>> thu, tvu;
+  PlyFloatProperty thu{"thu", {}}, tvu{"tvu", {}};
   for (const SoundingUncertainty& u : r.uncertainty.optimized.soundings)
-    thu.push_back(u.thu), tvu.push_back(u.tvu);
+    thu.values.push_back(&u.thu), tvu.values.push_back(&u.tvu);
   std::vector<PlyFloatProperty> props;
-  if (r.uncertainty.computed && thu.size() == maps.size()) props = {{"thu", &thu}, {"tvu", &tvu}};
+  if (r.uncertainty.computed && thu.values.size() == maps.size()) props = {thu, tvu};
   if (cfg.output.write_map) write_map_ply(dir / "map.ply", maps, props);
   if (!maps.empty()) write_dem_geotiff(dir / "dem.tif", maps, cfg.output.dem_cell_size, survey.geo);
   for (const std::string& w : write_uncertainty_outputs(dir, survey, cfg, r)) warnings.push_back(w);

@@ -159,6 +159,15 @@ OdometryErrorModel odometry_error_model(const Survey& survey, const std::vector<
   return m;
 }
 
+// After the grid and the slope term only THU and TVU are used (outputs, medians, coverage):
+// the four variances (16 B a sounding) go.
+void keep_bounds_only(std::vector<SoundingUncertainty>& soundings) {
+  for (SoundingUncertainty& u : soundings) {
+    std::vector<float>().swap(u.var_z_shared), std::vector<float>().swap(u.var_z_own);
+    std::vector<float>().swap(u.var_h), std::vector<float>().swap(u.var_h_own);
+  }
+}
+
 void compute_map(MapUncertainty& out, const Survey& survey, const std::vector<Submap>& submaps,
                  const std::vector<Eigen::Isometry3d>& T, const UncertaintyInputs& in) {
   const std::size_t n = submaps.size();
@@ -170,7 +179,10 @@ void compute_map(MapUncertainty& out, const Survey& survey, const std::vector<Su
   std::vector<std::vector<Eigen::Vector3d>> world(n);
   for (std::size_t s = 0; s < n; ++s) world[s] = world_points(submaps[s], T[s]);
   out.grid = grid_with_uncertainty(world, out.soundings, in.cell_size, in.config.grid_outlier_gate);
-  if (out.grid.width == 0) return;  // no grid (out.grid.refused): no slope term, no S-44
+  if (out.grid.width == 0) {  // no grid (out.grid.refused): no slope term, no S-44
+    keep_bounds_only(out.soundings);
+    return;
+  }
   // The depth of a sounding is that of the seabed where it really is: its own horizontal
   // error (sonar) moves it along the local slope, a vertical error of slope * that error.
   for (std::size_t s = 0; s < n; ++s) {
@@ -183,6 +195,7 @@ void compute_map(MapUncertainty& out, const Survey& survey, const std::vector<Su
       u.tvu[i] = static_cast<float>(kVertical95 * std::sqrt(u.var_z_own[i] + u.var_z_shared[i]));
     }
   }
+  keep_bounds_only(out.soundings);
   std::vector<S44Order> graded;
   for (std::size_t k = 0; k < out.grid.order.size(); ++k)
     if (out.grid.count[k] > 0) graded.push_back(out.grid.order[k]);
@@ -233,12 +246,18 @@ UncertaintyResult estimate_uncertainty(const Survey& survey, const std::vector<S
     r.message += "; no uncertainty grid: " + r.optimized.grid.refused;
 
   r.has_truth = survey.nav_truth.has_value() && !survey.nav_truth->empty();
-  TruthErrors e_dr, e_opt;
+  // The true errors of one map at a time (8 B a sounding each): its coverage and its per-submap
+  // medians, then the next map's.
+  std::vector<double> h_error_dr(n, -1.0), h_error_opt(n, -1.0);
   if (r.has_truth) {
-    e_dr = truth_errors(survey, submaps, T_dr, T_dr, seabed, in.num_threads);
-    e_opt = truth_errors(survey, submaps, T_dr, T_opt, seabed, in.num_threads);
-    r.dr.coverage = sounding_coverage(r.dr.soundings, e_dr);
-    r.optimized.coverage = sounding_coverage(r.optimized.soundings, e_opt);
+    auto score = [&](MapUncertainty& map, const std::vector<Eigen::Isometry3d>& T_est,
+                     std::vector<double>& h_error) {
+      const TruthErrors e = truth_errors(survey, submaps, T_dr, T_est, seabed, in.num_threads);
+      map.coverage = sounding_coverage(map.soundings, e);
+      for (std::size_t s = 0; s < n; ++s) h_error[s] = median_of(e.h[s]);
+    };
+    score(r.dr, T_dr, h_error_dr);
+    score(r.optimized, T_opt, h_error_opt);
     if (seabed) {
       const Eigen::Isometry3d G = world_from_gauge(survey, submaps, T_dr);
       r.dr.grid_coverage = grid_coverage(r.dr.grid, seabed, G);
@@ -260,7 +279,7 @@ UncertaintyResult estimate_uncertainty(const Survey& survey, const std::vector<S
     u.thu_opt = median_of(r.optimized.soundings[s].thu);
     u.tvu_dr = median_of(r.dr.soundings[s].tvu),
     u.tvu_opt = median_of(r.optimized.soundings[s].tvu);
-    if (r.has_truth) u.h_error_dr = median_of(e_dr.h[s]), u.h_error_opt = median_of(e_opt.h[s]);
+    u.h_error_dr = h_error_dr[s], u.h_error_opt = h_error_opt[s];
     r.per_submap.push_back(u);
   }
   r.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -43,7 +43,8 @@ struct SubmapUncertainty {
 /// One map (dead reckoning or optimised): its pose marginals and everything from them.
 struct MapUncertainty {
   PoseMarginals marginals;
-  std::vector<SoundingUncertainty> soundings;  ///< per submap, per sounding
+  /// Per submap, per sounding: THU and TVU only (the variances are dropped after the grid).
+  std::vector<SoundingUncertainty> soundings;
   UncertaintyGrid grid;
   S44Shares s44;
   Coverage coverage, grid_coverage;  ///< filled when the truth is known
