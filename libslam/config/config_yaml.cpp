@@ -99,6 +99,7 @@ void fields(V& v, RegistrationSettings& c) {
   v("surface_support_floor", c.surface_support_floor);
   v("min_points", c.min_points), v("min_correspondences", c.min_correspondences);
   v("covariance_model", c.covariance_model), v("covariance_scale", c.covariance_scale);
+  v("covariance_blocks", c.covariance_blocks);
   v("degeneracy_ratio", c.degeneracy_ratio), v("degeneracy_aware", c.degeneracy_aware);
   v("degenerate_variance", c.degenerate_variance), v("min_overlap_extent", c.min_overlap_extent);
   v("ndt_resolution", c.ndt_resolution);
@@ -332,6 +333,7 @@ void validate_ranges(const PipelineConfig& c) {
   const RegistrationSettings& r = c.registration;
   at_least("registration.max_iterations", r.max_iterations, 1);
   at_least("registration.inner_iterations", r.inner_iterations, 1);
+  at_least("registration.covariance_blocks", r.covariance_blocks, 0);
   at_least("registration.num_neighbors", r.num_neighbors, 3);
   at_least("registration.voxel_size", r.voxel_size, 0);
   positive("registration.kernel_scale", r.kernel_scale);

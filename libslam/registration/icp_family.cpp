@@ -487,6 +487,7 @@ RegistrationCovariance solution_covariance(const Loop<Term>& loop, const Eigen::
   co.degeneracy_ratio = s.degeneracy_ratio;
   co.degenerate_variance = s.degenerate_variance;
   co.scale = s.covariance_scale;
+  co.blocks = s.covariance_blocks;
   co.held = strip.held;
   if (s.covariance_model != CovarianceModel::kHessian)
     return point_to_plane_covariance(obs, s.covariance_model == CovarianceModel::kCensi, co);

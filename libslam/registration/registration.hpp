@@ -92,6 +92,9 @@ struct RegistrationSettings {
   int min_correspondences = 30;  ///< fewer inlier pairs -> failure
   CovarianceModel covariance_model = CovarianceModel::kCensi;  ///< censi|point-to-plane|hessian
   double covariance_scale = 1.0;     ///< extra multiplier on the covariance (NEES calibration)
+  /// [-] blocks per horizontal axis of the overlap for the cluster-robust covariance
+  /// (censi, point-to-plane: residuals measured block by block); 0 = off
+  int covariance_blocks = 0;
   double degeneracy_ratio = 1e-3;    ///< eigenvalue / largest of the normalised information
   bool degeneracy_aware = true;      ///< never move along degenerate directions (keep the guess)
   double degenerate_variance = 100;  ///< [m^2] given to degenerate and unestimated directions

@@ -17,6 +17,68 @@ Matrix6d pivot_adjoint(const Eigen::Vector3d& c) {
   return A;
 }
 
+// M_model raised to M_blocks wherever that is larger (over the active coordinates): in the
+// basis that whitens M_model, M_blocks' eigenvalues below 1 are clamped to 1.
+Matrix6d larger_meat(const Matrix6d& M_model, const Matrix6d& M_blocks,
+                     const std::vector<int>& active) {
+  const int n = static_cast<int>(active.size());
+  Eigen::MatrixXd A(n, n), B(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      A(i, j) = M_model(active[i], active[j]);
+      B(i, j) = M_blocks(active[i], active[j]);
+    }
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> ea(A);
+  const double amax = ea.eigenvalues().maxCoeff();
+  if (!(amax > 0)) return M_model;
+  Eigen::VectorXd s = ea.eigenvalues().cwiseMax(1e-12 * amax).cwiseSqrt();
+  const Eigen::MatrixXd S = ea.eigenvectors() * s.asDiagonal();  // A = S S^T
+  const Eigen::MatrixXd Sinv = s.cwiseInverse().asDiagonal() * ea.eigenvectors().transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> ew(Sinv * B * Sinv.transpose());
+  const Eigen::VectorXd w = ew.eigenvalues().cwiseMax(1.0);
+  const Eigen::MatrixXd R = S * ew.eigenvectors() * w.asDiagonal() *
+                            ew.eigenvectors().transpose() * S.transpose();
+  Matrix6d out = M_model;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) out(active[i], active[j]) = 0.5 * (R(i, j) + R(j, i));
+  return out;
+}
+
+// Cluster-robust meat: K / (K - 1) sum_k g_k g_k^T over blocks x blocks cells along the
+// horizontal principal axes of the points; zero when fewer than two cells are occupied.
+Matrix6d block_meat(const std::vector<PlaneObservation>& pairs, const std::vector<RowVector6d>& J,
+                    const Eigen::Vector3d& pivot, int blocks) {
+  Eigen::Matrix2d C = Eigen::Matrix2d::Zero();
+  for (const auto& p : pairs) {
+    const Eigen::Vector2d d = (p.q - pivot).head<2>();
+    C += d * d.transpose();
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(C);
+  const Eigen::Matrix2d axes = es.eigenvectors();  // columns: principal directions
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(1e300), hi = -lo;
+  for (const auto& p : pairs) {
+    const Eigen::Vector2d u = axes.transpose() * (p.q - pivot).head<2>();
+    lo = lo.cwiseMin(u);
+    hi = hi.cwiseMax(u);
+  }
+  const Eigen::Vector2d cell = ((hi - lo) / blocks).cwiseMax(1e-9);
+  std::vector<Vector6d> g(static_cast<std::size_t>(blocks * blocks), Vector6d::Zero());
+  std::vector<char> used(g.size(), 0);
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    const Eigen::Vector2d u = axes.transpose() * (pairs[i].q - pivot).head<2>() - lo;
+    const int a = std::clamp(static_cast<int>(u[0] / cell[0]), 0, blocks - 1);
+    const int b = std::clamp(static_cast<int>(u[1] / cell[1]), 0, blocks - 1);
+    g[a * blocks + b] += J[i].transpose() * pairs[i].residual;
+    used[a * blocks + b] = 1;
+  }
+  Matrix6d M = Matrix6d::Zero();
+  int k = 0;
+  for (std::size_t c = 0; c < g.size(); ++c)
+    if (used[c]) M += g[c] * g[c].transpose(), ++k;
+  if (k < 2) return Matrix6d::Zero();
+  return M * (static_cast<double>(k) / (k - 1));
+}
+
 }  // namespace
 
 Eigen::MatrixXd held_basis(const std::vector<Vector6d>& held, const std::vector<int>& active,
@@ -155,6 +217,11 @@ RegistrationCovariance point_to_plane_covariance(const std::vector<PlaneObservat
     std::sort(groups.begin(), groups.end(),
               [](const auto& a, const auto& b) { return a.first < b.first; });
     for (const auto& g : groups) M += 0.5 * sigma2 * g.second.transpose() * g.second;
+  }
+  if (options.blocks > 0) {
+    const std::vector<int> active =
+        options.four_dof ? std::vector<int>{0, 1, 2, 5} : std::vector<int>{0, 1, 2, 3, 4, 5};
+    M = larger_meat(M, block_meat(pairs, J, pivot, options.blocks), active);
   }
   out = sandwich_covariance(H, M, pivot, std::sqrt(lever2 / n), options);
   out.residual_variance = sigma2;

@@ -19,6 +19,9 @@ struct CovarianceOptions {
   double degeneracy_ratio = 1e-3;    ///< relative eigenvalue threshold (scaled H)
   double degenerate_variance = 100;  ///< [m^2] (rotations: / L^2 [rad^2])
   double scale = 1.0;                ///< multiplies the covariance
+  /// Spatial blocks per horizontal axis of the overlap for the cluster-robust meat of the
+  /// point-to-plane models (correlated residuals, see point_to_plane_covariance); 0 = off.
+  int blocks = 0;
   /// Directions held unobserved whatever the data say (perturbation about the pivot, order
   /// x, y, z, rx, ry, rz; unit): they get degenerate_variance and are reported degenerate.
   std::vector<Vector6d> held;
@@ -54,6 +57,14 @@ RegistrationCovariance sandwich_covariance(const Matrix6d& H, const Matrix6d& M,
 /// Point-to-plane model: H = sum J^T J, M = sigma^2 H with sigma^2 = sum r^2 / (n - dof).
 /// With `censi`, M is Censi's closed form with the target point noise shared by every
 /// source point matched to it (sigma^2 split equally between the two clouds).
+/// With options.blocks > 0, M is also measured from the residuals themselves, block by block
+/// (cluster-robust sandwich): the overlap is cut into blocks x blocks cells along its
+/// horizontal principal axes, each cell's gradient g_k = sum J^T r is one independent
+/// sample, M_blocks = K / (K - 1) sum g_k g_k^T over the K occupied cells, and M is the
+/// larger of the two in every direction (M_blocks clamped from below by the model's M).
+/// Residuals that are correlated across neighbouring soundings (a submap bent by dead
+/// reckoning, seabed the voxels alias) then count as one observation per block, not one per
+/// correspondence, and a direction in which the parts of the overlap disagree shows it.
 RegistrationCovariance point_to_plane_covariance(const std::vector<PlaneObservation>& pairs,
                                                  bool censi, const CovarianceOptions& options);
 

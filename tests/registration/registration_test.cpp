@@ -124,14 +124,7 @@ TEST(Registration, GicpFourDofKeepsRollPitchAndRecoversTheRest) {
   const Vector6d e = pose_error(p.T_true, r.T_target_source);
   EXPECT_LT(e.head<3>().norm(), 0.12) << e.transpose();  // at the target origin, 60 m away
   EXPECT_LT(rotation_error_deg(e), 0.15);
-  const int id[4] = {0, 1, 2, 5};
-  Eigen::Matrix4d C;
-  Eigen::Vector4d e4;
-  for (int i = 0; i < 4; ++i) {
-    e4[i] = e[id[i]];
-    for (int j = 0; j < 4; ++j) C(i, j) = r.covariance(id[i], id[j]);
-  }
-  EXPECT_LT(e4.dot(C.inverse() * e4), 18.5);  // chi^2, 4 dof, 99.9%
+  EXPECT_LT(test::nees4(e, r.covariance), 18.5);  // chi^2, 4 dof, 99.9%
   const Vector6d v = pose_vector(r.T_target_source);
   EXPECT_NEAR(v[3], 0.0, 1e-12);
   EXPECT_NEAR(v[4], 0.0, 1e-12);

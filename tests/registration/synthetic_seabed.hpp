@@ -1,6 +1,7 @@
 #pragma once
 // Synthetic seabed for registration tests: a gently sloping height field with a few
 // 10 m wide Gaussian depressions (pockmarks), sampled on a jittered grid with noise.
+#include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 #include <cmath>
 #include <random>
@@ -61,6 +62,18 @@ inline Eigen::Matrix<double, 6, 1> pose_error(const Eigen::Isometry3d& T_true,
   const Eigen::AngleAxisd aa(dR);
   d.tail<3>() = aa.angle() * aa.axis();
   return d;
+}
+
+/// NEES over x, y, z, yaw of the error `e` (pose_error) under the 6 x 6 covariance `C`.
+inline double nees4(const Eigen::Matrix<double, 6, 1>& e, const Eigen::Matrix<double, 6, 6>& C) {
+  const int id[4] = {0, 1, 2, 5};
+  Eigen::Matrix4d C4;
+  Eigen::Vector4d e4;
+  for (int i = 0; i < 4; ++i) {
+    e4[i] = e[id[i]];
+    for (int j = 0; j < 4; ++j) C4(i, j) = C(id[i], id[j]);
+  }
+  return e4.dot(C4.ldlt().solve(e4));
 }
 
 /// Two overlapping clouds of one seabed: the source sampled in its own frame, T_true the
