@@ -226,9 +226,6 @@ std::vector<DerivedSetting> derive_settings(const SurveyGeometry& g) {
                "the covariance shows the degenerate directions the basin test measures"});
   s.push_back({"validation.basin_offset", "2",
                "restarts 2 m away probe the flat directions of the registration's minimum"});
-  s.push_back({"registration.covariance_blocks", "4",
-               "residuals judged in 4 x 4 blocks of the overlap: correlated soundings are not "
-               "independent evidence"});
   s.push_back({"validation.loop_consistency_chi2", "40", "as the presets (docs/results.md)"});
   if (is_narrow_strip(g)) apply_strip_rules(g, voxel, s);
   return s;
