@@ -91,7 +91,7 @@ struct RegistrationSettings {
   int min_points = 10;           ///< fewer points (after downsampling) -> failure
   int min_correspondences = 30;  ///< fewer inlier pairs -> failure
   CovarianceModel covariance_model = CovarianceModel::kCensi;  ///< censi|point-to-plane|hessian
-  double covariance_scale = 1.0;     ///< extra multiplier on the covariance (NEES calibration)
+  double covariance_scale = 1.0;  ///< extra multiplier on the covariance (NEES calibration)
   /// [-] blocks per horizontal axis of the overlap for the cluster-robust covariance
   /// (censi, point-to-plane: residuals measured block by block); 0 = off
   int covariance_blocks = 0;

@@ -36,8 +36,8 @@ Matrix6d larger_meat(const Matrix6d& M_model, const Matrix6d& M_blocks,
   const Eigen::MatrixXd Sinv = s.cwiseInverse().asDiagonal() * ea.eigenvectors().transpose();
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> ew(Sinv * B * Sinv.transpose());
   const Eigen::VectorXd w = ew.eigenvalues().cwiseMax(1.0);
-  const Eigen::MatrixXd R = S * ew.eigenvectors() * w.asDiagonal() *
-                            ew.eigenvectors().transpose() * S.transpose();
+  const Eigen::MatrixXd R =
+      S * ew.eigenvectors() * w.asDiagonal() * ew.eigenvectors().transpose() * S.transpose();
   Matrix6d out = M_model;
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j) out(active[i], active[j]) = 0.5 * (R(i, j) + R(j, i));

@@ -52,7 +52,8 @@ TEST(SurveyGeometry, DerivedSettingsAreValidConfigurationAndScaleWithTheSurvey) 
   }
   const PipelineConfig cfg = load_pipeline_config("", as_overrides(s));  // every key is known
   EXPECT_DOUBLE_EQ(cfg.registration.voxel_size, v["registration.voxel_size"]);
-  // Block covariance is not derived (measured: held-out NEES in band 25 -> 24 of 32, docs/results.md).
+  // Block covariance is not derived (measured: held-out NEES in band 25 -> 24 of 32,
+  // docs/results.md).
   EXPECT_EQ(cfg.registration.covariance_blocks, 0);
   EXPECT_EQ(v.count("registration.covariance_blocks"), 0u);
   EXPECT_GT(cfg.registration.voxel_size, 0.5 * std::sqrt(g.along_spacing * g.across_spacing));

@@ -64,9 +64,9 @@ INSTANTIATE_TEST_SUITE_P(Methods, CovarianceCalibration,
                                            NeesCase{"point-to-plane", false},
                                            NeesCase{"gicp", true, 4}),
                          [](const auto& info) {
-                           std::string n =
-                               info.param.method + (info.param.four_dof ? "_4dof" : "_6dof") +
-                               (info.param.blocks ? "_blocks" : "");
+                           std::string n = info.param.method +
+                                           (info.param.four_dof ? "_4dof" : "_6dof") +
+                                           (info.param.blocks ? "_blocks" : "");
                            for (char& ch : n)
                              if (ch == '-') ch = '_';
                            return n;
@@ -163,10 +163,10 @@ TEST(CovarianceBlocks, PipelineAlongAxisLooseAcrossTight) {
     // Both clouds cover the same 40 m x 20 m about the target origin (no lever from yaw).
     const Eigen::Isometry3d T_true = make_pose(0.8, 0.3, 0.05, 0, 0, deg2rad(0.2));
     const Eigen::Isometry3d T_init = Eigen::Isometry3d::Identity();
-    const PointCloud target =
-        sample_surface(height, none, -20, 20, 10, 30, 0.25, 0.02, rng, make_pose(0, -20, 0, 0, 0, 0));
-    const PointCloud source =
-        sample_surface(height, none, -20, 20, 10, 30, 0.25, 0.02, rng, make_pose(0, -20, 0, 0, 0, 0) * T_true);
+    const PointCloud target = sample_surface(height, none, -20, 20, 10, 30, 0.25, 0.02, rng,
+                                             make_pose(0, -20, 0, 0, 0, 0));
+    const PointCloud source = sample_surface(height, none, -20, 20, 10, 30, 0.25, 0.02, rng,
+                                             make_pose(0, -20, 0, 0, 0, 0) * T_true);
     RegistrationSettings s;
     s.method = RegistrationMethod::kGicp;
     s.covariance_model = CovarianceModel::kCensi;
