@@ -239,6 +239,31 @@ double loop_pair_chi2(const PoseGraph& graph, int edge_k, int edge_l, PoseGraphO
   return pair_chi2(graph, tree, graph.edges[edge_k], graph.edges[edge_l], dof);
 }
 
+// The pair values of `loops` that `st` does not have yet, computed in parallel (each is
+// independent, so the thread count does not change them).
+static void fill_pair_values(const PoseGraph& graph, const std::vector<int>& loops,
+                             const LoopConsistencyOptions& options,
+                             LoopConsistencyCache::State& st) {
+  const int m = static_cast<int>(loops.size());
+  std::vector<std::pair<int, int>> missing;  // (i, j), i < j: loops[j]'s row
+  for (int j = 0; j < m; ++j)
+    for (int i = 0; i < j; ++i)
+      if (std::isnan(st.chi2[loops[j]][loops[i]])) missing.emplace_back(i, j);
+  if (missing.empty()) return;
+  const OdometryTree tree(graph);
+  constexpr std::size_t kPairsPerChunk = 16;
+  parallel_chunks((missing.size() + kPairsPerChunk - 1) / kPairsPerChunk, options.num_threads,
+                  [&](std::size_t c) {
+                    const std::size_t end = std::min(missing.size(), (c + 1) * kPairsPerChunk);
+                    for (std::size_t p = c * kPairsPerChunk; p < end; ++p) {
+                      const auto [i, j] = missing[p];
+                      st.chi2[loops[j]][loops[i]] = pair_chi2(graph, tree, graph.edges[loops[i]],
+                                                              graph.edges[loops[j]], options.dof);
+                    }
+                  });
+  st.computed += missing.size();
+}
+
 LoopConsistencyResult check_loop_consistency(const PoseGraph& graph,
                                              const LoopConsistencyOptions& options,
                                              LoopConsistencyCache* cache) {
@@ -256,29 +281,11 @@ LoopConsistencyResult check_loop_consistency(const PoseGraph& graph,
   const double bound =
       options.max_cycle_chi2 > 0 ? options.max_cycle_chi2 : chi2_bound_999(options.dof);
 
-  // Pair values: from the cache where it has them, the others computed (in parallel: each
-  // is independent, so the thread count does not change them).
+  // Pair values: from the cache where it has them, the others computed.
   LoopConsistencyCache local;
   LoopConsistencyCache::State& st = *(cache ? cache : &local)->state_;
   st.sync(graph, options.dof);
-  std::vector<std::pair<int, int>> missing;  // (i, j), i < j: loops[j]'s row
-  for (int j = 0; j < m; ++j)
-    for (int i = 0; i < j; ++i)
-      if (std::isnan(st.chi2[loops[j]][loops[i]])) missing.emplace_back(i, j);
-  if (!missing.empty()) {
-    const OdometryTree tree(graph);
-    constexpr std::size_t kPairsPerChunk = 16;
-    parallel_chunks((missing.size() + kPairsPerChunk - 1) / kPairsPerChunk, options.num_threads,
-                    [&](std::size_t c) {
-                      const std::size_t end = std::min(missing.size(), (c + 1) * kPairsPerChunk);
-                      for (std::size_t p = c * kPairsPerChunk; p < end; ++p) {
-                        const auto [i, j] = missing[p];
-                        st.chi2[loops[j]][loops[i]] = pair_chi2(graph, tree, graph.edges[loops[i]],
-                                                                graph.edges[loops[j]], options.dof);
-                      }
-                    });
-    st.computed += missing.size();
-  }
+  fill_pair_values(graph, loops, options, st);
 
   // Consistency graph; pairs without an odometry path count as consistent (unknown).
   std::vector<std::vector<double>> chi2(m, std::vector<double>(m, 0.0));

@@ -202,6 +202,33 @@ void compute_map(MapUncertainty& out, const Survey& survey, const std::vector<Su
   out.s44 = s44_shares(graded);
 }
 
+// Per submap: track from the start of the survey to its anchor, and its medians.
+std::vector<SubmapUncertainty> per_submap_table(const Survey& survey,
+                                                const std::vector<Submap>& submaps,
+                                                const UncertaintyResult& r,
+                                                const std::vector<double>& h_error_dr,
+                                                const std::vector<double>& h_error_opt) {
+  std::vector<SubmapUncertainty> out;
+  double track = 0;
+  std::size_t nav_i = 1;
+  for (std::size_t s = 0; s < submaps.size(); ++s) {
+    const double t_anchor = submaps[s].anchor_time;
+    for (; nav_i < survey.nav.size() && survey.nav[nav_i].time <= t_anchor; ++nav_i)
+      track += std::hypot(survey.nav[nav_i].x - survey.nav[nav_i - 1].x,
+                          survey.nav[nav_i].y - survey.nav[nav_i - 1].y);
+    SubmapUncertainty u;
+    u.id = submaps[s].span.id;
+    u.track_from_start = track;
+    u.thu_dr = median_of(r.dr.soundings[s].thu),
+    u.thu_opt = median_of(r.optimized.soundings[s].thu);
+    u.tvu_dr = median_of(r.dr.soundings[s].tvu),
+    u.tvu_opt = median_of(r.optimized.soundings[s].tvu);
+    u.h_error_dr = h_error_dr[s], u.h_error_opt = h_error_opt[s];
+    out.push_back(u);
+  }
+  return out;
+}
+
 }  // namespace
 
 UncertaintyResult estimate_uncertainty(const Survey& survey, const std::vector<Submap>& submaps,
@@ -264,24 +291,7 @@ UncertaintyResult estimate_uncertainty(const Survey& survey, const std::vector<S
       r.optimized.grid_coverage = grid_coverage(r.optimized.grid, seabed, G);
     }
   }
-  // Per submap: track from the start of the survey to its anchor, and its medians.
-  double track = 0;
-  std::size_t nav_i = 1;
-  for (std::size_t s = 0; s < n; ++s) {
-    const double t_anchor = submaps[s].anchor_time;
-    for (; nav_i < survey.nav.size() && survey.nav[nav_i].time <= t_anchor; ++nav_i)
-      track += std::hypot(survey.nav[nav_i].x - survey.nav[nav_i - 1].x,
-                          survey.nav[nav_i].y - survey.nav[nav_i - 1].y);
-    SubmapUncertainty u;
-    u.id = submaps[s].span.id;
-    u.track_from_start = track;
-    u.thu_dr = median_of(r.dr.soundings[s].thu),
-    u.thu_opt = median_of(r.optimized.soundings[s].thu);
-    u.tvu_dr = median_of(r.dr.soundings[s].tvu),
-    u.tvu_opt = median_of(r.optimized.soundings[s].tvu);
-    u.h_error_dr = h_error_dr[s], u.h_error_opt = h_error_opt[s];
-    r.per_submap.push_back(u);
-  }
+  r.per_submap = per_submap_table(survey, submaps, r, h_error_dr, h_error_opt);
   r.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
 }
