@@ -119,6 +119,14 @@ PairSetting pair_setting(const SubmapSet& set, const SubmapPair& pair,
   return p;
 }
 
+// The signed error of `T` against the true relative pose, in the target's frame.
+void set_signed_error(PairMethodResult& r, const Eigen::Isometry3d& T_true,
+                      const Eigen::Isometry3d& T) {
+  const Eigen::Isometry3d E = T_true.inverse() * T;
+  r.error = E.translation();
+  r.error_yaw_deg = rad2deg(std::atan2(E.linear()(1, 0), E.linear()(0, 0)));
+}
+
 // The dead-reckoning row: the pair as navigated.
 PairMethodResult dead_reckoning_row(const SubmapSet& set, const SubmapPair& pair,
                                     const PairSetting& p, const PipelineConfig& cfg) {
@@ -130,11 +138,7 @@ PairMethodResult dead_reckoning_row(const SubmapSet& set, const SubmapPair& pair
   dr.consistency_rms = pair_consistency(p.A, p.A.T_world_submap, p.B, p.T_init, cfg.evaluation);
   std::tie(dr.translation_error, dr.rotation_error) =
       truth_error(set, pair.target, pair.source, p.T_init);
-  if (!set.truth_submaps.empty()) {
-    const Eigen::Isometry3d E = p.T_true.inverse() * p.T_init;
-    dr.error = E.translation();
-    dr.error_yaw_deg = rad2deg(std::atan2(E.linear()(1, 0), E.linear()(0, 0)));
-  }
+  if (!set.truth_submaps.empty()) set_signed_error(dr, p.T_true, p.T_init);
   return dr;
 }
 
@@ -156,11 +160,7 @@ PairMethodResult method_row(const SubmapSet& set, PreparedSubmaps& prepared, con
   const Eigen::Isometry3d T = r.converged ? rep.registration.T_target_source : p.T_init;
   r.consistency_rms = pair_consistency(p.A, p.A.T_world_submap, p.B, T, cfg.evaluation);
   std::tie(r.translation_error, r.rotation_error) = truth_error(set, pair.target, pair.source, T);
-  if (has_truth) {
-    const Eigen::Isometry3d E = p.T_true.inverse() * T;
-    r.error = E.translation();
-    r.error_yaw_deg = rad2deg(std::atan2(E.linear()(1, 0), E.linear()(0, 0)));
-  }
+  if (has_truth) set_signed_error(r, p.T_true, T);
   // PCL's methods estimate no covariance (they return the "unknown" one): no NEES.
   const bool has_covariance = !is_pcl_method(parsed);
   const bool four_dof = cfg.registration.four_dof;
