@@ -140,6 +140,7 @@ template <class V>
 void fields(V& v, PoseGraphOptions& c) {
   v("dof", c.dof), v("loss", c.loss), v("loss_scale", c.loss_scale);
   v("max_iterations", c.max_iterations), v("function_tolerance", c.function_tolerance);
+  v("deviation_prior", c.deviation_prior), v("scale_prior", c.scale_prior);
 }
 template <class V>
 void fields(V& v, RefinementConfig& c) {
@@ -344,6 +345,8 @@ void validate_ranges(const PipelineConfig& c) {
   at_least("graph.max_iterations", c.graph.max_iterations, 1);
   positive("graph.loss_scale", c.graph.loss_scale);
   positive("graph.function_tolerance", c.graph.function_tolerance);
+  at_least("graph.deviation_prior", c.graph.deviation_prior, 0);
+  at_least("graph.scale_prior", c.graph.scale_prior, 0);
   positive("validation.covariance_scale", c.validation.covariance_scale);
   const RefinementConfig& f = c.refinement;
   positive("refinement.knot_spacing", f.knot_spacing);

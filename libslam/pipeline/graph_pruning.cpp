@@ -40,6 +40,7 @@ PrunedSolve solve_and_prune(PoseGraph& graph, const PoseGraphOptions& options,
     if (worst < 0) {
       for (std::size_t i = 0; i < graph.nodes.size(); ++i)
         graph.nodes[i].T_world_node = trial.nodes[i].T_world_node;
+      graph.odometry_terms = trial.odometry_terms;
       return out;
     }
     graph.edges[worst].enabled = false;

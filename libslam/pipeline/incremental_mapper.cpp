@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <iomanip>
 #include <sstream>
 
 #include "core/progress.hpp"
@@ -372,6 +373,14 @@ void IncrementalMapper::correct_navigation() {
   }
   out_.nav_corrected = slam::correct_navigation(survey_.nav, corr);
   say("pose graph: " + out_.graph.message);
+  if (out_.graph.odometry_terms_estimated) {
+    std::ostringstream o;
+    o << std::fixed << std::setprecision(3) << "odometry terms estimated with the poses: compass "
+      << "deviation " << rad2deg(out_.graph.odometry_terms[1]) << " cos(yaw) + "
+      << rad2deg(out_.graph.odometry_terms[2]) << " sin(yaw) deg, DVL scale error "
+      << std::setprecision(4) << 100 * out_.graph.odometry_terms[0] << " %";
+    say(o.str());
+  }
 }
 
 void IncrementalMapper::refine_trajectory() {

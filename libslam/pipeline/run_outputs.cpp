@@ -196,7 +196,13 @@ MetricsJson metrics_json_document(const PipelineResult& r) {
   filters_json(j, r.filters);
   j.begin_object("graph").value("converged", r.graph.converged);
   j.value("iterations", r.graph.iterations).value("initial_cost", r.graph.initial_cost);
-  j.value("final_cost", r.graph.final_cost).end_object();
+  j.value("final_cost", r.graph.final_cost);
+  if (r.graph.odometry_terms_estimated) {  // graph.deviation_prior / scale_prior
+    j.value("compass_deviation_a_deg", rad2deg(r.graph.odometry_terms[1]), 4);
+    j.value("compass_deviation_b_deg", rad2deg(r.graph.odometry_terms[2]), 4);
+    j.value("dvl_scale_error", r.graph.odometry_terms[0], 6);
+  }
+  j.end_object();
   refinement_json(j, r);
   times_json(j, r.times);
   corrections_json(j, r);

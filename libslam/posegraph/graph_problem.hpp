@@ -47,12 +47,23 @@ class GraphProblem {
   bool six() const { return six_; }
   /// The block holding node i's position: z is its element 2 in both parameterisations.
   double* position(std::size_t i) { return six_ ? blocks_[i].t : blocks_[i].p4; }
+  /// The residual block of each enabled edge, in edge order.
+  const std::vector<ceres::ResidualBlockId>& edge_residuals() const { return edge_residuals_; }
+  /// The survey-wide odometry terms (scale, a, b) when the options estimate them
+  /// (posegraph/odometry_terms.hpp), else nullptr.
+  const double* odometry_terms() const { return has_terms_ ? terms_ : nullptr; }
 
  private:
   void use_node(int i);
+  ceres::CostFunction* with_terms(ceres::CostFunction* cost, const PoseGraph& graph,
+                                  const PoseGraphEdge& e, int a, int b);
+  void add_terms_prior(const PoseGraphOptions& options);
 
   bool six_;
+  bool has_terms_ = false;
+  double terms_[3] = {0, 0, 0};
   std::vector<NodeBlocks> blocks_;
+  std::vector<ceres::ResidualBlockId> edge_residuals_;
   ceres::Problem problem_;
   // Owned here until the problem takes them (Ceres deletes each shared object once).
   std::unique_ptr<ceres::Manifold> manifold_owner_;

@@ -16,6 +16,7 @@
 #include "posegraph/edge_terms.hpp"
 #include "posegraph/graph_problem.hpp"
 #include "posegraph/information.hpp"
+#include "posegraph/odometry_terms.hpp"
 
 namespace slam {
 namespace {
@@ -33,6 +34,9 @@ struct CoordinatePrior {
 
 using posegraph_detail::GraphProblem;
 using posegraph_detail::NodeBlocks;
+using posegraph_detail::odometry_terms_prior;
+using posegraph_detail::whitened_terms_derivative;
+using posegraph_detail::WithOdometryTerms;
 
 // An absolute prior on the z of every used node (see pose_marginals).
 void add_vertical_priors(GraphProblem& gp, double sigma) {
@@ -88,55 +92,15 @@ Matrix6d node_covariance(const ceres::Covariance& covariance, const NodeBlocks& 
   return C;
 }
 
-// An edge cost plus a linear term in a 3-parameter block shared by the odometry edges (the
-// survey-wide DVL scale and compass deviation): r = inner(...) + UB g.
-class WithSurveyTerms : public ceres::CostFunction {
- public:
-  WithSurveyTerms(ceres::CostFunction* inner, const Eigen::MatrixXd& UB) : inner_(inner), UB_(UB) {
-    set_num_residuals(inner->num_residuals());
-    *mutable_parameter_block_sizes() = inner->parameter_block_sizes();
-    mutable_parameter_block_sizes()->push_back(3);
-  }
-  bool Evaluate(double const* const* p, double* r, double** J) const override {
-    if (!inner_->Evaluate(p, r, J)) return false;
-    const std::size_t n = inner_->parameter_block_sizes().size();
-    const double* g = p[n];
-    for (int i = 0; i < num_residuals(); ++i) {
-      for (int k = 0; k < 3; ++k) r[i] += UB_(i, k) * g[k];
-      if (J && J[n])
-        for (int k = 0; k < 3; ++k) J[n][i * 3 + k] = UB_(i, k);
-    }
-    return true;
-  }
-
- private:
-  std::unique_ptr<ceres::CostFunction> inner_;
-  Eigen::MatrixXd UB_;
-};
-
-// Prior on the survey terms: r = g / sigma.
-struct SurveyTermsPrior {
-  explicit SurveyTermsPrior(const Eigen::Vector3d& sigma) : sigma(sigma) {}
-  template <typename T>
-  bool operator()(const T* g, T* r) const {
-    for (int k = 0; k < 3; ++k) r[k] = g[k] / T(sigma[k]);
-    return true;
-  }
-  Eigen::Vector3d sigma;
-};
-
 // Replaces the odometry residuals of `gp` (the k-th residual block is the graph's k-th
 // enabled edge) by the error model's: its own information plus the survey-wide terms.
 void use_odometry_model(GraphProblem& gp, const PoseGraph& graph, const PoseGraphOptions& options,
                         const OdometryErrorModel& odometry, double* survey_terms) {
-  std::vector<ceres::ResidualBlockId> ids;
-  gp.problem().GetResidualBlocks(&ids);
+  const std::vector<ceres::ResidualBlockId>& ids = gp.edge_residuals();
   const Eigen::Vector3d sigma(std::max(1e-9, odometry.scale_sigma),
                               std::max(1e-9, odometry.deviation_sigma),
                               std::max(1e-9, odometry.deviation_sigma));
-  gp.problem().AddResidualBlock(
-      new ceres::AutoDiffCostFunction<SurveyTermsPrior, 3, 3>(new SurveyTermsPrior(sigma)), nullptr,
-      survey_terms);
+  gp.problem().AddResidualBlock(odometry_terms_prior(sigma), nullptr, survey_terms);
   std::size_t k = 0;
   for (const PoseGraphEdge& e : graph.edges) {
     if (!e.enabled) continue;
@@ -147,20 +111,11 @@ void use_odometry_model(GraphProblem& gp, const PoseGraph& graph, const PoseGrap
     PoseGraphEdge m = e;
     m.information =
         odometry_model_covariance(e, odometry_model_track(e, a, b, odometry), odometry).inverse();
-    const Eigen::Matrix<double, 6, 3> B6 =
-        odometry_model_derivative(e, rpy_of(graph.nodes[a].T_world_node.linear())[2],
-                                  rpy_of(graph.nodes[b].T_world_node.linear())[2]);
-    Eigen::MatrixXd UB;
-    if (gp.six()) {
-      UB = information_sqrt_upper(m.information) * B6;
-    } else {
-      const int idx[4] = {0, 1, 2, 5};
-      Eigen::Matrix<double, 4, 3> B4;
-      for (int r = 0; r < 4; ++r) B4.row(r) = B6.row(idx[r]);
-      UB = information_sqrt_upper(four_dof_information(m.information)) * B4;
-    }
+    const Eigen::MatrixXd UB =
+        whitened_terms_derivative(e, m.information, rpy_of(graph.nodes[a].T_world_node.linear())[2],
+                                  rpy_of(graph.nodes[b].T_world_node.linear())[2], gp.six());
     ceres::CostFunction* cost =
-        new WithSurveyTerms(posegraph_detail::make_edge_cost(m, options, A.q_rp, B.q_rp), UB);
+        new WithOdometryTerms(posegraph_detail::make_edge_cost(m, options, A.q_rp, B.q_rp), UB);
     gp.problem().RemoveResidualBlock(id);
     if (gp.six())
       gp.problem().AddResidualBlock(cost, nullptr, {A.t, A.q, B.t, B.q, survey_terms});
@@ -184,18 +139,7 @@ Matrix6d odometry_model_covariance(const PoseGraphEdge& e, double d, const Odome
 
 Eigen::Matrix<double, 6, 3> odometry_model_derivative(const PoseGraphEdge& e, double yaw_from,
                                                       double yaw_to) {
-  const Eigen::Matrix3d Rt = e.T_from_to.linear().transpose();
-  const Eigen::Vector3d t(e.T_from_to.translation().x(), e.T_from_to.translation().y(), 0);
-  const Eigen::Vector3d turned = Eigen::Vector3d::UnitZ().cross(t);
-  const double dc = std::cos(yaw_to) - std::cos(yaw_from),
-               ds = std::sin(yaw_to) - std::sin(yaw_from);
-  Eigen::Matrix<double, 6, 3> B = Eigen::Matrix<double, 6, 3>::Zero();
-  B.block<3, 1>(0, 0) = Rt * t;
-  B.block<3, 1>(0, 1) = 0.5 * dc * Rt * turned;
-  B.block<3, 1>(0, 2) = 0.5 * ds * Rt * turned;
-  B(5, 1) = dc;
-  B(5, 2) = ds;
-  return B;
+  return posegraph_detail::odometry_terms_derivative(e, yaw_from, yaw_to);
 }
 
 double odometry_model_track(const PoseGraphEdge& e, int a, int b, const OdometryErrorModel& m) {
@@ -210,7 +154,10 @@ PoseMarginals pose_marginals(const PoseGraph& graph, const PoseGraphOptions& opt
   const std::size_t n = graph.nodes.size();
   out.covariance.assign(n, Matrix6d::Zero());
   out.estimated.assign(n, false);
-  GraphProblem gp(graph, options, "pose_marginals");
+  // With the odometry model its own survey terms replace any the solver estimated.
+  PoseGraphOptions problem_options = options;
+  if (odometry) problem_options.deviation_prior = problem_options.scale_prior = 0;
+  GraphProblem gp(graph, problem_options, "pose_marginals");
   double survey_terms[3] = {0, 0, 0};  // DVL scale, compass deviation a, b (odometry model)
   if (odometry) use_odometry_model(gp, graph, options, *odometry, survey_terms);
   if (vertical_prior_sigma > 0) add_vertical_priors(gp, vertical_prior_sigma);

@@ -109,6 +109,11 @@ PoseGraphSummary optimize_pose_graph(PoseGraph& graph, const PoseGraphOptions& o
   for (size_t i = 0; i < graph.nodes.size(); ++i)
     if (blocks[i].used && !blocks[i].constant)
       graph.nodes[i].T_world_node = posegraph_detail::pose_of(blocks[i], options.dof);
+  if (const double* g = gp.odometry_terms()) {
+    graph.odometry_terms = Eigen::Vector3d(g[0], g[1], g[2]);
+    out.odometry_terms_estimated = true;
+    out.odometry_terms = graph.odometry_terms;
+  }
   out.converged = summary.termination_type == ceres::CONVERGENCE;
   out.iterations = static_cast<int>(summary.iterations.size()) - 1;
   out.initial_cost = summary.initial_cost;

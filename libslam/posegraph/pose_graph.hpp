@@ -35,6 +35,10 @@ struct PoseGraphEdge {
 struct PoseGraph {
   std::vector<PoseGraphNode> nodes;
   std::vector<PoseGraphEdge> edges;
+  /// Survey-wide dead-reckoning terms estimated with the poses when the options ask for them
+  /// (posegraph/odometry_terms.hpp): DVL scale error [-], compass deviation a, b [rad] of
+  /// eps(yaw) = a cos(yaw) + b sin(yaw). Zero otherwise; a solve starts from the current value.
+  Eigen::Vector3d odometry_terms = Eigen::Vector3d::Zero();
   int index_of(int id) const;  ///< position in nodes, -1 if absent
 };
 
@@ -61,6 +65,15 @@ struct PoseGraphOptions {
   /// Accept steps that raise the cost briefly (Ceres' non-monotonic trust region): crosses
   /// curved valleys in far fewer steps (parking-garage ml: 9 instead of 21).
   bool nonmonotonic_steps = false;
+  /// > 0: estimate a survey-wide compass deviation a cos(yaw) + b sin(yaw) with the poses, this
+  /// the prior sigma of each of a and b [deg] (kLog objective; posegraph/odometry_terms.hpp).
+  double deviation_prior = 0;
+  /// > 0: likewise a DVL scale error of the odometry's translations, this its prior sigma [-].
+  double scale_prior = 0;
+  /// Whether a solve with these options estimates the odometry terms.
+  bool estimates_odometry_terms() const {
+    return objective == Objective::kLog && (deviation_prior > 0 || scale_prior > 0);
+  }
 };
 
 template <>
@@ -79,6 +92,9 @@ struct PoseGraphSummary {
   double initial_cost = 0, final_cost = 0;  ///< 0.5 * sum of squared whitened residuals (with loss)
   double time_s = 0;
   std::string message;
+  /// The survey-wide odometry terms when the solve estimated them (PoseGraph::odometry_terms).
+  bool odometry_terms_estimated = false;
+  Eigen::Vector3d odometry_terms = Eigen::Vector3d::Zero();  ///< scale [-], a, b [rad]
 };
 
 /// Optimises the node poses in place. For kFour the information of each edge is

@@ -8,6 +8,7 @@
 
 #include "posegraph/edge_residual.hpp"
 #include "posegraph/information.hpp"
+#include "posegraph/odometry_terms.hpp"
 
 namespace slam {
 namespace {
@@ -106,6 +107,31 @@ Eigen::Matrix<double, 4, 3> quaternion_tangent(const Eigen::VectorXd& q_xyzw) {
   return D;
 }
 
+// The survey-wide odometry terms the solve estimates (posegraph/odometry_terms.hpp): indices
+// into (scale, a, b), and each one's prior sigma.
+std::vector<int> free_terms(const PoseGraphOptions& options) {
+  std::vector<int> k;
+  if (!options.estimates_odometry_terms()) return k;
+  if (options.scale_prior > 0) k.push_back(0);
+  if (options.deviation_prior > 0) k.insert(k.end(), {1, 2});
+  return k;
+}
+double terms_prior_sigma(const PoseGraphOptions& options, int term) {
+  return term == 0 ? options.scale_prior : deg2rad(options.deviation_prior);
+}
+
+// An odometry edge's rows with the terms: residual + UB g, and UB's columns of the free terms.
+template <class Out>
+void add_terms(Out& out, int row, int column, const std::vector<int>& terms, const PoseGraph& g,
+               const PoseGraphEdge& e, bool six) {
+  const Eigen::MatrixXd UB = posegraph_detail::whitened_terms_derivative(
+      e, e.information, rpy_of(g.nodes[g.index_of(e.from)].T_world_node.linear())[2],
+      rpy_of(g.nodes[g.index_of(e.to)].T_world_node.linear())[2], six);
+  out.v.segment(row, UB.rows()) += UB * g.odometry_terms;
+  for (std::size_t k = 0; k < terms.size(); ++k)
+    out.J.block(row, column + static_cast<int>(k), UB.rows(), 1) = UB.col(terms[k]);
+}
+
 Rows linearise(const PoseGraph& g, const PoseGraphOptions& options, int* n_columns) {
   const bool six = options.dof == PoseGraphOptions::Dof::kSix;
   const int dof = six ? 6 : 4;
@@ -123,6 +149,10 @@ Rows linearise(const PoseGraph& g, const PoseGraphOptions& options, int* n_colum
   for (std::size_t i = 0; i < nodes.size(); ++i)
     if (used[i] && !(g.nodes[i].fixed || (!any_fixed && i == 0)))
       nodes[i].column = cols, cols += dof;
+  const std::vector<int> terms = free_terms(options);
+  const int terms_column = cols;
+  cols += static_cast<int>(terms.size());
+  rows += static_cast<int>(terms.size());
   *n_columns = cols;
   Rows out;
   out.J = Eigen::MatrixXd::Zero(rows, cols);
@@ -153,12 +183,18 @@ Rows linearise(const PoseGraph& g, const PoseGraphOptions& options, int* n_colum
       }
       out.J.block(row, node->column, dof, dof) += w * Jt;
     }
+    if (!terms.empty() && !e.is_loop) add_terms(out, row, terms_column, terms, g, e, six);
     for (int k = 0; k < dof; ++k) {
       const int c = six ? k : comp4[k];
       if (c == 0 || c == 1) out.group[row + k] = e.is_loop ? kLoops : kOdometryXy;
       if (c == 5) out.group[row + k] = e.is_loop ? kLoops : kOdometryYaw;
     }
     row += dof;
+  }
+  for (std::size_t k = 0; k < terms.size(); ++k) {  // the terms' priors (no group)
+    const double sigma = terms_prior_sigma(options, terms[k]);
+    out.v[row] = g.odometry_terms[terms[k]] / sigma;
+    out.J(row++, terms_column + static_cast<int>(k)) = 1 / sigma;
   }
   return out;
 }

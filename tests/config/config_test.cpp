@@ -53,6 +53,10 @@ TEST(Config, UnknownKeysAndBadValuesNameTheKey) {
                 .find("'registration.max_iterations': bad value"),
             std::string::npos);
   EXPECT_NE(config_error("graph:\n  dof: 5\n").find("'graph.dof'"), std::string::npos);
+  EXPECT_NE(config_error("graph:\n  deviation_prior: -1\n").find("'graph.deviation_prior'"),
+            std::string::npos);
+  EXPECT_NE(config_error("", {"graph.scale_prior=-0.1"}).find("'graph.scale_prior'"),
+            std::string::npos);
   EXPECT_NE(config_error("", {"overlap.nope=1"}).find("'overlap.nope': unknown key"),
             std::string::npos);
   EXPECT_NE(config_error("", {"justakey"}).find("--set expects key=value"), std::string::npos);
