@@ -110,7 +110,15 @@ struct PipelineConfig {
   PointNoiseConfig point_noise;  ///< per-point covariances for picp / semi-picp
   ValidationConfig validation;
   OdometryConfig odometry;
-  PoseGraphOptions graph;
+  /// The pipeline's solve estimates the survey-wide compass deviation (prior sigma 1 deg for
+  /// each of a and b) and DVL scale error (0.5 %) with the poses (posegraph/odometry_terms.hpp);
+  /// PoseGraphOptions' own defaults (g2o files) do not.
+  PoseGraphOptions graph = [] {
+    PoseGraphOptions o;
+    o.deviation_prior = 1.0;
+    o.scale_prior = 0.005;
+    return o;
+  }();
   RefinementConfig refinement;  ///< survey-wide trajectory refinement after the graph (refine/)
   ExportConfig output;
   ConsistencyConfig evaluation;

@@ -85,6 +85,7 @@ bool hold_single_loop_horizontal(PoseGraph& graph, const std::vector<Eigen::Isom
   T_from_to.translation().z() = loop->T_from_to.translation().z();
   loop->T_from_to = T_from_to;
   for (std::size_t i = 0; i < graph.nodes.size(); ++i) graph.nodes[i].T_world_node = T_dr[i];
+  graph.odometry_terms.setZero();
   optimize_pose_graph(graph, options);
   return true;
 }
@@ -118,6 +119,7 @@ SolutionCheck check_solution(const PoseGraph& graph, const std::vector<Eigen::Is
   for (int f = 0; f < c.folds; ++f) {
     PoseGraph g = graph;
     for (std::size_t i = 0; i < g.nodes.size(); ++i) g.nodes[i].T_world_node = T_dr[i];
+    g.odometry_terms.setZero();  // from dead reckoning: nothing learnt from the held-out loops
     for (std::size_t k = static_cast<std::size_t>(f); k < loops.size();
          k += static_cast<std::size_t>(c.folds))
       g.edges[static_cast<std::size_t>(loops[k])].enabled = false;

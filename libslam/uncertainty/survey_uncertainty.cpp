@@ -258,7 +258,11 @@ UncertaintyResult estimate_uncertainty(const Survey& survey, const std::vector<S
   const double z_prior = in.config.vertical_reference_sigma;
   const OdometryErrorModel model = odometry_error_model(survey, submaps, in);
   const OdometryErrorModel* odometry = in.config.odometry_from_point_noise ? &model : nullptr;
-  r.dr.marginals = pose_marginals(dead_reckoning_graph(scaled, T_dr), in.graph, z_prior, odometry);
+  // Dead reckoning's bound stays the odometry chain's: the solver's survey-wide terms, with
+  // nothing but their priors on them there, are left out (the odometry model has its own).
+  PoseGraphOptions dr_options = in.graph;
+  dr_options.deviation_prior = dr_options.scale_prior = 0;
+  r.dr.marginals = pose_marginals(dead_reckoning_graph(scaled, T_dr), dr_options, z_prior, odometry);
   r.optimized.marginals =
       solution_used ? pose_marginals(scaled, in.graph, z_prior) : r.dr.marginals;
   if (!r.dr.marginals.valid || !r.optimized.marginals.valid) {
