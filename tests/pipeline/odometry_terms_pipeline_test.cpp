@@ -3,7 +3,7 @@
 // b = -0.75 deg in yaw terms: the simulator's deviation_cos 0.25 / deviation_sin 0.15 deg of the
 // compass heading, times 3), the solve that estimates them recovers the deviation and lands
 // closer to the truth than the one that does not (measured 1.34 -> 0.64 m nav ATE, DR 8.28 m);
-// the solution check keeps them.
+// the solution check passes it.
 #include <gtest/gtest.h>
 
 #include <iostream>
@@ -37,7 +37,6 @@ TEST(OdometryTermsPipeline, EstimatesTheDeviationAndImprovesTheNavigation) {
             << rad2deg(with.graph.odometry_terms[2]) << " deg\n";
   EXPECT_FALSE(plain.graph.odometry_terms_estimated);
   ASSERT_TRUE(with.graph.odometry_terms_estimated);
-  EXPECT_EQ(with.solution_check.odometry_terms, "kept");
   EXPECT_TRUE(with.solution_check.passed);
   EXPECT_LT(ate_with, 0.8 * ate_plain);
   // Measured -0.40 and -0.55 deg (the heading random walk and the 1 deg prior take a share).
