@@ -43,10 +43,13 @@ RegisterCommand reg(
         slam::OutputDir out(
             a->out);  // before any work; locked; --out untouched unless the run succeeds
         slam::set_progress_style(slam::progress_style_for_stderr(a->quiet));
-        const slam::Survey survey = load_and_describe(a->survey);
+        slam::Survey survey = load_and_describe(a->survey);
         const ResolvedConfig cfg = resolve_config(a->config, a->set, checked, survey, a->quiet);
-        slam::PipelineResult r = slam::run_pipeline(survey, cfg.config, pipeline_log(a->quiet),
-                                                    slam::simulated_seabed(a->survey));
+        // Scratch files (the truth clouds' store) inside the staging directory of --out: gone
+        // before the outputs are moved in, and with the staging directory on a failure.
+        slam::PipelineResult r =
+            slam::run_pipeline_releasing(survey, cfg.config, pipeline_log(a->quiet),
+                                         slam::simulated_seabed(a->survey), out.staging());
         return export_run(out, a->survey, survey, cfg.config, cfg.comment, r, run_info(*a));
       };
     });

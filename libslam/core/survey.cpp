@@ -8,10 +8,25 @@
 namespace slam {
 
 std::size_t Survey::sounding_count(bool valid_only) const {
-  std::size_t n = 0;
+  std::size_t n = valid_only ? released_valid_ : released_all_;
   for (const Ping& p : pings)
     for (const Beam& b : p.beams) n += (!valid_only || b.flag == 0);
   return n;
+}
+
+void Survey::release_beams() {
+  for (Ping& p : pings) {
+    std::vector<Beam> kept;
+    for (const Beam& b : p.beams) {
+      if (b.sigma_vertical > 0) {
+        kept.push_back(b);
+        continue;
+      }
+      ++released_all_;
+      released_valid_ += b.flag == 0;
+    }
+    p.beams.swap(kept);  // shrinks: the old storage goes with `kept`
+  }
 }
 
 NavSample interpolate_nav(const std::vector<NavSample>& nav, double t) {

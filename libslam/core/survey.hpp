@@ -68,7 +68,16 @@ struct Survey {
   std::optional<std::vector<NavSample>> nav_truth;  ///< simulated surveys only
   std::vector<PositionFix> fixes;                   ///< absolute fixes (fixes.csv), often none
 
+  /// Soundings of the pings (beams with flag 0 when valid_only), released ones included.
   std::size_t sounding_count(bool valid_only = true) const;
+  /// Frees the beams no stage reads once the submaps are built (bounded memory, issue 18):
+  /// every beam without the sonar's own detection uncertainty (sigma_vertical 0; those with
+  /// one stay, in order, for the uncertainty stage). Pings keep their id and time, and
+  /// sounding_count() still counts the released beams.
+  void release_beams();
+
+ private:
+  std::size_t released_all_ = 0, released_valid_ = 0;
 };
 
 /// Navigation interpolated at time t (linear; heading on the circle).

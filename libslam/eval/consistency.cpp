@@ -67,13 +67,12 @@ struct Buckets {
   std::unordered_map<std::int64_t, std::size_t> index;  // key -> k
 };
 
-Buckets bucket_points(const std::vector<std::vector<Eigen::Vector3d>>& maps, double cell_size) {
+Buckets bucket_points(std::size_t count, const SubmapPoints& points, double cell_size,
+                      std::size_t expected_points) {
   Buckets b;
-  std::size_t total = 0;
-  for (const auto& m : maps) total += m.size();
-  b.all.reserve(total);
-  for (int s = 0; s < static_cast<int>(maps.size()); ++s)
-    for (const auto& p : maps[static_cast<std::size_t>(s)]) {
+  b.all.reserve(expected_points);
+  for (int s = 0; s < static_cast<int>(count); ++s)
+    for (const auto& p : points(static_cast<std::size_t>(s))) {
       const std::int64_t ix = static_cast<std::int64_t>(std::floor(p.x() / cell_size));
       const std::int64_t iy = static_cast<std::int64_t>(std::floor(p.y() / cell_size));
       b.all.push_back(
@@ -149,7 +148,15 @@ void validate(const ConsistencyConfig& c, const char* prefix) {
 
 ConsistencyResult consistency_error(const std::vector<std::vector<Eigen::Vector3d>>& maps,
                                     const ConsistencyConfig& c) {
-  const Buckets b = bucket_points(maps, c.cell_size);
+  std::size_t total = 0;
+  for (const auto& m : maps) total += m.size();
+  return consistency_error(
+      maps.size(), [&maps](std::size_t s) { return maps[s]; }, c, total);
+}
+
+ConsistencyResult consistency_error(std::size_t count, const SubmapPoints& points,
+                                    const ConsistencyConfig& c, std::size_t expected_points) {
+  const Buckets b = bucket_points(count, points, c.cell_size, expected_points);
   const std::vector<std::int64_t>& keys = b.keys;
   const bool surface = c.mode == ConsistencyConfig::Mode::kSurface;
   std::vector<double> cell_err(keys.size(), -1.0);

@@ -12,6 +12,7 @@
 // cells left without a scored point do not count.
 #include <Eigen/Core>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -52,5 +53,16 @@ struct ConsistencyResult {
 /// `maps[s]` holds the world points of submap s. Deterministic; parallel inside.
 ConsistencyResult consistency_error(const std::vector<std::vector<Eigen::Vector3d>>& maps,
                                     const ConsistencyConfig& config);
+
+/// The world points of submap s, built on demand.
+using SubmapPoints = std::function<std::vector<Eigen::Vector3d>(std::size_t s)>;
+
+/// The same for `count` submaps whose world points `points(s)` builds, called once per submap
+/// in order and dropped once bucketed: the map's world points (24 B a sounding) are never all
+/// in memory, only the buckets (24 B). `expected_points` (optional) reserves the buckets.
+/// Gives exactly the numbers of the held version.
+ConsistencyResult consistency_error(std::size_t count, const SubmapPoints& points,
+                                    const ConsistencyConfig& config,
+                                    std::size_t expected_points = 0);
 
 }  // namespace slam

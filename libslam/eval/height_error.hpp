@@ -11,6 +11,15 @@ struct HeightError {
   std::size_t count = 0;
 };
 
+/// Sums of a height error taken one submap at a time (evaluation streams its world points).
+struct HeightSums {
+  double ss = 0, s1 = 0;
+  std::size_t count = 0;
+  void add(const std::vector<Eigen::Vector3d>& points,
+           const std::function<double(double, double)>& seabed);
+  HeightError result() const;
+};
+
 HeightError height_error(const std::vector<std::vector<Eigen::Vector3d>>& maps,
                          const std::function<double(double, double)>& seabed);
 

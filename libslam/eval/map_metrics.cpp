@@ -10,9 +10,28 @@ MapMetrics evaluate_map(const std::vector<std::vector<Eigen::Vector3d>>& maps,
                         const std::vector<Eigen::Vector3d>& truth_anchors,
                         const std::vector<NavSample>& nav, const std::vector<NavSample>* nav_truth,
                         const std::function<double(double, double)>& seabed) {
+  std::size_t total = 0;
+  for (const auto& m : maps) total += m.size();
+  return evaluate_map(
+      maps.size(), [&maps](std::size_t s) { return maps[s]; }, total, config, anchors,
+      truth_anchors, nav, nav_truth, seabed);
+}
+
+MapMetrics evaluate_map(std::size_t count, const SubmapPoints& points, std::size_t point_count,
+                        const ConsistencyConfig& config,
+                        const std::vector<Eigen::Vector3d>& anchors,
+                        const std::vector<Eigen::Vector3d>& truth_anchors,
+                        const std::vector<NavSample>& nav, const std::vector<NavSample>* nav_truth,
+                        const std::function<double(double, double)>& seabed) {
   MapMetrics m;
   m.valid = true;
-  m.consistency = consistency_error(maps, config);
+  HeightSums height;  // taken as each submap's points pass into the consistency buckets
+  const SubmapPoints scored = [&](std::size_t s) {
+    std::vector<Eigen::Vector3d> p = points(s);
+    if (seabed) height.add(p, seabed);
+    return p;
+  };
+  m.consistency = consistency_error(count, scored, config, point_count);
   if (!truth_anchors.empty() && nav_truth) {
     m.has_truth = true;
     m.submap_ate = trajectory_error(anchors, truth_anchors);
@@ -20,7 +39,7 @@ MapMetrics evaluate_map(const std::vector<std::vector<Eigen::Vector3d>>& maps,
   }
   if (seabed) {
     m.has_height = true;
-    m.height = height_error(maps, seabed);
+    m.height = height.result();
   }
   return m;
 }
@@ -31,8 +50,8 @@ MapMetrics evaluate_placement(const MapPlacement& m, const ConsistencyConfig& co
                               const std::function<double(double, double)>& seabed) {
   if (!m.make_points)
     return evaluate_map(m.points, config, m.anchors, truth_anchors, *m.nav, nav_truth, seabed);
-  const std::vector<std::vector<Eigen::Vector3d>> points = m.make_points();
-  return evaluate_map(points, config, m.anchors, truth_anchors, *m.nav, nav_truth, seabed);
+  return evaluate_map(m.anchors.size(), m.make_points, m.point_count, config, m.anchors,
+                      truth_anchors, *m.nav, nav_truth, seabed);
 }
 
 SurveyMapMetrics evaluate_survey_maps(const MapPlacement& dr, const MapPlacement& evaluated,

@@ -29,15 +29,24 @@ MapMetrics evaluate_map(const std::vector<std::vector<Eigen::Vector3d>>& maps,
                         const std::vector<Eigen::Vector3d>& truth_anchors,
                         const std::vector<NavSample>& nav, const std::vector<NavSample>* nav_truth,
                         const std::function<double(double, double)>& seabed);
+/// The same with the world points of each of `count` submaps built on demand, one submap at
+/// a time (consistency and height error in one pass); `point_count` reserves the buckets.
+MapMetrics evaluate_map(std::size_t count, const SubmapPoints& points, std::size_t point_count,
+                        const ConsistencyConfig& config,
+                        const std::vector<Eigen::Vector3d>& anchors,
+                        const std::vector<Eigen::Vector3d>& truth_anchors,
+                        const std::vector<NavSample>& nav, const std::vector<NavSample>* nav_truth,
+                        const std::function<double(double, double)>& seabed);
 
 /// One map as evaluate_survey_maps sees it: the soundings of every submap in the world
 /// frame, the submaps' anchor positions and the navigation that placed them.
 struct MapPlacement {
   std::vector<std::vector<Eigen::Vector3d>> points;
-  /// Optional: builds the world points when this map is scored (used instead of `points`
-  /// when set); they are freed before the next map, so one map's points (24 B a sounding)
-  /// are in memory at a time instead of all three.
-  std::function<std::vector<std::vector<Eigen::Vector3d>>()> make_points;
+  /// Optional: the world points of submap s (s < anchors.size()), built when this map is
+  /// scored (used instead of `points` when set) and dropped once bucketed, so one submap's
+  /// world points are in memory at a time, not a map's (24 B a sounding).
+  SubmapPoints make_points;
+  std::size_t point_count = 0;  ///< with make_points: points of the map (reserves the buckets)
   std::vector<Eigen::Vector3d> anchors;
   const std::vector<NavSample>* nav = nullptr;
 };

@@ -29,19 +29,20 @@ double track_between(const std::vector<NavSample>& nav, double t0, double t1) {
   return L + std::hypot(last.x - prev.x, last.y - prev.y);
 }
 
-// The map of `submaps` at poses `T`: anchors now, world points built when it is scored.
-// `submaps` and `T` must outlive the placement.
+// The map of `submaps` at poses `T`: anchors now, each submap's world points built when it
+// is scored (its cloud read back from `store` when given: the truth clouds). `submaps`, `T`
+// and `store` must outlive the placement; `counted` gives the point count (the DR clouds:
+// a truth cloud holds the same points).
 MapPlacement place(const std::vector<Submap>& submaps, const std::vector<Eigen::Isometry3d>& T,
-                   const std::vector<NavSample>& nav) {
+                   const std::vector<NavSample>& nav, const std::vector<Submap>& counted,
+                   const CloudStore* store = nullptr) {
   MapPlacement m;
   m.nav = &nav;
   for (std::size_t i = 0; i < submaps.size(); ++i) m.anchors.push_back(T[i].translation());
-  m.make_points = [&submaps, &T] {
-    std::vector<std::vector<Eigen::Vector3d>> points;
-    points.reserve(submaps.size());
-    for (std::size_t i = 0; i < submaps.size(); ++i)
-      points.push_back(world_points(submaps[i], T[i]));
-    return points;
+  for (const Submap& c : counted) m.point_count += c.cloud.size();
+  m.make_points = [&submaps, &T, store](std::size_t i) {
+    if (!store) return world_points(submaps[i], T[i]);
+    return world_points(store->load(static_cast<int>(i), submaps[i]), T[i]);
   };
   return m;
 }
@@ -91,12 +92,14 @@ std::string describe_pair(const SubmapPair& pair, const PairReport& rep) {
 }
 
 IncrementalMapper::IncrementalMapper(const Survey& survey, const PipelineConfig& config, Log log,
-                                     RegistrationSource* source)
+                                     RegistrationSource* source,
+                                     std::filesystem::path scratch_parent)
     : survey_(survey),
       cfg_(with_threads(config)),
       fine_only_(cfg_),
       log_(std::move(log)),
-      source_(source) {
+      source_(source),
+      scratch_parent_(std::move(scratch_parent)) {
   fine_only_.coarse.method = CoarseMethod::kNone;
   if (!source_) {
     own_source_ = std::make_unique<LocalRegistration>(cfg_, fine_only_);
@@ -110,12 +113,17 @@ void IncrementalMapper::say(const std::string& s) const {
 }
 
 void IncrementalMapper::build_submaps() {
-  set_ = slam::build_submaps(survey_, cfg_);
+  if (survey_.nav_truth) truth_store_ = std::make_unique<CloudStore>(scratch_parent_);
+  set_ = slam::build_submaps(survey_, cfg_, truth_store_.get());
   after_submaps();
 }
 
 void IncrementalMapper::use_submaps(SubmapSet set) {
   set_ = std::move(set);
+  if (!set_.truth_submaps.empty()) {  // the truth clouds wait on disk for the evaluation
+    truth_store_ = std::make_unique<CloudStore>(scratch_parent_);
+    for (Submap& t : set_.truth_submaps) truth_store_->put(t.span.id, t);
+  }
   after_submaps();
 }
 
@@ -407,14 +415,16 @@ void IncrementalMapper::evaluate(const std::function<double(double, double)>& se
   prepared_.reset();  // registration is over: its prepared clouds (kd-trees, covariances) go
   std::vector<Eigen::Isometry3d> T_truth;
   for (const Submap& t : set_.truth_submaps) T_truth.push_back(t.T_world_submap);
-  const MapPlacement dr = place(set_.submaps, T_dr_, survey_.nav);
-  MapPlacement opt = place(set_.submaps, out_.T_world_submap_opt, out_.nav_corrected);
+  const MapPlacement dr = place(set_.submaps, T_dr_, survey_.nav, set_.submaps);
+  MapPlacement opt = place(set_.submaps, out_.T_world_submap_opt, out_.nav_corrected, set_.submaps);
   if (out_.refinement.used()) {  // every sounding by its ping
     opt.make_points = nullptr;
     opt.points = out_.refinement.world_points;
   }
   MapPlacement truth;
-  if (survey_.nav_truth) truth = place(set_.truth_submaps, T_truth, *survey_.nav_truth);
+  if (survey_.nav_truth)
+    truth =
+        place(set_.truth_submaps, T_truth, *survey_.nav_truth, set_.submaps, truth_store_.get());
   const SurveyMapMetrics m =
       evaluate_survey_maps(dr, opt, survey_.nav_truth ? &truth : nullptr, cfg_.evaluation, seabed);
   out_.metrics_dr = m.dr;
@@ -423,13 +433,14 @@ void IncrementalMapper::evaluate(const std::function<double(double, double)>& se
   if (!T_graph_.empty())  // the refinement ran: the graph's map beside it (itself if not kept)
     out_.metrics_graph =
         out_.refinement.used()
-            ? evaluate_placement(place(set_.submaps, T_graph_, nav_graph_), cfg_.evaluation,
-                                 truth.anchors, survey_.nav_truth ? &*survey_.nav_truth : nullptr,
-                                 seabed)
+            ? evaluate_placement(place(set_.submaps, T_graph_, nav_graph_, set_.submaps),
+                                 cfg_.evaluation, truth.anchors,
+                                 survey_.nav_truth ? &*survey_.nav_truth : nullptr, seabed)
             : out_.metrics_optimized;
-  // The truth clouds (28 B a sounding) are not needed after this: registration has scored
-  // its pairs against their poses, and uncertainty uses the survey's true navigation.
+  // The truth clouds (28 B a sounding, on disk) are not needed after this: registration has
+  // scored its pairs against their poses, and uncertainty uses the survey's true navigation.
   std::vector<Submap>().swap(set_.truth_submaps);
+  truth_store_.reset();
 }
 
 void IncrementalMapper::estimate_uncertainty(const std::function<double(double, double)>& seabed) {

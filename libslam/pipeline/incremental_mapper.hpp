@@ -5,6 +5,7 @@
 // few calls into the modules that do the work (submap/, overlap/, registration/,
 // posegraph/, mapping/, eval/).
 #include <Eigen/Geometry>
+#include <filesystem>
 #include <functional>
 #include <memory>
 #include <string>
@@ -39,11 +40,15 @@ class RegistrationSource {
 class IncrementalMapper {
  public:
   /// `source`: where registrations come from; nullptr = registered here (register_pair).
+  /// `scratch_parent`: where the truth clouds' on-disk store (submap/cloud_store) is made
+  /// (empty: the system temporary directory); it is removed by evaluate() or with the mapper.
   IncrementalMapper(const Survey& survey, const PipelineConfig& config, Log log,
-                    RegistrationSource* source = nullptr);
+                    RegistrationSource* source = nullptr,
+                    std::filesystem::path scratch_parent = {});
   ~IncrementalMapper();
 
-  /// 1. Submaps cut from dead reckoning and cleaned by the filters.
+  /// 1. Submaps cut from dead reckoning and cleaned by the filters (the truth copies' clouds
+  ///    go to the on-disk store as they are built).
   void build_submaps();
   /// 1 (staged): submaps built before (by build_submaps, read back from a store).
   void use_submaps(SubmapSet set);
@@ -101,6 +106,9 @@ class IncrementalMapper {
   Log log_;
   RegistrationSource* source_;  ///< never null (own_source_ when registering here)
   std::unique_ptr<RegistrationSource> own_source_;
+  std::filesystem::path scratch_parent_;
+  /// Simulated surveys: the truth submaps' clouds, on disk from build until evaluate().
+  std::unique_ptr<CloudStore> truth_store_;
   PipelineResult out_;
   SubmapSet set_;
   /// The submaps' clouds prepared once for all their registrations (after build_submaps).

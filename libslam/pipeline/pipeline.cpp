@@ -1,6 +1,7 @@
 #include "pipeline/pipeline.hpp"
 
 #include <chrono>
+#include <filesystem>
 
 #include "pipeline/incremental_mapper.hpp"
 
@@ -12,18 +13,25 @@ double since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
+// Where run_stages may move data out of memory (none of it changes an answer).
+struct Scratch {
+  std::filesystem::path parent;  ///< of the truth clouds' store; empty: $TMPDIR
+  Survey* releasable = nullptr;  ///< the survey, whose beams are released after the submaps
+};
+
 // run_pipeline's stages; `submaps` null: built here. False if `source` stopped at a batch.
 bool run_stages(const Survey& survey, const PipelineConfig& cfg, const Log& log, SubmapSet* submaps,
                 RegistrationSource* source, PipelineResult& result,
-                const std::function<double(double, double)>& seabed) {
+                const std::function<double(double, double)>& seabed, const Scratch& scratch) {
   const auto t_start = Clock::now();
-  IncrementalMapper mapper(survey, cfg, log, source);
+  IncrementalMapper mapper(survey, cfg, log, source, scratch.parent);
   StageTimes& times = mapper.times();
   auto t0 = Clock::now();
   if (submaps)
     mapper.use_submaps(std::move(*submaps));
   else
     mapper.build_submaps();
+  if (scratch.releasable) scratch.releasable->release_beams();  // the clouds have them now
   times.submaps = since(t0);
 
   t0 = Clock::now();
@@ -58,14 +66,22 @@ bool run_stages(const Survey& survey, const PipelineConfig& cfg, const Log& log,
 PipelineResult run_pipeline(const Survey& survey, const PipelineConfig& cfg, const Log& log,
                             const std::function<double(double, double)>& seabed) {
   PipelineResult result;
-  run_stages(survey, cfg, log, nullptr, nullptr, result, seabed);
+  run_stages(survey, cfg, log, nullptr, nullptr, result, seabed, {});
+  return result;
+}
+
+PipelineResult run_pipeline_releasing(Survey& survey, const PipelineConfig& cfg, const Log& log,
+                                      const std::function<double(double, double)>& seabed,
+                                      const std::filesystem::path& scratch_parent) {
+  PipelineResult result;
+  run_stages(survey, cfg, log, nullptr, nullptr, result, seabed, {scratch_parent, &survey});
   return result;
 }
 
 bool run_pipeline_on(const Survey& survey, const PipelineConfig& cfg, const Log& log,
                      SubmapSet submaps, RegistrationSource& source, PipelineResult& result,
                      const std::function<double(double, double)>& seabed) {
-  return run_stages(survey, cfg, log, &submaps, &source, result, seabed);
+  return run_stages(survey, cfg, log, &submaps, &source, result, seabed, {});
 }
 
 }  // namespace slam

@@ -4,6 +4,7 @@
 // IncrementalMapper (pipeline/incremental_mapper.hpp) in order and times them; each stage
 // is one or a few calls into the module that does the work.
 #include <Eigen/Geometry>
+#include <filesystem>
 #include <functional>
 #include <string>
 #include <vector>
@@ -56,6 +57,15 @@ using Log = std::function<void(const std::string&)>;
 /// Runs everything in memory. `seabed` (optional) is the true seabed for height error.
 PipelineResult run_pipeline(const Survey& survey, const PipelineConfig& config, const Log& log,
                             const std::function<double(double, double)>& seabed = nullptr);
+
+/// run_pipeline in less memory (`bathyslam run`; issue 18), same answers: the truth clouds
+/// wait on disk in a scratch directory under `scratch_parent` (empty: the system temporary
+/// directory), removed on success and failure, and once the submaps are built the survey's
+/// beams that no later stage reads are released (Survey::release_beams: the pings keep their
+/// times and ids).
+PipelineResult run_pipeline_releasing(Survey& survey, const PipelineConfig& config, const Log& log,
+                                      const std::function<double(double, double)>& seabed,
+                                      const std::filesystem::path& scratch_parent);
 
 class RegistrationSource;  // pipeline/incremental_mapper.hpp
 

@@ -13,7 +13,7 @@ bool wants_point_covariances(const PipelineConfig& cfg) {
           method_uses_point_covariances(cfg.registration.method));
 }
 
-SubmapSet build_submaps(const Survey& survey, const PipelineConfig& cfg) {
+SubmapSet build_submaps(const Survey& survey, const PipelineConfig& cfg, CloudStore* truth_store) {
   SubmapSet out;
   const std::vector<SubmapSpan> spans = split_into_submaps(survey, survey.nav, cfg.submaps);
   const auto use_beam = beam_selector(cfg.filters);  // the gates, per ping stream
@@ -34,6 +34,7 @@ SubmapSet build_submaps(const Survey& survey, const PipelineConfig& cfg) {
         filter_submap(m, survey.nav_truth ? &t : nullptr, cfg.filters, gated, cfg.num_threads);
     if (covariances) attach_point_covariances(m, survey, survey.nav, cfg.point_noise);
     m.span.id = t.span.id = static_cast<int>(out.submaps.size());
+    if (survey.nav_truth && truth_store) truth_store->put(m.span.id, t);  // its cloud to disk
     if (survey.nav_truth) out.truth_submaps.push_back(std::move(t));
     out.submaps.push_back(std::move(m));
   }

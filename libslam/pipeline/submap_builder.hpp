@@ -7,14 +7,17 @@
 #include "config/pipeline_config.hpp"
 #include "core/survey.hpp"
 #include "filters/filter_chain.hpp"
+#include "submap/cloud_store.hpp"
 
 namespace slam {
 
 struct SubmapSet {
-  std::vector<Submap> submaps;        ///< built with the survey's (DR) navigation
-  std::vector<Submap> truth_submaps;  ///< same spans and points with nav_truth; empty if unknown
-  FilterReport filters;               ///< per stage, summed over the submaps
-  std::size_t spikes_removed = 0;     ///< filters.removed("spike")
+  std::vector<Submap> submaps;  ///< built with the survey's (DR) navigation
+  /// Same spans and points with nav_truth; empty if unknown. Their clouds may be in a
+  /// CloudStore instead (build_submaps' truth_store): then only spans and poses are here.
+  std::vector<Submap> truth_submaps;
+  FilterReport filters;            ///< per stage, summed over the submaps
+  std::size_t spikes_removed = 0;  ///< filters.removed("spike")
 };
 
 /// Whether build_submaps attaches per-point covariances (submap/point_noise.hpp):
@@ -24,6 +27,9 @@ bool wants_point_covariances(const PipelineConfig& config);
 /// Splits, builds and cleans every submap; drops those below submaps.min_points and
 /// renumbers the rest 0..n-1. The DR submaps carry
 /// per-point covariances when wants_point_covariances(config). Throws InputError if none is left.
-SubmapSet build_submaps(const Survey& survey, const PipelineConfig& config);
+/// With `truth_store`, each truth submap's cloud is written to it (entry = submap id) as soon
+/// as it is built and freed in memory: truth_submaps then hold spans and poses only.
+SubmapSet build_submaps(const Survey& survey, const PipelineConfig& config,
+                        CloudStore* truth_store = nullptr);
 
 }  // namespace slam

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "core/byte_io.hpp"
 #include "overlap/footprint.hpp"
-#include "staged/byte_io.hpp"
 
 namespace slam {
 

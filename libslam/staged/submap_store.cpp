@@ -3,7 +3,8 @@
 #include <cstdio>
 
 #include "core/atomic_file.hpp"
-#include "staged/byte_io.hpp"
+#include "core/byte_io.hpp"
+#include "submap/cloud_store.hpp"
 
 namespace slam {
 namespace {
@@ -19,15 +20,7 @@ void put_submap(ByteWriter& w, const Submap& m) {
   w.put<double>(m.span.track_length);
   w.put<double>(m.anchor_time);
   put_pose(w, m.T_world_submap);
-  w.put<std::uint64_t>(m.cloud.points.size());
-  for (const Eigen::Vector3d& p : m.cloud.points)
-    for (int i = 0; i < 3; ++i) w.put<double>(p[i]);
-  w.put_bool(m.cloud.has_sensor_covariances());
-  if (m.cloud.has_sensor_covariances())
-    for (const Eigen::Matrix3d& C : m.cloud.sensor_covariances)
-      for (int i = 0; i < 9; ++i) w.put<double>(C.data()[i]);
-  w.put<std::uint64_t>(m.ping_of_point.size());
-  for (std::uint32_t p : m.ping_of_point) w.put<std::uint32_t>(p);
+  put_submap_cloud(w, m);
 }
 
 Submap get_submap(ByteCursor& in) {
@@ -39,21 +32,7 @@ Submap get_submap(ByteCursor& in) {
   m.span.track_length = in.get<double>("track length");
   m.anchor_time = in.get<double>("anchor time");
   m.T_world_submap = get_pose(in, "anchor pose");
-  const std::uint64_t n = in.get_count("point count", 24);
-  m.cloud.points.resize(n);
-  for (Eigen::Vector3d& p : m.cloud.points)
-    for (int i = 0; i < 3; ++i) p[i] = in.get<double>("point");
-  if (in.get_bool("covariance flag")) {
-    m.cloud.sensor_covariances.resize(n);
-    for (Eigen::Matrix3d& C : m.cloud.sensor_covariances)
-      for (int i = 0; i < 9; ++i) C.data()[i] = in.get<double>("point covariance");
-  }
-  const std::size_t at = in.position();
-  const std::uint64_t np = in.get_count("ping index count", 4);
-  if (np != n)
-    in.fail_at(at, std::to_string(np) + " ping indices for " + std::to_string(n) + " points");
-  m.ping_of_point.resize(np);
-  for (std::uint32_t& p : m.ping_of_point) p = in.get<std::uint32_t>("ping index");
+  get_submap_cloud(in, m);
   return m;
 }
 

@@ -91,8 +91,8 @@ TEST(Consistency, UnknownModeIsAConfigError) {
   EXPECT_NO_THROW(validate(c, "evaluation."));
 }
 
-// Points built when a map is scored (MapPlacement::make_points, one map in memory at a time)
-// give exactly the numbers of points held up front, each map built once.
+// Points built when a map is scored (MapPlacement::make_points, one submap in memory at a
+// time) give exactly the numbers of points held up front, each submap built once per map.
 TEST(SurveyMapMetrics, PointsBuiltOnDemandScoreAsPointsHeld) {
   const std::vector<NavSample> nav = {{0.0, 0, 0, 0, 0, 0, 0}, {10.0, 20, 0, 0, 0, 0, 0}};
   const std::vector<std::vector<Eigen::Vector3d>> dr_pts = {grid(0), grid(0.3)};
@@ -107,9 +107,9 @@ TEST(SurveyMapMetrics, PointsBuiltOnDemandScoreAsPointsHeld) {
   int builds = 0;
   auto built = [&](const std::vector<std::vector<Eigen::Vector3d>>& pts) {
     MapPlacement m = held({});
-    m.make_points = [&builds, &pts] {
+    m.make_points = [&builds, &pts](std::size_t s) {
       ++builds;
-      return pts;
+      return pts[s];
     };
     return m;
   };
@@ -117,7 +117,7 @@ TEST(SurveyMapMetrics, PointsBuiltOnDemandScoreAsPointsHeld) {
   const SurveyMapMetrics a = evaluate_survey_maps(held(dr_pts), held(opt_pts), nullptr, {}, seabed);
   const SurveyMapMetrics b =
       evaluate_survey_maps(built(dr_pts), built(opt_pts), nullptr, {}, seabed);
-  EXPECT_EQ(builds, 2);
+  EXPECT_EQ(builds, 4);  // 2 submaps x 2 maps
   EXPECT_NEAR(a.dr.consistency.rms, 0.3, 1e-5);
   EXPECT_NEAR(a.evaluated.consistency.rms, 0.05, 1e-5);
   EXPECT_EQ(a.dr.consistency.rms, b.dr.consistency.rms);

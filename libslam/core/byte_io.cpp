@@ -1,4 +1,4 @@
-#include "staged/byte_io.hpp"
+#include "core/byte_io.hpp"
 
 #include <fstream>
 #include <iterator>
