@@ -19,12 +19,16 @@ namespace slam {
 void write_map_ply(const std::filesystem::path& file,
                    const std::vector<std::vector<Eigen::Vector3d>>& maps,
                    const std::vector<PlyFloatProperty>& extra) {
-  std::size_t n = 0;
-  for (const auto& m : maps) n += m.size();
+  write_map_ply(file, PlacedPoints(maps), extra);
+}
+
+void write_map_ply(const std::filesystem::path& file, const PlacedPoints& maps,
+                   const std::vector<PlyFloatProperty>& extra) {
+  const std::size_t n = maps.total();
   for (const PlyFloatProperty& p : extra) {
-    bool same = p.values.size() == maps.size();
-    for (std::size_t s = 0; same && s < maps.size(); ++s)
-      same = p.values[s] && p.values[s]->size() == maps[s].size();
+    bool same = p.values.size() == maps.submaps();
+    for (std::size_t s = 0; same && s < maps.submaps(); ++s)
+      same = p.values[s] && p.values[s]->size() == maps.size(s);
     if (!same)
       throw std::invalid_argument("write_map_ply: property " + p.name + " has the wrong shape");
   }
@@ -37,12 +41,13 @@ void write_map_ply(const std::filesystem::path& file,
   os << "end_header\n";
   const std::size_t stride = 28 + 4 * extra.size();
   std::vector<char> buf;
-  for (std::size_t s = 0; s < maps.size(); ++s) {
-    buf.resize(maps[s].size() * stride);
+  for (std::size_t s = 0; s < maps.submaps(); ++s) {
+    buf.resize(maps.size(s) * stride);
     char* w = buf.data();
     const std::int32_t id = static_cast<std::int32_t>(s);
-    for (std::size_t i = 0; i < maps[s].size(); ++i) {
-      std::memcpy(w, maps[s][i].data(), 24);
+    for (std::size_t i = 0; i < maps.size(s); ++i) {
+      const Eigen::Vector3d p = maps.at(s, i);
+      std::memcpy(w, p.data(), 24);
       std::memcpy(w + 24, &id, 4);
       for (std::size_t e = 0; e < extra.size(); ++e)
         std::memcpy(w + 28 + 4 * e, &(*extra[e].values[s])[i], 4);
@@ -74,11 +79,17 @@ DemHeader read_dem_header(const std::filesystem::path& file) {
 DemInfo write_dem_geotiff(const std::filesystem::path& file,
                           const std::vector<std::vector<Eigen::Vector3d>>& maps, double cell,
                           const GeoReference& geo) {
+  return write_dem_geotiff(file, PlacedPoints(maps), cell, geo);
+}
+
+DemInfo write_dem_geotiff(const std::filesystem::path& file, const PlacedPoints& maps, double cell,
+                          const GeoReference& geo) {
   DemInfo info;
   info.cell_size = cell;
   double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
-  for (const auto& m : maps)
-    for (const auto& p : m) {
+  for (std::size_t s = 0; s < maps.submaps(); ++s)
+    for (std::size_t i = 0; i < maps.size(s); ++i) {
+      const Eigen::Vector3d p = maps.at(s, i);
       xmin = std::min(xmin, p.x()), xmax = std::max(xmax, p.x());
       ymin = std::min(ymin, p.y()), ymax = std::max(ymax, p.y());
     }
@@ -103,8 +114,9 @@ DemInfo write_dem_geotiff(const std::filesystem::path& file,
   const std::size_t N = static_cast<std::size_t>(info.width) * info.height;
   std::vector<double> sum(N, 0);
   std::vector<int> cnt(N, 0);
-  for (const auto& m : maps)
-    for (const auto& p : m) {
+  for (std::size_t s = 0; s < maps.submaps(); ++s)
+    for (std::size_t i = 0; i < maps.size(s); ++i) {
+      const Eigen::Vector3d p = maps.at(s, i);
       const int c = std::min(info.width - 1, static_cast<int>((p.x() - info.x_min) / cell));
       const int r = std::min(info.height - 1, static_cast<int>((info.y_max - p.y()) / cell));
       const std::size_t k = static_cast<std::size_t>(r) * info.width + c;

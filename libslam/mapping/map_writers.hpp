@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/survey.hpp"
+#include "submap/placed_points.hpp"
 
 namespace slam {
 
@@ -22,6 +23,9 @@ struct PlyFloatProperty {
 /// properties (in order) per vertex.
 void write_map_ply(const std::filesystem::path& file,
                    const std::vector<std::vector<Eigen::Vector3d>>& maps,
+                   const std::vector<PlyFloatProperty>& extra = {});
+/// The same from points computed as they are written (a map's points never all in memory).
+void write_map_ply(const std::filesystem::path& file, const PlacedPoints& maps,
                    const std::vector<PlyFloatProperty>& extra = {});
 
 struct DemInfo {
@@ -48,5 +52,8 @@ constexpr double kMaxDemCells = 100e6;
 DemInfo write_dem_geotiff(const std::filesystem::path& file,
                           const std::vector<std::vector<Eigen::Vector3d>>& maps, double cell_size,
                           const GeoReference& geo);
+/// The same from points computed as they are read (a map's points never all in memory).
+DemInfo write_dem_geotiff(const std::filesystem::path& file, const PlacedPoints& maps,
+                          double cell_size, const GeoReference& geo);
 
 }  // namespace slam

@@ -291,18 +291,19 @@ std::vector<std::string> write_run_outputs(const fs::path& dir, const Survey& su
     }
     f.commit();
   }
-  std::vector<std::vector<Eigen::Vector3d>> maps;  // per ping, if refined and kept
-  if (r.refinement.used()) maps = r.refinement.world_points;
-  for (std::size_t i = 0; i < r.submaps.size() && !r.refinement.used(); ++i)
-    maps.push_back(world_points(r.submaps[i], r.T_world_submap_opt[i]));
+  // The optimised map's points computed as they are written, not held (24 B a sounding); the
+  // refinement's per-ping points when it ran and was kept.
+  const PlacedPoints maps = r.refinement.used() ? PlacedPoints(r.refinement.world_points)
+                                                : PlacedPoints(r.submaps, r.T_world_submap_opt);
   // THU and TVU of every sounding as vertex properties when they were computed.
   PlyFloatProperty thu{"thu", {}}, tvu{"tvu", {}};
   for (const SoundingUncertainty& u : r.uncertainty.optimized.soundings)
     thu.values.push_back(&u.thu), tvu.values.push_back(&u.tvu);
   std::vector<PlyFloatProperty> props;
-  if (r.uncertainty.computed && thu.values.size() == maps.size()) props = {thu, tvu};
+  if (r.uncertainty.computed && thu.values.size() == maps.submaps()) props = {thu, tvu};
   if (cfg.output.write_map) write_map_ply(dir / "map.ply", maps, props);
-  if (!maps.empty()) write_dem_geotiff(dir / "dem.tif", maps, cfg.output.dem_cell_size, survey.geo);
+  if (maps.submaps() > 0)
+    write_dem_geotiff(dir / "dem.tif", maps, cfg.output.dem_cell_size, survey.geo);
   for (const std::string& w : write_uncertainty_outputs(dir, survey, cfg, r)) warnings.push_back(w);
   {
     const MetricsJson m = metrics_json_document(r);

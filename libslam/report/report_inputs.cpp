@@ -77,9 +77,11 @@ void write_report_inputs(const fs::path& dir, const Survey& survey, const Pipeli
   info.origin_northing = survey.geo.valid ? survey.geo.origin_northing : 0.0;
   info.has_truth = survey.nav_truth.has_value();
 
-  std::vector<std::vector<Eigen::Vector3d>> dr;
-  for (const Submap& m : r.submaps) dr.push_back(world_points(m, m.T_world_submap));
-  if (!dr.empty()) write_dem_geotiff(dir / "dem_dr.tif", dr, cfg.output.dem_cell_size, survey.geo);
+  std::vector<Eigen::Isometry3d> T_dr;  // the DR map's points computed as they are read
+  for (const Submap& m : r.submaps) T_dr.push_back(m.T_world_submap);
+  if (!r.submaps.empty())
+    write_dem_geotiff(dir / "dem_dr.tif", PlacedPoints(r.submaps, T_dr), cfg.output.dem_cell_size,
+                      survey.geo);
   write_consistency(dir / "consistency.tif", r.metrics_optimized.consistency, survey.geo);
   write_consistency(dir / "consistency_dr.tif", r.metrics_dr.consistency, survey.geo);
   write_tracks(dir / "tracks.csv", survey, r);

@@ -66,8 +66,10 @@ CloudStore::CloudStore(const std::filesystem::path& parent) {
     }
     if (ec) break;  // not "exists": the parent is missing or not writable
   }
-  throw InputError::in_file(base.string(), "cannot create the scratch directory for the cloud "
-                                           "store" + (ec ? ": " + ec.message() : std::string()));
+  throw InputError::in_file(base.string(),
+                            "cannot create the scratch directory for the cloud "
+                            "store" +
+                                (ec ? ": " + ec.message() : std::string()));
 }
 
 CloudStore::~CloudStore() {
@@ -96,8 +98,9 @@ void CloudStore::put(int index, Submap& m) {
     if (!out) {
       std::error_code ec;
       std::filesystem::remove(path, ec);
-      throw InputError::in_file(path.string(), "cannot write the scratch cloud store (disk "
-                                               "full, or the directory was removed?)");
+      throw InputError::in_file(path.string(),
+                                "cannot write the scratch cloud store (disk "
+                                "full, or the directory was removed?)");
     }
   }
   std::vector<Eigen::Vector3d>().swap(m.cloud.points);

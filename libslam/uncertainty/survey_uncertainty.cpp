@@ -176,8 +176,7 @@ void compute_map(MapUncertainty& out, const Survey& survey, const std::vector<Su
   for (std::size_t s = 0; s < n; ++s)
     out.soundings[s] = sounding_uncertainty(submaps[s], survey, T[s], out.marginals.covariance[s],
                                             in.sonar, in.config);
-  std::vector<std::vector<Eigen::Vector3d>> world(n);
-  for (std::size_t s = 0; s < n; ++s) world[s] = world_points(submaps[s], T[s]);
+  const PlacedPoints world(submaps, T);  // computed as read, not held (24 B a sounding)
   out.grid = grid_with_uncertainty(world, out.soundings, in.cell_size, in.config.grid_outlier_gate);
   if (out.grid.width == 0) {  // no grid (out.grid.refused): no slope term, no S-44
     keep_bounds_only(out.soundings);
@@ -188,7 +187,8 @@ void compute_map(MapUncertainty& out, const Survey& survey, const std::vector<Su
   for (std::size_t s = 0; s < n; ++s) {
     SoundingUncertainty& u = out.soundings[s];
     for (std::size_t i = 0; i < u.tvu.size(); ++i) {
-      const long k = out.grid.cell_of(world[s][i].x(), world[s][i].y());
+      const Eigen::Vector3d p = world.at(s, i);
+      const long k = out.grid.cell_of(p.x(), p.y());
       if (k < 0 || out.grid.count[k] == 0) continue;
       const double g = out.grid.slope[k];
       u.var_z_own[i] += static_cast<float>(g * g * u.var_h_own[i]);

@@ -48,12 +48,12 @@ namespace {
 
 // The grid's extent and size from the soundings; false (g.refused set if too large) if there
 // is no grid to fill.
-bool frame_grid(const std::vector<std::vector<Eigen::Vector3d>>& maps, double cell,
-                UncertaintyGrid& g) {
+bool frame_grid(const PlacedPoints& maps, double cell, UncertaintyGrid& g) {
   g.cell_size = cell;
   double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
-  for (const auto& m : maps)
-    for (const auto& p : m) {
+  for (std::size_t s = 0; s < maps.submaps(); ++s)
+    for (std::size_t i = 0; i < maps.size(s); ++i) {
+      const Eigen::Vector3d p = maps.at(s, i);
       xmin = std::min(xmin, p.x()), xmax = std::max(xmax, p.x());
       ymin = std::min(ymin, p.y()), ymax = std::max(ymax, p.y());
     }
@@ -83,8 +83,7 @@ struct CellIndex {
   std::vector<Ref> refs;
 };
 
-CellIndex sort_by_cell(const std::vector<std::vector<Eigen::Vector3d>>& maps,
-                       const UncertaintyGrid& g) {
+CellIndex sort_by_cell(const PlacedPoints& maps, const UncertaintyGrid& g) {
   const std::size_t N = static_cast<std::size_t>(g.width) * static_cast<std::size_t>(g.height);
   CellIndex ci;
   ci.start.assign(N + 1, 0);
@@ -93,14 +92,14 @@ CellIndex sort_by_cell(const std::vector<std::vector<Eigen::Vector3d>>& maps,
     const int r = std::min(g.height - 1, static_cast<int>((g.y_max - p.y()) / g.cell_size));
     return static_cast<std::size_t>(r) * g.width + c;
   };
-  for (const auto& m : maps)
-    for (const auto& p : m) ++ci.start[cell_of(p) + 1];
+  for (std::size_t s = 0; s < maps.submaps(); ++s)
+    for (std::size_t i = 0; i < maps.size(s); ++i) ++ci.start[cell_of(maps.at(s, i)) + 1];
   std::partial_sum(ci.start.begin(), ci.start.end(), ci.start.begin());
   ci.refs.resize(ci.start.back());
   std::vector<std::uint32_t> fill(ci.start.begin(), ci.start.end() - 1);
-  for (std::uint32_t s = 0; s < maps.size(); ++s)
-    for (std::uint32_t i = 0; i < maps[s].size(); ++i)
-      ci.refs[fill[cell_of(maps[s][i])]++] = {s, i};
+  for (std::uint32_t s = 0; s < maps.submaps(); ++s)
+    for (std::uint32_t i = 0; i < maps.size(s); ++i)
+      ci.refs[fill[cell_of(maps.at(s, i))]++] = {s, i};
   return ci;
 }
 
@@ -115,7 +114,7 @@ struct CellEstimates {
 
 // Pass 1 for cell k: gate against the median, weighted mean, the groups the slope term needs,
 // standard deviation of the kept soundings.
-void estimate_cell(std::size_t k, const std::vector<std::vector<Eigen::Vector3d>>& maps,
+void estimate_cell(std::size_t k, const PlacedPoints& maps,
                    const std::vector<SoundingUncertainty>& unc, const CellIndex& ci, double gate,
                    UncertaintyGrid& g, CellEstimates& est, std::vector<double>& z,
                    std::vector<double>& dev) {
@@ -125,7 +124,7 @@ void estimate_cell(std::size_t k, const std::vector<std::vector<Eigen::Vector3d>
   if (b == e) return;
   const std::vector<Ref>& refs = ci.refs;
   z.clear();
-  for (std::uint32_t j = b; j < e; ++j) z.push_back(-maps[refs[j].submap][refs[j].index].z());
+  for (std::uint32_t j = b; j < e; ++j) z.push_back(-maps.at(refs[j].submap, refs[j].index).z());
   std::vector<double> zs = z;
   const double med = median_of(zs);
   dev.clear();
@@ -147,7 +146,7 @@ void estimate_cell(std::size_t k, const std::vector<std::vector<Eigen::Vector3d>
     }
     const double wi = 1.0 / std::max(v, 1e-8);
     W += wi, Wz += wi * zi, Wthu += wi * u.thu[r.index], ++kept;
-    Wxy += wi * maps[r.submap][r.index].head<2>();
+    Wxy += wi * maps.at(r.submap, r.index).head<2>();
     own += wi * wi * u.var_z_own[r.index];
     if (r.submap != current)
       groups.push_back({}), current = r.submap;  // refs are by submap within a cell
@@ -225,6 +224,12 @@ void apply_slope(const CellEstimates& est, UncertaintyGrid& g) {
 }  // namespace
 
 UncertaintyGrid grid_with_uncertainty(const std::vector<std::vector<Eigen::Vector3d>>& maps,
+                                      const std::vector<SoundingUncertainty>& unc, double cell,
+                                      double gate) {
+  return grid_with_uncertainty(PlacedPoints(maps), unc, cell, gate);
+}
+
+UncertaintyGrid grid_with_uncertainty(const PlacedPoints& maps,
                                       const std::vector<SoundingUncertainty>& unc, double cell,
                                       double gate) {
   UncertaintyGrid g;

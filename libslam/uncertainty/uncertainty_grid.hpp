@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "submap/placed_points.hpp"
 #include "uncertainty/s44.hpp"
 #include "uncertainty/sounding_uncertainty.hpp"
 
@@ -38,6 +39,10 @@ struct UncertaintyGrid {
 /// Grid of `cell_size` over the soundings of every submap (world frame, z up) with their
 /// uncertainties (same order). The grid's corner and size are those of dem.tif.
 UncertaintyGrid grid_with_uncertainty(const std::vector<std::vector<Eigen::Vector3d>>& soundings,
+                                      const std::vector<SoundingUncertainty>& uncertainty,
+                                      double cell_size, double gate);
+/// The same from points computed as they are read (a map's points never all in memory).
+UncertaintyGrid grid_with_uncertainty(const PlacedPoints& soundings,
                                       const std::vector<SoundingUncertainty>& uncertainty,
                                       double cell_size, double gate);
 

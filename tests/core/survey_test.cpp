@@ -1,8 +1,8 @@
 // Survey::release_beams (bounded memory): what the uncertainty stage still reads stays, in
 // order, and the sounding counts do not change.
-#include <gtest/gtest.h>
-
 #include "core/survey.hpp"
+
+#include <gtest/gtest.h>
 
 namespace slam {
 namespace {

@@ -1,12 +1,13 @@
 // The scratch cloud store (submap/cloud_store): a cloud read back is the cloud written, bit for
 // bit; bad paths and damaged files fail naming the path; the directory goes with the store.
+#include "submap/cloud_store.hpp"
+
 #include <gtest/gtest.h>
 
 #include <fstream>
 #include <random>
 
 #include "core/error.hpp"
-#include "submap/cloud_store.hpp"
 #include "support/test_util.hpp"
 
 namespace slam {
