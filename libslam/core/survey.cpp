@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cassert>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 
 #include "core/pose.hpp"
 
@@ -27,6 +30,9 @@ void Survey::release_beams() {
     }
     p.beams.swap(kept);  // shrinks: the old storage goes with `kept`
   }
+#ifdef __GLIBC__
+  malloc_trim(0);  // the freed beams are many small blocks: give their pages back to the system
+#endif
 }
 
 NavSample interpolate_nav(const std::vector<NavSample>& nav, double t) {

@@ -33,6 +33,8 @@ SubmapSet build_submaps(const Survey& survey, const PipelineConfig& cfg, CloudSt
     out.filters +=
         filter_submap(m, survey.nav_truth ? &t : nullptr, cfg.filters, gated, cfg.num_threads);
     if (covariances) attach_point_covariances(m, survey, survey.nav, cfg.point_noise);
+    m.cloud.points.shrink_to_fit();  // the gates and filters dropped some: held all run long
+    m.ping_of_point.shrink_to_fit();
     m.span.id = t.span.id = static_cast<int>(out.submaps.size());
     if (survey.nav_truth && truth_store) truth_store->put(m.span.id, t);  // its cloud to disk
     if (survey.nav_truth) out.truth_submaps.push_back(std::move(t));

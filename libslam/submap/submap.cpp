@@ -100,6 +100,11 @@ Submap make_submap(const Survey& survey, const SubmapSpan& span, const std::vect
   m.anchor_time = survey.pings[span.anchor_ping].time;
   m.T_world_submap = vehicle_pose(interpolate_nav(nav, m.anchor_time));
   const Eigen::Isometry3d T_submap_world = m.T_world_submap.inverse();
+  std::size_t beams = 0;  // reserved up front: no growth copies, no capacity to spare
+  for (std::size_t i = span.first_ping; i <= span.last_ping; ++i)
+    beams += survey.pings[i].beams.size();
+  m.cloud.points.reserve(beams);
+  m.ping_of_point.reserve(beams);
   for (std::size_t i = span.first_ping; i <= span.last_ping; ++i) {
     const Ping& p = survey.pings[i];
     const Eigen::Isometry3d T_submap_vehicle =

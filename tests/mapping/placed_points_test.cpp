@@ -1,13 +1,14 @@
 // PlacedPoints (submap/placed_points): world points computed as they are read equal
 // world_points bit for bit, so dem.tif and map.ply written from the view are the bytes
 // written from the points held.
+#include "submap/placed_points.hpp"
+
 #include <gtest/gtest.h>
 
 #include <random>
 
 #include "core/pose.hpp"
 #include "mapping/map_writers.hpp"
-#include "submap/placed_points.hpp"
 #include "support/test_util.hpp"
 
 namespace slam {
@@ -19,7 +20,8 @@ TEST(PlacedPoints, ComputedPointsAreWorldPointsAndWriteTheSameFiles) {
   std::vector<Submap> submaps(3);
   std::vector<Eigen::Isometry3d> T;
   for (std::size_t s = 0; s < submaps.size(); ++s) {
-    for (int i = 0; i < 500; ++i) submaps[s].cloud.points.emplace_back(u(rng), u(rng), -30 + u(rng) / 9);
+    for (int i = 0; i < 500; ++i)
+      submaps[s].cloud.points.emplace_back(u(rng), u(rng), -30 + u(rng) / 9);
     T.push_back(make_pose(100.0 * s + 0.123, -7.5 * s, 0.37 * s, 0.01, -0.02, 0.3 + s));
   }
   std::vector<std::vector<Eigen::Vector3d>> held;
