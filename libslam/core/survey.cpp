@@ -2,10 +2,8 @@
 
 #include <algorithm>
 #include <cassert>
-#ifdef __GLIBC__
-#include <malloc.h>
-#endif
 
+#include "core/free_memory.hpp"
 #include "core/pose.hpp"
 
 namespace slam {
@@ -18,7 +16,13 @@ std::size_t Survey::sounding_count(bool valid_only) const {
 }
 
 void Survey::release_beams() {
-  for (Ping& p : pings) {
+  release_beams(0, pings.size());
+  return_free_memory();  // the freed beams are many small blocks: their pages go back
+}
+
+void Survey::release_beams(std::size_t first, std::size_t end) {
+  for (std::size_t i = first; i < end && i < pings.size(); ++i) {
+    Ping& p = pings[i];
     std::vector<Beam> kept;
     for (const Beam& b : p.beams) {
       if (b.sigma_vertical > 0) {
@@ -30,9 +34,6 @@ void Survey::release_beams() {
     }
     p.beams.swap(kept);  // shrinks: the old storage goes with `kept`
   }
-#ifdef __GLIBC__
-  malloc_trim(0);  // the freed beams are many small blocks: give their pages back to the system
-#endif
 }
 
 NavSample interpolate_nav(const std::vector<NavSample>& nav, double t) {

@@ -75,6 +75,8 @@ struct Survey {
   /// one stay, in order, for the uncertainty stage). Pings keep their id and time, and
   /// sounding_count() still counts the released beams.
   void release_beams();
+  /// The same for pings [first, end) only, without returning the pages to the system.
+  void release_beams(std::size_t first, std::size_t end);
 
  private:
   std::size_t released_all_ = 0, released_valid_ = 0;

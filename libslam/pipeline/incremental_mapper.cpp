@@ -6,6 +6,7 @@
 #include <iomanip>
 #include <sstream>
 
+#include "core/free_memory.hpp"
 #include "core/progress.hpp"
 #include "mapping/nav_correction.hpp"
 #include "overlap/uncertain_pairs.hpp"
@@ -112,9 +113,9 @@ void IncrementalMapper::say(const std::string& s) const {
   if (log_) log_(s);
 }
 
-void IncrementalMapper::build_submaps() {
+void IncrementalMapper::build_submaps(Survey* release) {
   if (survey_.nav_truth) truth_store_ = std::make_unique<CloudStore>(scratch_parent_);
-  set_ = slam::build_submaps(survey_, cfg_, truth_store_.get());
+  set_ = slam::build_submaps(survey_, cfg_, truth_store_.get(), release);
   after_submaps();
 }
 
@@ -413,6 +414,7 @@ void IncrementalMapper::refine_trajectory() {
 
 void IncrementalMapper::evaluate(const std::function<double(double, double)>& seabed) {
   prepared_.reset();  // registration is over: its prepared clouds (kd-trees, covariances) go
+  return_free_memory();
   std::vector<Eigen::Isometry3d> T_truth;
   for (const Submap& t : set_.truth_submaps) T_truth.push_back(t.T_world_submap);
   const MapPlacement dr = place(set_.submaps, T_dr_, survey_.nav, set_.submaps);
@@ -441,6 +443,7 @@ void IncrementalMapper::evaluate(const std::function<double(double, double)>& se
   // scored its pairs against their poses, and uncertainty uses the survey's true navigation.
   std::vector<Submap>().swap(set_.truth_submaps);
   truth_store_.reset();
+  return_free_memory();  // the consistency buckets' hash-map nodes, before the uncertainty
 }
 
 void IncrementalMapper::estimate_uncertainty(const std::function<double(double, double)>& seabed) {

@@ -49,7 +49,9 @@ class IncrementalMapper {
 
   /// 1. Submaps cut from dead reckoning and cleaned by the filters (the truth copies' clouds
   ///    go to the on-disk store as they are built).
-  void build_submaps();
+  /// `release`: the survey (the mapper's own, writable), whose beams are released as the
+  /// submaps take them (build_submaps).
+  void build_submaps(Survey* release = nullptr);
   /// 1 (staged): submaps built before (by build_submaps, read back from a store).
   void use_submaps(SubmapSet set);
   /// 2. Candidate pairs from the swath footprints (widened by the odometry chain's

@@ -16,7 +16,7 @@ double since(Clock::time_point t0) {
 // Where run_stages may move data out of memory (none of it changes an answer).
 struct Scratch {
   std::filesystem::path parent;  ///< of the truth clouds' store; empty: $TMPDIR
-  Survey* releasable = nullptr;  ///< the survey, whose beams are released after the submaps
+  Survey* releasable = nullptr;  ///< the survey, whose beams go as the submaps take them
 };
 
 // run_pipeline's stages; `submaps` null: built here. False if `source` stopped at a batch.
@@ -30,8 +30,7 @@ bool run_stages(const Survey& survey, const PipelineConfig& cfg, const Log& log,
   if (submaps)
     mapper.use_submaps(std::move(*submaps));
   else
-    mapper.build_submaps();
-  if (scratch.releasable) scratch.releasable->release_beams();  // the clouds have them now
+    mapper.build_submaps(scratch.releasable);  // releasing the beams as the clouds take them
   times.submaps = since(t0);
 
   t0 = Clock::now();

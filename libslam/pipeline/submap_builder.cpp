@@ -1,8 +1,10 @@
 #include "pipeline/submap_builder.hpp"
 
+#include <cassert>
 #include <string>
 
 #include "core/error.hpp"
+#include "core/free_memory.hpp"
 #include "core/progress.hpp"
 
 namespace slam {
@@ -13,7 +15,9 @@ bool wants_point_covariances(const PipelineConfig& cfg) {
           method_uses_point_covariances(cfg.registration.method));
 }
 
-SubmapSet build_submaps(const Survey& survey, const PipelineConfig& cfg, CloudStore* truth_store) {
+SubmapSet build_submaps(const Survey& survey, const PipelineConfig& cfg, CloudStore* truth_store,
+                        Survey* release) {
+  assert(!release || release == &survey);
   SubmapSet out;
   const std::vector<SubmapSpan> spans = split_into_submaps(survey, survey.nav, cfg.submaps);
   const auto use_beam = beam_selector(cfg.filters);  // the gates, per ping stream
@@ -36,10 +40,14 @@ SubmapSet build_submaps(const Survey& survey, const PipelineConfig& cfg, CloudSt
     m.cloud.points.shrink_to_fit();  // the gates and filters dropped some: held all run long
     m.ping_of_point.shrink_to_fit();
     m.span.id = t.span.id = static_cast<int>(out.submaps.size());
+    // This span's beams are in its clouds now (spans do not overlap): held once, not twice.
+    if (release) release->release_beams(span.first_ping, span.last_ping + 1);
+    if (release && out.submaps.size() % 16 == 0) return_free_memory();
     if (survey.nav_truth && truth_store) truth_store->put(m.span.id, t);  // its cloud to disk
     if (survey.nav_truth) out.truth_submaps.push_back(std::move(t));
     out.submaps.push_back(std::move(m));
   }
+  if (release) release->release_beams();  // the pings outside every span, and the pages
   out.spikes_removed = out.filters.removed("spike");
   if (out.submaps.empty())
     throw InputError(survey.name + ": no submap has " + std::to_string(cfg.submaps.min_points) +

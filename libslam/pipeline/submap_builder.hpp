@@ -29,7 +29,10 @@ bool wants_point_covariances(const PipelineConfig& config);
 /// per-point covariances when wants_point_covariances(config). Throws InputError if none is left.
 /// With `truth_store`, each truth submap's cloud is written to it (entry = submap id) as soon
 /// as it is built and freed in memory: truth_submaps then hold spans and poses only.
+/// With `release` (the survey itself, writable), each span's beams are released
+/// (Survey::release_beams) once its clouds are built, so the soundings are held once, not
+/// twice, while the submaps are built; the rest at the end.
 SubmapSet build_submaps(const Survey& survey, const PipelineConfig& config,
-                        CloudStore* truth_store = nullptr);
+                        CloudStore* truth_store = nullptr, Survey* release = nullptr);
 
 }  // namespace slam

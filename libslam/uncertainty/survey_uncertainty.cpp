@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "core/free_memory.hpp"
 #include "uncertainty/horizontal_95.hpp"
 
 namespace slam {
@@ -270,6 +271,7 @@ UncertaintyResult estimate_uncertainty(const Survey& survey, const std::vector<S
     return r;
   }
   compute_map(r.dr, survey, submaps, T_dr, in);
+  return_free_memory();  // the dead-reckoning map's variances and cell index, before the next
   compute_map(r.optimized, survey, submaps, T_opt, in);
   r.computed = true;
   r.message = r.optimized.marginals.message;
