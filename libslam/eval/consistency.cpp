@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <unordered_map>
 
 #include "core/error.hpp"
 
@@ -62,9 +61,15 @@ struct Buckets {
     Entry e;
   };
   std::vector<Keyed> all;
-  std::vector<std::int64_t> keys;
+  std::vector<std::int64_t> keys;  // ascending: a cell is found by binary search (no hash map,
+                                   // whose nodes would cost about as much as the points)
   std::vector<std::size_t> begin;
-  std::unordered_map<std::int64_t, std::size_t> index;  // key -> k
+  /// k of the cell with `key`, or keys.size() if no point is in it.
+  std::size_t find(std::int64_t key) const {
+    const auto it = std::lower_bound(keys.begin(), keys.end(), key);
+    return it != keys.end() && *it == key ? static_cast<std::size_t>(it - keys.begin())
+                                          : keys.size();
+  }
 };
 
 Buckets bucket_points(std::size_t count, const SubmapPoints& points, double cell_size,
@@ -87,8 +92,6 @@ Buckets bucket_points(std::size_t count, const SubmapPoints& points, double cell
     if (i == 0 || b.all[i].key != b.all[i - 1].key)
       b.keys.push_back(b.all[i].key), b.begin.push_back(i);
   b.begin.push_back(b.all.size());
-  b.index.reserve(b.keys.size() * 2);
-  for (std::size_t k = 0; k < b.keys.size(); ++k) b.index[b.keys[k]] = k;
   return b;
 }
 
@@ -99,10 +102,9 @@ std::vector<const Entry*> neighbourhood(const Buckets& b, std::size_t k) {
   std::vector<const Entry*> nb;
   for (int dx = -1; dx <= 1; ++dx)
     for (int dy = -1; dy <= 1; ++dy) {
-      const std::int64_t key = pack(ix + dx, iy + dy);
-      const auto it = b.index.find(key);
-      if (it == b.index.end()) continue;
-      for (std::size_t q = b.begin[it->second]; q < b.begin[it->second + 1]; ++q)
+      const std::size_t c = b.find(pack(ix + dx, iy + dy));
+      if (c == b.keys.size()) continue;
+      for (std::size_t q = b.begin[c]; q < b.begin[c + 1]; ++q)
         nb.push_back(&b.all[q].e);
     }
   return nb;
