@@ -104,8 +104,7 @@ std::vector<const Entry*> neighbourhood(const Buckets& b, std::size_t k) {
     for (int dy = -1; dy <= 1; ++dy) {
       const std::size_t c = b.find(pack(ix + dx, iy + dy));
       if (c == b.keys.size()) continue;
-      for (std::size_t q = b.begin[c]; q < b.begin[c + 1]; ++q)
-        nb.push_back(&b.all[q].e);
+      for (std::size_t q = b.begin[c]; q < b.begin[c + 1]; ++q) nb.push_back(&b.all[q].e);
     }
   return nb;
 }

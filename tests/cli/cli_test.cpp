@@ -68,8 +68,12 @@ TEST(Cli, SimulateThenRunProducesEveryOutput) {
                         "metrics.json", "config.yaml", "report.html", "dem_dr.tif",
                         "consistency.tif", "consistency_dr.tif", "tracks.csv", "run.json"})
     EXPECT_TRUE(std::filesystem::exists(d / "o" / f)) << f;
-  for (const auto& e : std::filesystem::directory_iterator(d / "o"))
+  for (const auto& e : std::filesystem::directory_iterator(d / "o")) {
     EXPECT_EQ(e.path().string().find(".tmp-"), std::string::npos) << e.path();
+    EXPECT_FALSE(e.is_directory()) << e.path();  // no scratch cloud store left behind
+  }
+  for (const auto& e : std::filesystem::directory_iterator(d.path()))  // nor a staging dir
+    EXPECT_TRUE(e.path().filename() == "s" || e.path().filename() == "o") << e.path();
   // nav_corrected.csv has one row per nav.csv row.
   const auto lines = [](const std::string& s) { return std::count(s.begin(), s.end(), '\n'); };
   EXPECT_EQ(lines(slam_test::read_file(d / "o" / "nav_corrected.csv")),
