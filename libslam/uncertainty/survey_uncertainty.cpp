@@ -263,7 +263,8 @@ UncertaintyResult estimate_uncertainty(const Survey& survey, const std::vector<S
   // nothing but their priors on them there, are left out (the odometry model has its own).
   PoseGraphOptions dr_options = in.graph;
   dr_options.deviation_prior = dr_options.scale_prior = 0;
-  r.dr.marginals = pose_marginals(dead_reckoning_graph(scaled, T_dr), dr_options, z_prior, odometry);
+  r.dr.marginals =
+      pose_marginals(dead_reckoning_graph(scaled, T_dr), dr_options, z_prior, odometry);
   r.optimized.marginals =
       solution_used ? pose_marginals(scaled, in.graph, z_prior) : r.dr.marginals;
   if (!r.dr.marginals.valid || !r.optimized.marginals.valid) {
