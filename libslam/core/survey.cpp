@@ -3,15 +3,37 @@
 #include <algorithm>
 #include <cassert>
 
+#include "core/free_memory.hpp"
 #include "core/pose.hpp"
 
 namespace slam {
 
 std::size_t Survey::sounding_count(bool valid_only) const {
-  std::size_t n = 0;
+  std::size_t n = valid_only ? released_valid_ : released_all_;
   for (const Ping& p : pings)
     for (const Beam& b : p.beams) n += (!valid_only || b.flag == 0);
   return n;
+}
+
+void Survey::release_beams() {
+  release_beams(0, pings.size());
+  return_free_memory();  // the freed beams are many small blocks: their pages go back
+}
+
+void Survey::release_beams(std::size_t first, std::size_t end) {
+  for (std::size_t i = first; i < end && i < pings.size(); ++i) {
+    Ping& p = pings[i];
+    std::vector<Beam> kept;
+    for (const Beam& b : p.beams) {
+      if (b.sigma_vertical > 0) {
+        kept.push_back(b);
+        continue;
+      }
+      ++released_all_;
+      released_valid_ += b.flag == 0;
+    }
+    p.beams.swap(kept);  // shrinks: the old storage goes with `kept`
+  }
 }
 
 NavSample interpolate_nav(const std::vector<NavSample>& nav, double t) {

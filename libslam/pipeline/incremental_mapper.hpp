@@ -5,6 +5,7 @@
 // few calls into the modules that do the work (submap/, overlap/, registration/,
 // posegraph/, mapping/, eval/).
 #include <Eigen/Geometry>
+#include <filesystem>
 #include <functional>
 #include <memory>
 #include <string>
@@ -39,12 +40,18 @@ class RegistrationSource {
 class IncrementalMapper {
  public:
   /// `source`: where registrations come from; nullptr = registered here (register_pair).
+  /// `scratch_parent`: where the truth clouds' on-disk store (submap/cloud_store) is made
+  /// (empty: the system temporary directory); it is removed by evaluate() or with the mapper.
   IncrementalMapper(const Survey& survey, const PipelineConfig& config, Log log,
-                    RegistrationSource* source = nullptr);
+                    RegistrationSource* source = nullptr,
+                    std::filesystem::path scratch_parent = {});
   ~IncrementalMapper();
 
-  /// 1. Submaps cut from dead reckoning and cleaned by the filters.
-  void build_submaps();
+  /// 1. Submaps cut from dead reckoning and cleaned by the filters (the truth copies' clouds
+  ///    go to the on-disk store as they are built).
+  /// `release`: the survey (the mapper's own, writable), whose beams are released as the
+  /// submaps take them (build_submaps).
+  void build_submaps(Survey* release = nullptr);
   /// 1 (staged): submaps built before (by build_submaps, read back from a store).
   void use_submaps(SubmapSet set);
   /// 2. Candidate pairs from the swath footprints (widened by the odometry chain's
@@ -101,6 +108,9 @@ class IncrementalMapper {
   Log log_;
   RegistrationSource* source_;  ///< never null (own_source_ when registering here)
   std::unique_ptr<RegistrationSource> own_source_;
+  std::filesystem::path scratch_parent_;
+  /// Simulated surveys: the truth submaps' clouds, on disk from build until evaluate().
+  std::unique_ptr<CloudStore> truth_store_;
   PipelineResult out_;
   SubmapSet set_;
   /// The submaps' clouds prepared once for all their registrations (after build_submaps).

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "core/free_memory.hpp"
 #include "uncertainty/horizontal_95.hpp"
 
 namespace slam {
@@ -176,8 +177,7 @@ void compute_map(MapUncertainty& out, const Survey& survey, const std::vector<Su
   for (std::size_t s = 0; s < n; ++s)
     out.soundings[s] = sounding_uncertainty(submaps[s], survey, T[s], out.marginals.covariance[s],
                                             in.sonar, in.config);
-  std::vector<std::vector<Eigen::Vector3d>> world(n);
-  for (std::size_t s = 0; s < n; ++s) world[s] = world_points(submaps[s], T[s]);
+  const PlacedPoints world(submaps, T);  // computed as read, not held (24 B a sounding)
   out.grid = grid_with_uncertainty(world, out.soundings, in.cell_size, in.config.grid_outlier_gate);
   if (out.grid.width == 0) {  // no grid (out.grid.refused): no slope term, no S-44
     keep_bounds_only(out.soundings);
@@ -188,7 +188,8 @@ void compute_map(MapUncertainty& out, const Survey& survey, const std::vector<Su
   for (std::size_t s = 0; s < n; ++s) {
     SoundingUncertainty& u = out.soundings[s];
     for (std::size_t i = 0; i < u.tvu.size(); ++i) {
-      const long k = out.grid.cell_of(world[s][i].x(), world[s][i].y());
+      const Eigen::Vector3d p = world.at(s, i);
+      const long k = out.grid.cell_of(p.x(), p.y());
       if (k < 0 || out.grid.count[k] == 0) continue;
       const double g = out.grid.slope[k];
       u.var_z_own[i] += static_cast<float>(g * g * u.var_h_own[i]);
@@ -262,7 +263,8 @@ UncertaintyResult estimate_uncertainty(const Survey& survey, const std::vector<S
   // nothing but their priors on them there, are left out (the odometry model has its own).
   PoseGraphOptions dr_options = in.graph;
   dr_options.deviation_prior = dr_options.scale_prior = 0;
-  r.dr.marginals = pose_marginals(dead_reckoning_graph(scaled, T_dr), dr_options, z_prior, odometry);
+  r.dr.marginals =
+      pose_marginals(dead_reckoning_graph(scaled, T_dr), dr_options, z_prior, odometry);
   r.optimized.marginals =
       solution_used ? pose_marginals(scaled, in.graph, z_prior) : r.dr.marginals;
   if (!r.dr.marginals.valid || !r.optimized.marginals.valid) {
@@ -270,6 +272,7 @@ UncertaintyResult estimate_uncertainty(const Survey& survey, const std::vector<S
     return r;
   }
   compute_map(r.dr, survey, submaps, T_dr, in);
+  return_free_memory();  // the dead-reckoning map's variances and cell index, before the next
   compute_map(r.optimized, survey, submaps, T_opt, in);
   r.computed = true;
   r.message = r.optimized.marginals.message;
