@@ -1,5 +1,7 @@
 #include "pipeline/uncertainty_outputs.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <sstream>
 
 #include "core/atomic_file.hpp"
@@ -114,6 +116,13 @@ void uncertainty_json(JsonWriter& j, const UncertaintyResult& u) {
   j.value("redundancy_odometry_yaw", f.redundancy_odometry_yaw, 2);
   j.value("redundancy_loops", f.redundancy_loops, 2);
   j.value("iterations", static_cast<long long>(f.iterations)).end_object();
+  if (u.optimized.marginals.odometry_terms) {  // 1-sigma of the solve's survey-wide terms
+    const Eigen::Matrix3d& C = u.optimized.marginals.odometry_terms_covariance;
+    j.begin_object("odometry_terms_sigma");
+    j.value("compass_deviation_a_deg", rad2deg(std::sqrt(std::max(0.0, C(1, 1)))), 4);
+    j.value("compass_deviation_b_deg", rad2deg(std::sqrt(std::max(0.0, C(2, 2)))), 4);
+    j.value("dvl_scale_error", std::sqrt(std::max(0.0, C(0, 0))), 6).end_object();
+  }
   map_json(j, "dead_reckoning", u.dr, u.has_truth);
   map_json(j, "optimized", u.optimized, u.has_truth);
   j.begin_array("per_submap");

@@ -161,7 +161,10 @@ PoseMarginals pose_marginals(const PoseGraph& graph, const PoseGraphOptions& opt
   double survey_terms[3] = {0, 0, 0};  // DVL scale, compass deviation a, b (odometry model)
   if (odometry) use_odometry_model(gp, graph, options, *odometry, survey_terms);
   if (vertical_prior_sigma > 0) add_vertical_priors(gp, vertical_prior_sigma);
-  const std::vector<std::pair<const double*, const double*>> wanted = wanted_blocks(gp);
+  std::vector<std::pair<const double*, const double*>> wanted = wanted_blocks(gp);
+  const std::size_t node_blocks = wanted.size();
+  const double* terms = gp.odometry_terms();
+  if (terms) wanted.emplace_back(terms, terms);
   ceres::Covariance::Options co;
   co.algorithm_type = ceres::SPARSE_QR;
   co.num_threads = 1;  // the same answer on any machine
@@ -176,9 +179,15 @@ PoseMarginals pose_marginals(const PoseGraph& graph, const PoseGraphOptions& opt
       out.covariance[i] = node_covariance(covariance, b, gp.six());
       out.estimated[i] = true;
     }
+    if (terms) {
+      Eigen::Matrix<double, 3, 3, Eigen::RowMajor> C;
+      covariance.GetCovarianceBlock(terms, terms, C.data());
+      out.odometry_terms = true;
+      out.odometry_terms_covariance = C;
+    }
   }
   if (out.valid)
-    out.message = "marginal covariances of " + std::to_string(wanted.size() / (gp.six() ? 3 : 1)) +
+    out.message = "marginal covariances of " + std::to_string(node_blocks / (gp.six() ? 3 : 1)) +
                   " poses, relative to the fixed node";
   out.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;

@@ -25,6 +25,11 @@ struct PoseMarginals {
   std::string message;
   std::vector<Matrix6d> covariance;  ///< one per graph node, over delta above [m^2, rad^2]
   std::vector<bool> estimated;       ///< false for the fixed nodes and nodes without edges
+  /// With the solver's survey-wide odometry terms (PoseGraphOptions::deviation_prior,
+  /// scale_prior; not the odometry model's): their covariance over (scale [-], a, b [rad]),
+  /// zero for a term held.
+  bool odometry_terms = false;
+  Eigen::Matrix3d odometry_terms_covariance = Eigen::Matrix3d::Zero();
   double time_s = 0;
 };
 

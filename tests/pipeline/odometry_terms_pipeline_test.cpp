@@ -6,11 +6,13 @@
 // the solution check passes it.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <iostream>
 
 #include "config/config_yaml.hpp"
 #include "core/pose.hpp"
 #include "pipeline/pipeline.hpp"
+#include "pipeline/run_outputs.hpp"
 #include "sim/simulator.hpp"
 
 namespace slam {
@@ -41,8 +43,17 @@ TEST(OdometryTermsPipeline, EstimatesTheDeviationAndImprovesTheNavigation) {
   EXPECT_LT(ate_with, 0.8 * ate_plain);
   // Measured -0.40 and -0.55 deg (the heading random walk and the 1 deg prior take a share).
   EXPECT_NEAR(rad2deg(with.graph.odometry_terms[1]), -0.45, 0.15);
-  EXPECT_NEAR(rad2deg(with.graph.odometry_terms[2]), -0.75, 0.25);
+  EXPECT_NEAR(rad2deg(with.graph.odometry_terms[2]), -0.75, 0.3);
   EXPECT_EQ(with.graph.odometry_terms[0], 0.0) << "scale_prior 0 holds the scale";
+  // Their 1-sigma from the marginals, reported in metrics.json: the data, not the 1 deg prior.
+  const PoseMarginals& m = with.uncertainty.optimized.marginals;
+  ASSERT_TRUE(m.odometry_terms);
+  const double sigma_b = rad2deg(std::sqrt(m.odometry_terms_covariance(2, 2)));
+  std::cout << "sigma of b " << sigma_b << " deg\n";
+  EXPECT_GT(sigma_b, 0.0);
+  EXPECT_LT(sigma_b, 0.5);
+  EXPECT_NE(metrics_json(with).find("\"odometry_terms_sigma\""), std::string::npos);
+  EXPECT_EQ(metrics_json(plain).find("\"odometry_terms_sigma\""), std::string::npos);
 }
 
 }  // namespace

@@ -129,6 +129,15 @@ TEST(OdometryTerms, TheMarginalsCarryTheirUncertainty) {
   ASSERT_TRUE(m_with.valid && m_plain.valid);
   const std::size_t far = s.truth.size() - 1;
   EXPECT_GT(m_with.covariance[far](5, 5), 1.05 * m_plain.covariance[far](5, 5));
+  // The terms' own covariance: measured by the loops far better than the 1 deg prior; the
+  // held scale has none.
+  ASSERT_TRUE(m_with.odometry_terms);
+  EXPECT_FALSE(m_plain.odometry_terms);
+  for (int k : {1, 2}) {
+    EXPECT_GT(m_with.odometry_terms_covariance(k, k), 0.0);
+    EXPECT_LT(std::sqrt(m_with.odometry_terms_covariance(k, k)), deg2rad(0.2));
+  }
+  EXPECT_EQ(m_with.odometry_terms_covariance(0, 0), 0.0);
 }
 
 }  // namespace
