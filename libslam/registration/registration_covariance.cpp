@@ -17,17 +17,21 @@ Matrix6d pivot_adjoint(const Eigen::Vector3d& c) {
   return A;
 }
 
+// The rows and columns `active` of M.
+Eigen::MatrixXd restricted(const Matrix6d& M, const std::vector<int>& active) {
+  const int n = static_cast<int>(active.size());
+  Eigen::MatrixXd R(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) R(i, j) = M(active[i], active[j]);
+  return R;
+}
+
 // M_model raised to M_blocks wherever that is larger (over the active coordinates): in the
 // basis that whitens M_model, M_blocks' eigenvalues below 1 are clamped to 1.
 Matrix6d larger_meat(const Matrix6d& M_model, const Matrix6d& M_blocks,
                      const std::vector<int>& active) {
   const int n = static_cast<int>(active.size());
-  Eigen::MatrixXd A(n, n), B(n, n);
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) {
-      A(i, j) = M_model(active[i], active[j]);
-      B(i, j) = M_blocks(active[i], active[j]);
-    }
+  const Eigen::MatrixXd A = restricted(M_model, active), B = restricted(M_blocks, active);
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> ea(A);
   const double amax = ea.eigenvalues().maxCoeff();
   if (!(amax > 0)) return M_model;
@@ -117,12 +121,7 @@ RegistrationCovariance sandwich_covariance(const Matrix6d& H, const Matrix6d& M,
   std::vector<int> active =
       options.four_dof ? std::vector<int>{0, 1, 2, 5} : std::vector<int>{0, 1, 2, 3, 4, 5};
   const int n = static_cast<int>(active.size());
-  Eigen::MatrixXd Ha(n, n), Ma(n, n);
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) {
-      Ha(i, j) = Hs(active[i], active[j]);
-      Ma(i, j) = Ms(active[i], active[j]);
-    }
+  const Eigen::MatrixXd Ha = restricted(Hs, active), Ma = restricted(Ms, active);
   // Held directions (scaled, active coordinates) and an orthonormal basis B of the rest:
   // the eigen-directions are those of H restricted to B; the held ones are degenerate.
   std::vector<double> scale_a(n);
