@@ -1,8 +1,11 @@
 #pragma once
-// Corrected navigation from optimised submap poses. Inside a submap's ping span
-// the submap's rigid correction C = T_world_submap_opt * T_world_submap_dr^-1 is
-// applied; between submaps (transits) the sample is corrected by both neighbouring
-// submaps' corrections and the two poses are blended linearly in time (x, y, z, yaw).
+// Corrected navigation from optimised submap poses. Inside a submap's ping span the submap's
+// rigid correction C = T_world_submap_opt * T_world_submap_dr^-1 is applied, as the map's
+// soundings are. Between submaps (transits, turns) the track is dead-reckoned again from the
+// corrected end of one submap: each DR increment is turned by a yaw correction that follows
+// the estimated compass deviation at its own heading (plus a heading offset blended linearly
+// in time between the two submaps' corrections) and divided by the DVL scale, and what is
+// left at the start of the next submap (the misclosure) is spread linearly in time.
 #include <Eigen/Geometry>
 #include <vector>
 
@@ -16,8 +19,19 @@ struct SubmapCorrection {
   Eigen::Isometry3d T_world_submap_opt = Eigen::Isometry3d::Identity();
 };
 
-/// One corrected sample per input sample. `corrections` sorted by time.
+/// The dead reckoning's survey-wide error terms, as the pose graph estimates them
+/// (PoseGraph::odometry_terms): DR horizontal increments are (1 + scale_error) x the true
+/// ones, and the DR yaw is the true yaw plus eps(yaw) = deviation_cos cos(yaw) +
+/// deviation_sin sin(yaw). Zero: the transits follow the DR increments as they are.
+struct DeadReckoningTerms {
+  double scale_error = 0;    ///< [-]
+  double deviation_cos = 0;  ///< [rad]
+  double deviation_sin = 0;  ///< [rad]
+};
+
+/// One corrected sample per input sample. `corrections` sorted by time, `nav` by time.
 std::vector<NavSample> correct_navigation(const std::vector<NavSample>& nav,
-                                          const std::vector<SubmapCorrection>& corrections);
+                                          const std::vector<SubmapCorrection>& corrections,
+                                          const DeadReckoningTerms& terms = {});
 
 }  // namespace slam

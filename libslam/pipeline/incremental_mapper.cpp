@@ -380,7 +380,13 @@ void IncrementalMapper::correct_navigation() {
     corr[i].T_world_submap_dr = T_dr_[i];
     corr[i].T_world_submap_opt = out_.T_world_submap_opt[i];
   }
-  out_.nav_corrected = slam::correct_navigation(survey_.nav, corr);
+  DeadReckoningTerms terms;  // zero unless the solve estimated them and its answer stands
+  if (out_.graph.odometry_terms_estimated && out_.solution_check.passed) {
+    terms.scale_error = graph_.odometry_terms[0];
+    terms.deviation_cos = graph_.odometry_terms[1];
+    terms.deviation_sin = graph_.odometry_terms[2];
+  }
+  out_.nav_corrected = slam::correct_navigation(survey_.nav, corr, terms);
   say("pose graph: " + out_.graph.message);
   if (out_.graph.odometry_terms_estimated) {
     std::ostringstream o;

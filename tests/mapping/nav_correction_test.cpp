@@ -2,7 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <iostream>
+
 #include "core/pose.hpp"
+#include "sim/dead_reckoning.hpp"
 
 namespace slam {
 namespace {
@@ -57,6 +61,118 @@ TEST(NavCorrection, BetweenSubmapsTheCorrectedPosesAreBlendedAtTheVehicle) {
   // counter-clockwise, heading clockwise).
   EXPECT_NEAR(out[0].heading_deg, 88.0, 1e-6);
   EXPECT_NEAR(out[1].heading_deg, 87.0, 1e-6);
+}
+
+// A U-turn between two survey lines: east along y = 0 for 60 s, a 180 deg turn of radius
+// 30 m, west along y = 60 for 60 s; 1.5 m/s, nav at 5 Hz.
+std::vector<NavSample> u_turn_truth() {
+  std::vector<NavSample> nav;
+  const double v = 1.5, r = 30, turn_s = kPi * r / v;
+  for (int i = 0;; ++i) {
+    const double t = 0.2 * i;
+    NavSample n = sample(t, 0, 0, 90);
+    if (t <= 60) {
+      n.x = v * t;
+    } else if (t <= 60 + turn_s) {
+      const double a = (t - 60) * v / r;  // turned so far, counter-clockwise (to port)
+      n.x = 90 + r * std::sin(a), n.y = r - r * std::cos(a);
+      n.heading_deg = yaw_to_heading(a);
+    } else if (t <= 120 + turn_s) {
+      n.x = 90 - v * (t - 60 - turn_s), n.y = 2 * r, n.heading_deg = 270;
+    } else {
+      break;
+    }
+    nav.push_back(n);
+  }
+  return nav;
+}
+
+// The correction of a line that takes its DR pose at time `t_anchor` to the true pose there.
+SubmapCorrection line_correction(const std::vector<NavSample>& dr,
+                                 const std::vector<NavSample>& truth, double t_begin,
+                                 double t_end, double t_anchor) {
+  const std::size_t mid = static_cast<std::size_t>(std::lround(t_anchor / 0.2));
+  auto pose = [](const NavSample& n) {
+    return make_pose(n.x, n.y, -n.depth, 0, 0, heading_to_yaw(n.heading_deg));
+  };
+  SubmapCorrection c;
+  c.t_begin = t_begin, c.t_end = t_end;
+  c.T_world_submap_dr = pose(dr[mid]);
+  c.T_world_submap_opt = pose(truth[mid]);
+  return c;
+}
+
+double worst_transit_error(const std::vector<NavSample>& out, const std::vector<NavSample>& truth,
+                           double t_begin, double t_end) {
+  double worst = 0;
+  for (std::size_t i = 0; i < out.size(); ++i)
+    if (out[i].time > t_begin && out[i].time < t_end)
+      worst = std::max(worst, std::hypot(out[i].x - truth[i].x, out[i].y - truth[i].y));
+  return worst;
+}
+
+// Dead reckoning with a compass deviation (0.4 deg cos(heading) - 0.3 deg sin(heading)) and a
+// DVL scale error of 0.5 %, nothing else. Each line's correction is exact at the line's end
+// that meets the turn (a rigid correction cannot undo the scale along the line). Through the
+// turn the heading error changes sign; re-integrated with the deviation and the scale that
+// the solve estimates, the transit follows the true track to millimetres; with the two lines'
+// corrections alone it is off by decimetres.
+TEST(NavCorrection, TransitsFollowTheTrueTrackWithTheEstimatedDeviationAndScale) {
+  const std::vector<NavSample> truth = u_turn_truth();
+  DeadReckoningConfig dc;
+  dc.heading_bias = dc.heading_bias_walk = dc.velocity_noise = dc.depth_noise = 0;
+  dc.heading_noise = 0;
+  dc.deviation_cos = 0.4, dc.deviation_sin = -0.3, dc.speed_scale_error = 0.005;
+  const std::vector<NavSample> dr = dead_reckon(truth, dc, 1);
+  const double turn_end = truth.back().time - 60;
+  const std::vector<SubmapCorrection> cs{
+      line_correction(dr, truth, 10, 59.8, 59.8),
+      line_correction(dr, truth, turn_end + 0.2, turn_end + 50, turn_end + 0.2)};
+  // The simulator turns the heading by +dev(heading); the yaw error is then
+  // -dev = -(0.4 sin(yaw) - 0.3 cos(yaw)) deg.
+  DeadReckoningTerms terms;
+  terms.deviation_cos = deg2rad(0.3), terms.deviation_sin = deg2rad(-0.4);
+  terms.scale_error = 0.005;
+  const double with_terms =
+      worst_transit_error(correct_navigation(dr, cs, terms), truth, 59.8, turn_end + 0.2);
+  const double without =
+      worst_transit_error(correct_navigation(dr, cs), truth, 59.8, turn_end + 0.2);
+  EXPECT_LT(with_terms, 0.005);
+  EXPECT_GT(without, 0.05);
+  std::cout << "worst transit error: " << with_terms << " m with the terms, " << without
+            << " m without\n";
+  // The samples inside the lines keep their rigid corrections, terms or not.
+  const std::vector<NavSample> out = correct_navigation(dr, cs, terms);
+  const std::vector<NavSample> rigid = correct_navigation(dr, cs);
+  for (std::size_t i = 0; i < out.size(); ++i)
+    if (out[i].time <= 59.8 || out[i].time >= turn_end + 0.2) {
+      ASSERT_EQ(out[i].x, rigid[i].x) << i;
+      ASSERT_EQ(out[i].y, rigid[i].y) << i;
+    }
+}
+
+// Without the terms a transit is the DR track hung between the two corrected ends: the
+// corrected poses at the last sample of one submap and the first of the next are met
+// exactly, and a DR that needs no correction is returned as it was.
+TEST(NavCorrection, ATransitMeetsBothCorrectedEndsAndLeavesAnUncorrectedTrackAlone) {
+  const std::vector<NavSample> truth = u_turn_truth();
+  const double turn_end = truth.back().time - 60;
+  SubmapCorrection a, b;
+  a.t_begin = 0, a.t_end = 59.8, b.t_begin = turn_end + 0.2, b.t_end = turn_end + 60;
+  const std::vector<NavSample> same = correct_navigation(truth, {a, b});
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    ASSERT_NEAR(same[i].x, truth[i].x, 1e-9) << i;
+    ASSERT_NEAR(same[i].y, truth[i].y, 1e-9) << i;
+    ASSERT_NEAR(wrap_angle(deg2rad(same[i].heading_deg - truth[i].heading_deg)), 0, 1e-9) << i;
+  }
+  b.T_world_submap_opt = make_pose(2, -1, 0, 0, 0, 0.01);  // the second line moved
+  const std::vector<NavSample> out = correct_navigation(truth, {a, b});
+  double jump = 0;  // the largest step between consecutive samples, beyond the true one
+  for (std::size_t i = 1; i < out.size(); ++i)
+    jump = std::max(jump, std::abs(std::hypot(out[i].x - out[i - 1].x, out[i].y - out[i - 1].y) -
+                                   std::hypot(truth[i].x - truth[i - 1].x,
+                                              truth[i].y - truth[i - 1].y)));
+  EXPECT_LT(jump, 0.05);  // 2.2 m of misclosure spread over ~63 s
 }
 
 }  // namespace
