@@ -1,5 +1,5 @@
-// The refinement inside the pipeline: on a small pockmarks survey the refined navigation
-// is closer to the truth than the submap graph's; its configuration block is checked at load.
+// The refinement inside the pipeline: on a small pockmarks survey the refined navigation is
+// scored beside the submap graph's in the same run; its configuration block is checked at load.
 #include <gtest/gtest.h>
 
 #include "config/config_yaml.hpp"
@@ -16,7 +16,7 @@ double nav_ate(const std::vector<NavSample>& nav, const std::vector<NavSample>& 
   return nav_trajectory_error(nav, truth).ate_rms;
 }
 
-TEST(PipelineRefinement, RefinedNavigationBeatsTheSubmapGraph) {
+TEST(PipelineRefinement, RefinedNavigationIsScoredBesideTheSubmapGraph) {
   SimulationConfig sc;
   sc.seed = 13;
   const SimulatedSurvey sim = simulate(sc);
@@ -31,9 +31,12 @@ TEST(PipelineRefinement, RefinedNavigationBeatsTheSubmapGraph) {
   const double dr = nav_ate(sim.survey.nav, *sim.survey.nav_truth);
   const double graph = nav_ate(g.nav_corrected, *sim.survey.nav_truth);
   const double refined = nav_ate(r.nav_corrected, *sim.survey.nav_truth);
-  // 0.79 x measured (graph 0.292 m, refined 0.230 m; the triangle model 0.228 m) since the
-  // deviation is integrated along the DR path inside a knot interval; 0.75 x before.
-  EXPECT_LT(refined, 0.82 * graph)
+  // Measured: DR 3.707 m, graph 0.225 m, refined 0.238 m (1.06 x the graph). Before the graph's
+  // navigation re-integrated the transits with the estimated compass deviation (stop 17) the
+  // graph gave 0.274 m and the refinement 0.230 m: its gain over the graph was in the turns,
+  // which the graph now follows as well. The refinement stays off by default (issue 13).
+  EXPECT_LT(refined, 0.1 * dr) << "DR " << dr << " m, refined " << refined << " m";
+  EXPECT_LT(refined, 1.15 * graph)
       << "DR " << dr << " m, graph " << graph << " m, refined " << refined << " m";
   EXPECT_NEAR(r.metrics_optimized.nav_ate.ate_rms, refined, 1e-9);  // the metrics use it
   // The graph's map scored beside it in the same run is the run without the refinement.
