@@ -36,6 +36,21 @@ void store(const Eigen::Isometry3d& T, const NavSample& n, NavSample& out) {
   out.heading_deg = yaw_to_heading(v[5]);
 }
 
+// The correction of the DR pose T_dr of time t inside submap k's span (or before the first /
+// after the last): C_k, blended with the neighbour's towards that neighbour's anchor across a
+// boundary with no transit. The blend is of the two corrected poses at the vehicle (a blend
+// of the corrections themselves would rotate about the world origin, kilometres away).
+Eigen::Isometry3d in_span(const std::vector<SubmapCorrection>& cs, std::size_t k, double t,
+                          const Eigen::Isometry3d& T_dr) {
+  const SubmapCorrection& c = cs[k];
+  std::size_t j = k;
+  if (t > c.t_anchor && k + 1 < cs.size() && cs[k + 1].continues_previous) j = k + 1;
+  if (t < c.t_anchor && k > 0 && c.continues_previous) j = k - 1;
+  if (j == k || cs[j].t_anchor == c.t_anchor) return correction(c);
+  const double u = (t - c.t_anchor) / (cs[j].t_anchor - c.t_anchor);
+  return blend(correction(c) * T_dr, correction(cs[j]) * T_dr, u) * T_dr.inverse();
+}
+
 double deviation(const DeadReckoningTerms& g, double yaw) {
   return g.deviation_cos * std::cos(yaw) + g.deviation_sin * std::sin(yaw);
 }
@@ -95,14 +110,15 @@ std::vector<NavSample> correct_navigation(const std::vector<NavSample>& nav,
     if (k == cs.size()) {
       store(correction(cs.back()) * T_dr, nav[i], out[i]);
     } else if (t >= cs[k].t_begin || k == 0) {
-      store(correction(cs[k]) * T_dr, nav[i], out[i]);
+      store(in_span(cs, k, t, T_dr) * T_dr, nav[i], out[i]);
     } else {
       // A transit: the first sample at or after the next submap's start closes it.
       std::size_t b = i;
       while (b < nav.size() && nav[b].time < cs[k].t_begin) ++b;
       const bool closed = i > 0 && nav[i - 1].time >= cs[k - 1].t_begin && b < nav.size();
       if (closed) {
-        reconstruct_transit(nav, i - 1, b, correction(cs[k - 1]), correction(cs[k]), terms, out);
+        reconstruct_transit(nav, i - 1, b, in_span(cs, k - 1, nav[i - 1].time, dr_pose(nav[i - 1])),
+                            in_span(cs, k, nav[b].time, dr_pose(nav[b])), terms, out);
       } else {
         // No sample of the two submaps to hold on to: the two corrected poses, blended.
         // (A blend of the corrections themselves would rotate about the world origin.)

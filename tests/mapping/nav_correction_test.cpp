@@ -175,5 +175,44 @@ TEST(NavCorrection, ATransitMeetsBothCorrectedEndsAndLeavesAnUncorrectedTrackAlo
   EXPECT_LT(jump, 0.05);  // 2.2 m of misclosure spread over ~63 s
 }
 
+// Two consecutive submaps of one line (no transit between them): at each anchor its own
+// correction holds, in between the corrected track runs continuously from one to the other,
+// and past the line's last anchor the last correction is applied as it is.
+TEST(NavCorrection, InsideALineTheCorrectionRunsContinuouslyFromAnchorToAnchor) {
+  SubmapCorrection a, b;
+  a.t_begin = 0, a.t_end = 9.8, a.t_anchor = 5;
+  b.t_begin = 10, b.t_end = 19.8, b.t_anchor = 15, b.continues_previous = true;
+  a.T_world_submap_dr = make_pose(10, 0, -40, 0, 0, 0);
+  a.T_world_submap_opt = make_pose(10.5, 0.2, -40, 0, 0, 0.002);
+  b.T_world_submap_dr = make_pose(30, 0, -40, 0, 0, 0);
+  b.T_world_submap_opt = make_pose(30.1, 0.6, -40, 0, 0, -0.001);
+  std::vector<NavSample> nav;
+  for (int i = 0; i < 100; ++i) nav.push_back(sample(0.2 * i, 2.0 * 0.2 * i, 0, 90));
+  const std::vector<NavSample> out = correct_navigation(nav, {a, b});
+  auto rigid = [&](const SubmapCorrection& c, const NavSample& n) {
+    return Eigen::Vector3d((c.T_world_submap_opt * c.T_world_submap_dr.inverse()) *
+                           Eigen::Vector3d(n.x, n.y, -n.depth));
+  };
+  EXPECT_NEAR(out[25].x, rigid(a, nav[25]).x(), 1e-9);  // t = 5: a's anchor
+  EXPECT_NEAR(out[25].y, rigid(a, nav[25]).y(), 1e-9);
+  EXPECT_NEAR(out[75].y, rigid(b, nav[75]).y(), 1e-9);  // t = 15: b's anchor
+  EXPECT_NEAR(out[95].y, rigid(b, nav[95]).y(), 1e-9);  // past the last anchor: b as it is
+  EXPECT_NEAR(out[10].y, rigid(a, nav[10]).y(), 1e-9);  // before the first anchor: a as it is
+  // Half-way between the anchors the two corrected positions are averaged: no jump at the
+  // boundary, where the rigid corrections differ by 0.4 m across track.
+  const Eigen::Vector3d mid = 0.5 * (rigid(a, nav[50]) + rigid(b, nav[50]));
+  EXPECT_NEAR(out[50].y, mid.y(), 1e-6);
+  double jump = 0;
+  for (std::size_t i = 1; i < out.size(); ++i)
+    jump = std::max(jump, std::abs(out[i].y - out[i - 1].y));
+  EXPECT_LT(jump, 0.02);
+  // Without continues_previous the boundary is where one rigid correction gives way to the
+  // other.
+  b.continues_previous = false;
+  const std::vector<NavSample> cut = correct_navigation(nav, {a, b});
+  EXPECT_NEAR(cut[49].y, rigid(a, nav[49]).y(), 1e-9);
+  EXPECT_NEAR(cut[50].y, rigid(b, nav[50]).y(), 1e-9);
+}
+
 }  // namespace
 }  // namespace slam
