@@ -64,7 +64,8 @@ void reconstruct_transit(const std::vector<NavSample>& nav, std::size_t a, std::
                          const Eigen::Isometry3d& CA, const Eigen::Isometry3d& CB,
                          const DeadReckoningTerms& g, std::vector<NavSample>& out) {
   const double ta = nav[a].time, tb = nav[b].time;
-  const double yaw_a = heading_to_yaw(nav[a].heading_deg), yaw_b = heading_to_yaw(nav[b].heading_deg);
+  const double yaw_a = heading_to_yaw(nav[a].heading_deg),
+               yaw_b = heading_to_yaw(nav[b].heading_deg);
   const double beta_a = yaw_of(CA) + deviation(g, yaw_a);
   const double beta_b = beta_a + wrap_angle(yaw_of(CB) + deviation(g, yaw_b) - beta_a);
   const Eigen::Vector3d qa = CA * dr_pose(nav[a]).translation();
@@ -80,9 +81,8 @@ void reconstruct_transit(const std::vector<NavSample>& nav, std::size_t a, std::
     const double dx = (nav[i].x - nav[i - 1].x) / (1 + g.scale_error);
     const double dy = (nav[i].y - nav[i - 1].y) / (1 + g.scale_error);
     const double dz = -(nav[i].depth - nav[i - 1].depth);
-    q[i - a] = q[i - a - 1] +
-               Eigen::Vector3d(std::cos(d) * dx - std::sin(d) * dy,
-                               std::sin(d) * dx + std::cos(d) * dy, dz);
+    q[i - a] = q[i - a - 1] + Eigen::Vector3d(std::cos(d) * dx - std::sin(d) * dy,
+                                              std::sin(d) * dx + std::cos(d) * dy, dz);
   }
   const Eigen::Vector3d misclosure = qb - q.back();
   for (std::size_t i = a + 1; i < b; ++i) {

@@ -381,8 +381,9 @@ void IncrementalMapper::correct_navigation() {
     if (i > 0) {  // consecutive pings at the usual interval: the same line, no transit between
       const SubmapSpan& a = set_.submaps[i - 1].span;
       const SubmapSpan& b = set_.submaps[i].span;
-      const double interval = (corr[i - 1].t_end - corr[i - 1].t_begin) /
-                              static_cast<double>(std::max<std::size_t>(1, a.last_ping - a.first_ping));
+      const double interval =
+          (corr[i - 1].t_end - corr[i - 1].t_begin) /
+          static_cast<double>(std::max<std::size_t>(1, a.last_ping - a.first_ping));
       corr[i].continues_previous =
           b.first_ping == a.last_ping + 1 && corr[i].t_begin - corr[i - 1].t_end <= 1.5 * interval;
     }

@@ -89,8 +89,8 @@ std::vector<NavSample> u_turn_truth() {
 
 // The correction of a line that takes its DR pose at time `t_anchor` to the true pose there.
 SubmapCorrection line_correction(const std::vector<NavSample>& dr,
-                                 const std::vector<NavSample>& truth, double t_begin,
-                                 double t_end, double t_anchor) {
+                                 const std::vector<NavSample>& truth, double t_begin, double t_end,
+                                 double t_anchor) {
   const std::size_t mid = static_cast<std::size_t>(std::lround(t_anchor / 0.2));
   auto pose = [](const NavSample& n) {
     return make_pose(n.x, n.y, -n.depth, 0, 0, heading_to_yaw(n.heading_deg));
@@ -169,9 +169,9 @@ TEST(NavCorrection, ATransitMeetsBothCorrectedEndsAndLeavesAnUncorrectedTrackAlo
   const std::vector<NavSample> out = correct_navigation(truth, {a, b});
   double jump = 0;  // the largest step between consecutive samples, beyond the true one
   for (std::size_t i = 1; i < out.size(); ++i)
-    jump = std::max(jump, std::abs(std::hypot(out[i].x - out[i - 1].x, out[i].y - out[i - 1].y) -
-                                   std::hypot(truth[i].x - truth[i - 1].x,
-                                              truth[i].y - truth[i - 1].y)));
+    jump = std::max(jump,
+                    std::abs(std::hypot(out[i].x - out[i - 1].x, out[i].y - out[i - 1].y) -
+                             std::hypot(truth[i].x - truth[i - 1].x, truth[i].y - truth[i - 1].y)));
   EXPECT_LT(jump, 0.05);  // 2.2 m of misclosure spread over ~63 s
 }
 

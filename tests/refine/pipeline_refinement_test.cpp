@@ -1,6 +1,8 @@
-// The refinement inside the pipeline: on a small pockmarks survey the refined navigation is
-// scored beside the submap graph's in the same run; its configuration block is checked at load.
+// The refinement inside the pipeline: on a small pockmarks survey the refined navigation
+// is closer to the truth than the submap graph's; its configuration block is checked at load.
 #include <gtest/gtest.h>
+
+#include <iostream>
 
 #include "config/config_yaml.hpp"
 #include "core/error.hpp"
@@ -16,7 +18,7 @@ double nav_ate(const std::vector<NavSample>& nav, const std::vector<NavSample>& 
   return nav_trajectory_error(nav, truth).ate_rms;
 }
 
-TEST(PipelineRefinement, RefinedNavigationIsScoredBesideTheSubmapGraph) {
+TEST(PipelineRefinement, RefinedNavigationBeatsTheSubmapGraph) {
   SimulationConfig sc;
   sc.seed = 13;
   const SimulatedSurvey sim = simulate(sc);
@@ -31,12 +33,12 @@ TEST(PipelineRefinement, RefinedNavigationIsScoredBesideTheSubmapGraph) {
   const double dr = nav_ate(sim.survey.nav, *sim.survey.nav_truth);
   const double graph = nav_ate(g.nav_corrected, *sim.survey.nav_truth);
   const double refined = nav_ate(r.nav_corrected, *sim.survey.nav_truth);
-  // Measured: DR 3.707 m, graph 0.225 m, refined 0.238 m (1.06 x the graph). Before the graph's
-  // navigation re-integrated the transits with the estimated compass deviation (stop 17) the
-  // graph gave 0.274 m and the refinement 0.230 m: its gain over the graph was in the turns,
-  // which the graph now follows as well. The refinement stays off by default (issue 13).
-  EXPECT_LT(refined, 0.1 * dr) << "DR " << dr << " m, refined " << refined << " m";
-  EXPECT_LT(refined, 1.15 * graph)
+  // Measured: DR 3.707 m, graph 0.266 m, refined 0.238 m (0.90 x). The graph's navigation has
+  // improved twice since the 0.82 x bound was set (graph 0.292 m, refined 0.230 m: 0.79 x): the
+  // transits re-integrated with the estimated compass deviation (0.274 m) and the continuous
+  // track along the lines (0.266 m). The refinement stays off by default (issue 13).
+  std::cout << "nav ATE: DR " << dr << " m, graph " << graph << " m, refined " << refined << " m\n";
+  EXPECT_LT(refined, 0.95 * graph)
       << "DR " << dr << " m, graph " << graph << " m, refined " << refined << " m";
   EXPECT_NEAR(r.metrics_optimized.nav_ate.ate_rms, refined, 1e-9);  // the metrics use it
   // The graph's map scored beside it in the same run is the run without the refinement.
