@@ -76,30 +76,79 @@ bool frame_grid(const PlacedPoints& maps, double cell, UncertaintyGrid& g) {
   return true;
 }
 
-// Soundings sorted by cell (counting sort: stable, so the order within a cell is fixed):
-// cell k holds refs[start[k] .. start[k + 1]).
+// Row and column of a sounding's cell (the points lie inside the grid's extent).
+std::size_t cell_index(const UncertaintyGrid& g, const Eigen::Vector3d& p, int* row = nullptr) {
+  const int c = std::min(g.width - 1, static_cast<int>((p.x() - g.x_min) / g.cell_size));
+  const int r = std::min(g.height - 1, static_cast<int>((g.y_max - p.y()) / g.cell_size));
+  if (row) *row = r;
+  return static_cast<std::size_t>(r) * g.width + c;
+}
+
+// The grid rows each submap's soundings fall in ([first, last]; first > last if none) and the
+// soundings of each row.
+struct RowSpans {
+  std::vector<int> first, last;
+  std::vector<std::size_t> per_row;
+};
+
+RowSpans row_spans(const PlacedPoints& maps, const UncertaintyGrid& g) {
+  RowSpans rs;
+  rs.first.assign(maps.submaps(), g.height), rs.last.assign(maps.submaps(), -1);
+  rs.per_row.assign(g.height, 0);
+  for (std::size_t s = 0; s < maps.submaps(); ++s)
+    for (std::size_t i = 0; i < maps.size(s); ++i) {
+      int r = 0;
+      cell_index(g, maps.at(s, i), &r);
+      rs.first[s] = std::min(rs.first[s], r), rs.last[s] = std::max(rs.last[s], r);
+      ++rs.per_row[r];
+    }
+  return rs;
+}
+
+// Bands of whole rows [first, end) of at most `budget` soundings each (a fuller row alone).
+std::vector<std::pair<int, int>> row_bands(const RowSpans& rs, std::size_t budget) {
+  std::vector<std::pair<int, int>> bands;
+  const int rows = static_cast<int>(rs.per_row.size());
+  for (int r = 0; r < rows;) {
+    const int first = r;
+    std::size_t n = rs.per_row[r++];
+    while (r < rows && n + rs.per_row[r] <= budget) n += rs.per_row[r++];
+    bands.emplace_back(first, r);
+  }
+  return bands;
+}
+
+// The soundings of rows [r0, r1) sorted by cell (counting sort: stable, so the order within a
+// cell is fixed: by submap, then by index): cell k holds refs[start[k - first_cell] ..
+// start[k - first_cell + 1]).
 struct CellIndex {
+  std::size_t first_cell = 0;
   std::vector<std::uint32_t> start;
   std::vector<Ref> refs;
 };
 
-CellIndex sort_by_cell(const PlacedPoints& maps, const UncertaintyGrid& g) {
-  const std::size_t N = static_cast<std::size_t>(g.width) * static_cast<std::size_t>(g.height);
+CellIndex sort_by_cell(const PlacedPoints& maps, const UncertaintyGrid& g, const RowSpans& rs,
+                       int r0, int r1) {
   CellIndex ci;
-  ci.start.assign(N + 1, 0);
-  auto cell_of = [&](const Eigen::Vector3d& p) {
-    const int c = std::min(g.width - 1, static_cast<int>((p.x() - g.x_min) / g.cell_size));
-    const int r = std::min(g.height - 1, static_cast<int>((g.y_max - p.y()) / g.cell_size));
-    return static_cast<std::size_t>(r) * g.width + c;
-  };
+  ci.first_cell = static_cast<std::size_t>(r0) * g.width;
+  ci.start.assign(static_cast<std::size_t>(r1 - r0) * g.width + 1, 0);
+  auto in_band = [&](std::size_t s) { return rs.first[s] < r1 && rs.last[s] >= r0; };
+  int r = 0;
   for (std::size_t s = 0; s < maps.submaps(); ++s)
-    for (std::size_t i = 0; i < maps.size(s); ++i) ++ci.start[cell_of(maps.at(s, i)) + 1];
+    if (in_band(s))
+      for (std::size_t i = 0; i < maps.size(s); ++i) {
+        const std::size_t k = cell_index(g, maps.at(s, i), &r);
+        if (r >= r0 && r < r1) ++ci.start[k - ci.first_cell + 1];
+      }
   std::partial_sum(ci.start.begin(), ci.start.end(), ci.start.begin());
   ci.refs.resize(ci.start.back());
   std::vector<std::uint32_t> fill(ci.start.begin(), ci.start.end() - 1);
   for (std::uint32_t s = 0; s < maps.submaps(); ++s)
-    for (std::uint32_t i = 0; i < maps.size(s); ++i)
-      ci.refs[fill[cell_of(maps.at(s, i))]++] = {s, i};
+    if (in_band(s))
+      for (std::uint32_t i = 0; i < maps.size(s); ++i) {
+        const std::size_t k = cell_index(g, maps.at(s, i), &r);
+        if (r >= r0 && r < r1) ci.refs[fill[k - ci.first_cell]++] = {s, i};
+      }
   return ci;
 }
 
@@ -120,7 +169,7 @@ void estimate_cell(std::size_t k, const PlacedPoints& maps,
                    std::vector<double>& dev) {
   std::vector<Group>& groups = est.groups;
   const double cell = g.cell_size;
-  const std::uint32_t b = ci.start[k], e = ci.start[k + 1];
+  const std::uint32_t b = ci.start[k - ci.first_cell], e = ci.start[k - ci.first_cell + 1];
   if (b == e) return;
   const std::vector<Ref>& refs = ci.refs;
   z.clear();
@@ -232,18 +281,48 @@ UncertaintyGrid grid_with_uncertainty(const std::vector<std::vector<Eigen::Vecto
 UncertaintyGrid grid_with_uncertainty(const PlacedPoints& maps,
                                       const std::vector<SoundingUncertainty>& unc, double cell,
                                       double gate) {
+  const SoundingSource held{[&](std::size_t s) { return unc[s]; }, 1};
+  return grid_with_uncertainty(maps, held, cell, gate);
+}
+
+UncertaintyGrid grid_with_uncertainty(const PlacedPoints& maps, const SoundingSource& source,
+                                      double cell, double gate, std::size_t band_soundings) {
   UncertaintyGrid g;
   if (!frame_grid(maps, cell, g)) return g;
-  const CellIndex ci = sort_by_cell(maps, g);
-  const std::size_t N = ci.start.size() - 1;
+  const RowSpans rs = row_spans(maps, g);
+  const std::size_t N = static_cast<std::size_t>(g.width) * static_cast<std::size_t>(g.height);
   CellEstimates est;
   est.var_no_slope.assign(N, 0.0);
   est.centroid_offset.assign(N, Eigen::Vector2d::Zero());
   est.group_start.assign(N + 1, 0);
+  // The uncertainties of the submaps the current band of rows reaches; each submap's are
+  // computed once, when the first band needs them, and dropped after its last.
+  std::vector<SoundingUncertainty> window(maps.submaps());
+  std::vector<std::size_t> todo;
+  std::size_t next = 0;  // submaps in order of their first row
+  std::vector<std::size_t> by_first(maps.submaps());
+  std::iota(by_first.begin(), by_first.end(), std::size_t{0});
+  std::stable_sort(by_first.begin(), by_first.end(),
+                   [&](std::size_t a, std::size_t b) { return rs.first[a] < rs.first[b]; });
   std::vector<double> z, dev;  // scratch
-  for (std::size_t k = 0; k < N; ++k) {
-    est.group_start[k] = static_cast<std::uint32_t>(est.groups.size());
-    estimate_cell(k, maps, unc, ci, gate, g, est, z, dev);
+  for (const auto& [r0, r1] : row_bands(rs, band_soundings)) {
+    todo.clear();
+    for (; next < by_first.size() && rs.first[by_first[next]] < r1; ++next)
+      todo.push_back(by_first[next]);
+#pragma omp parallel for num_threads(source.num_threads) schedule(dynamic)
+    for (std::size_t j = 0; j < todo.size(); ++j) {
+      SoundingUncertainty u = source.compute(todo[j]);
+      std::vector<float>().swap(u.tvu), std::vector<float>().swap(u.var_h_own);  // not used here
+      window[todo[j]] = std::move(u);
+    }
+    const CellIndex ci = sort_by_cell(maps, g, rs, r0, r1);
+    const std::size_t k_end = static_cast<std::size_t>(r1) * g.width;
+    for (std::size_t k = ci.first_cell; k < k_end; ++k) {
+      est.group_start[k] = static_cast<std::uint32_t>(est.groups.size());
+      estimate_cell(k, maps, window, ci, gate, g, est, z, dev);
+    }
+    for (std::size_t s = 0; s < window.size(); ++s)
+      if (rs.last[s] < r1 && !window[s].thu.empty()) window[s] = SoundingUncertainty();
   }
   est.group_start[N] = static_cast<std::uint32_t>(est.groups.size());
   apply_slope(est, g);

@@ -8,6 +8,7 @@
 // slope (the depth at the cell centre moves by slope * horizontal error).
 #include <Eigen/Core>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -45,5 +46,20 @@ UncertaintyGrid grid_with_uncertainty(const std::vector<std::vector<Eigen::Vecto
 UncertaintyGrid grid_with_uncertainty(const PlacedPoints& soundings,
                                       const std::vector<SoundingUncertainty>& uncertainty,
                                       double cell_size, double gate);
+
+/// The soundings' uncertainties of submap s, computed when the grid needs them.
+struct SoundingSource {
+  std::function<SoundingUncertainty(std::size_t submap)> compute;
+  int num_threads = 1;  ///< submaps computed in parallel; answers do not depend on it
+};
+/// Soundings per band of grid rows estimated at once (bounded memory, issue 18).
+constexpr std::size_t kGridBandSoundings = std::size_t{1} << 21;
+
+/// The same with the uncertainties computed per submap (`source`) when a band of grid rows
+/// first reaches the submap and dropped after its last band, so that only the submaps around
+/// the band are held (bounded memory, issue 18). Same grid, bit for bit, for any band size.
+UncertaintyGrid grid_with_uncertainty(const PlacedPoints& soundings, const SoundingSource& source,
+                                      double cell_size, double gate,
+                                      std::size_t band_soundings = kGridBandSoundings);
 
 }  // namespace slam
