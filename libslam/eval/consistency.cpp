@@ -53,45 +53,74 @@ double surface_distance(const Entry& p, const std::vector<const Entry*>& nb, int
   return std::abs(n.dot(Eigen::Vector3d(p.x, p.y, p.z) - mean));
 }
 
-// All points bucketed by cell: cells sorted by key, points inside by submap; cell k holds
-// all[begin[k] .. begin[k + 1]).
+// All points bucketed by cell, submap by submap: each submap's points sorted by cell (stable,
+// so by index within a cell) and held as floats; a cell is one run of points per submap in it,
+// in submap order. Cell k holds runs[first[k] .. first[k + 1]). No copy of the whole map and no
+// sort over all of it (bounded memory, issue 18): 16 B a point and a few bytes a run.
 struct Buckets {
-  struct Keyed {
-    std::int64_t key;
-    Entry e;
+  struct Run {
+    std::uint32_t submap, begin, end;
   };
-  std::vector<Keyed> all;
+  std::vector<std::vector<Entry>> points;  // per submap, in cell order
   std::vector<std::int64_t> keys;  // ascending: a cell is found by binary search (no hash map,
                                    // whose nodes would cost about as much as the points)
-  std::vector<std::size_t> begin;
+  std::vector<Run> runs;
+  std::vector<std::size_t> first;
   /// k of the cell with `key`, or keys.size() if no point is in it.
   std::size_t find(std::int64_t key) const {
     const auto it = std::lower_bound(keys.begin(), keys.end(), key);
     return it != keys.end() && *it == key ? static_cast<std::size_t>(it - keys.begin())
                                           : keys.size();
   }
+  const Entry& at(const Run& r, std::size_t q) const { return points[r.submap][q]; }
 };
 
-Buckets bucket_points(std::size_t count, const SubmapPoints& points, double cell_size,
-                      std::size_t expected_points) {
+struct Keyed {
+  std::int64_t key;
+  Entry e;
+};
+
+// Submap s's points sorted by cell into b.points[s]; its runs, keyed, appended to `runs`.
+void bucket_submap(int s, const std::vector<Eigen::Vector3d>& pts, double cell_size, Buckets& b,
+                   std::vector<std::pair<std::int64_t, Buckets::Run>>& runs) {
+  std::vector<Keyed> keyed;
+  keyed.reserve(pts.size());
+  for (const auto& p : pts) {
+    const std::int64_t ix = static_cast<std::int64_t>(std::floor(p.x() / cell_size));
+    const std::int64_t iy = static_cast<std::int64_t>(std::floor(p.y() / cell_size));
+    keyed.push_back(
+        {pack(ix, iy),
+         {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()), s}});
+  }
+  std::stable_sort(keyed.begin(), keyed.end(),
+                   [](const Keyed& x, const Keyed& y) { return x.key < y.key; });
+  std::vector<Entry>& out = b.points[static_cast<std::size_t>(s)];
+  out.reserve(keyed.size());
+  for (std::size_t i = 0; i < keyed.size(); ++i) {
+    if (i == 0 || keyed[i].key != keyed[i - 1].key)
+      runs.push_back({keyed[i].key,
+                      {static_cast<std::uint32_t>(s), static_cast<std::uint32_t>(i),
+                       static_cast<std::uint32_t>(i)}});
+    ++runs.back().second.end;
+    out.push_back(keyed[i].e);
+  }
+}
+
+Buckets bucket_points(std::size_t count, const SubmapPoints& points, double cell_size) {
   Buckets b;
-  b.all.reserve(expected_points);
+  b.points.resize(count);
+  std::vector<std::pair<std::int64_t, Buckets::Run>> runs;  // in submap order
   for (int s = 0; s < static_cast<int>(count); ++s)
-    for (const auto& p : points(static_cast<std::size_t>(s))) {
-      const std::int64_t ix = static_cast<std::int64_t>(std::floor(p.x() / cell_size));
-      const std::int64_t iy = static_cast<std::int64_t>(std::floor(p.y() / cell_size));
-      b.all.push_back(
-          {pack(ix, iy),
-           {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()), s}});
-    }
-  std::stable_sort(b.all.begin(), b.all.end(),
-                   [](const Buckets::Keyed& x, const Buckets::Keyed& y) {
-                     return x.key != y.key ? x.key < y.key : x.e.submap < y.e.submap;
-                   });
-  for (std::size_t i = 0; i < b.all.size(); ++i)
-    if (i == 0 || b.all[i].key != b.all[i - 1].key)
-      b.keys.push_back(b.all[i].key), b.begin.push_back(i);
-  b.begin.push_back(b.all.size());
+    bucket_submap(s, points(static_cast<std::size_t>(s)), cell_size, b, runs);
+  std::stable_sort(runs.begin(), runs.end(),
+                   [](const auto& x, const auto& y) { return x.first < y.first; });
+  b.runs.reserve(runs.size());
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    if (i == 0 || runs[i].first != runs[i - 1].first)
+      b.keys.push_back(runs[i].first), b.first.push_back(i);
+    b.runs.push_back(runs[i].second);
+  }
+  b.first.push_back(b.runs.size());
   return b;
 }
 
@@ -104,7 +133,9 @@ std::vector<const Entry*> neighbourhood(const Buckets& b, std::size_t k) {
     for (int dy = -1; dy <= 1; ++dy) {
       const std::size_t c = b.find(pack(ix + dx, iy + dy));
       if (c == b.keys.size()) continue;
-      for (std::size_t q = b.begin[c]; q < b.begin[c + 1]; ++q) nb.push_back(&b.all[q].e);
+      for (std::size_t r = b.first[c]; r < b.first[c + 1]; ++r)
+        for (std::size_t q = b.runs[r].begin; q < b.runs[r].end; ++q)
+          nb.push_back(&b.at(b.runs[r], q));
     }
   return nb;
 }
@@ -113,16 +144,16 @@ std::vector<const Entry*> neighbourhood(const Buckets& b, std::size_t k) {
 // submap's point (surface mode: to that submap's local plane); the largest over the
 // submaps. -1 if the cell holds one submap only or no distance could be taken.
 double cell_error(const Buckets& b, std::size_t k, bool surface) {
-  const std::size_t begin = b.begin[k], end = b.begin[k + 1];
-  if (b.all[begin].e.submap == b.all[end - 1].e.submap) return -1;  // one submap only
+  if (b.first[k + 1] - b.first[k] < 2) return -1;  // one submap only
   const std::vector<const Entry*> nb = neighbourhood(b, k);
   double worst = -1;
-  for (std::size_t i = begin; i < end;) {
-    const int s = b.all[i].e.submap;
+  for (std::size_t r = b.first[k]; r < b.first[k + 1]; ++r) {
+    const Buckets::Run& run = b.runs[r];
+    const int s = static_cast<int>(run.submap);
     double sum = 0;
     int n = 0;
-    for (; i < end && b.all[i].e.submap == s; ++i) {
-      const Entry& p = b.all[i].e;
+    for (std::size_t i = run.begin; i < run.end; ++i) {
+      const Entry& p = b.at(run, i);
       double best = std::numeric_limits<double>::infinity();
       int best_submap = -1;
       for (const Entry* q : nb) {
@@ -149,15 +180,13 @@ void validate(const ConsistencyConfig& c, const char* prefix) {
 
 ConsistencyResult consistency_error(const std::vector<std::vector<Eigen::Vector3d>>& maps,
                                     const ConsistencyConfig& c) {
-  std::size_t total = 0;
-  for (const auto& m : maps) total += m.size();
   return consistency_error(
-      maps.size(), [&maps](std::size_t s) { return maps[s]; }, c, total);
+      maps.size(), [&maps](std::size_t s) { return maps[s]; }, c);
 }
 
 ConsistencyResult consistency_error(std::size_t count, const SubmapPoints& points,
-                                    const ConsistencyConfig& c, std::size_t expected_points) {
-  const Buckets b = bucket_points(count, points, c.cell_size, expected_points);
+                                    const ConsistencyConfig& c) {
+  const Buckets b = bucket_points(count, points, c.cell_size);
   const std::vector<std::int64_t>& keys = b.keys;
   const bool surface = c.mode == ConsistencyConfig::Mode::kSurface;
   std::vector<double> cell_err(keys.size(), -1.0);

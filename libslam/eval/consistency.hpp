@@ -59,10 +59,9 @@ using SubmapPoints = std::function<std::vector<Eigen::Vector3d>(std::size_t s)>;
 
 /// The same for `count` submaps whose world points `points(s)` builds, called once per submap
 /// in order and dropped once bucketed: the map's world points (24 B a sounding) are never all
-/// in memory, only the buckets (24 B). `expected_points` (optional) reserves the buckets.
+/// in memory, only the buckets (floats, 16 B a sounding, bucketed submap by submap).
 /// Gives exactly the numbers of the held version.
 ConsistencyResult consistency_error(std::size_t count, const SubmapPoints& points,
-                                    const ConsistencyConfig& config,
-                                    std::size_t expected_points = 0);
+                                    const ConsistencyConfig& config);
 
 }  // namespace slam

@@ -10,14 +10,12 @@ MapMetrics evaluate_map(const std::vector<std::vector<Eigen::Vector3d>>& maps,
                         const std::vector<Eigen::Vector3d>& truth_anchors,
                         const std::vector<NavSample>& nav, const std::vector<NavSample>* nav_truth,
                         const std::function<double(double, double)>& seabed) {
-  std::size_t total = 0;
-  for (const auto& m : maps) total += m.size();
   return evaluate_map(
-      maps.size(), [&maps](std::size_t s) { return maps[s]; }, total, config, anchors,
-      truth_anchors, nav, nav_truth, seabed);
+      maps.size(), [&maps](std::size_t s) { return maps[s]; }, config, anchors, truth_anchors, nav,
+      nav_truth, seabed);
 }
 
-MapMetrics evaluate_map(std::size_t count, const SubmapPoints& points, std::size_t point_count,
+MapMetrics evaluate_map(std::size_t count, const SubmapPoints& points,
                         const ConsistencyConfig& config,
                         const std::vector<Eigen::Vector3d>& anchors,
                         const std::vector<Eigen::Vector3d>& truth_anchors,
@@ -31,7 +29,7 @@ MapMetrics evaluate_map(std::size_t count, const SubmapPoints& points, std::size
     if (seabed) height.add(p, seabed);
     return p;
   };
-  m.consistency = consistency_error(count, scored, config, point_count);
+  m.consistency = consistency_error(count, scored, config);
   if (!truth_anchors.empty() && nav_truth) {
     m.has_truth = true;
     m.submap_ate = trajectory_error(anchors, truth_anchors);
@@ -50,8 +48,8 @@ MapMetrics evaluate_placement(const MapPlacement& m, const ConsistencyConfig& co
                               const std::function<double(double, double)>& seabed) {
   if (!m.make_points)
     return evaluate_map(m.points, config, m.anchors, truth_anchors, *m.nav, nav_truth, seabed);
-  return evaluate_map(m.anchors.size(), m.make_points, m.point_count, config, m.anchors,
-                      truth_anchors, *m.nav, nav_truth, seabed);
+  return evaluate_map(m.anchors.size(), m.make_points, config, m.anchors, truth_anchors, *m.nav,
+                      nav_truth, seabed);
 }
 
 SurveyMapMetrics evaluate_survey_maps(const MapPlacement& dr, const MapPlacement& evaluated,

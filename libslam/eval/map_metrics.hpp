@@ -30,8 +30,8 @@ MapMetrics evaluate_map(const std::vector<std::vector<Eigen::Vector3d>>& maps,
                         const std::vector<NavSample>& nav, const std::vector<NavSample>* nav_truth,
                         const std::function<double(double, double)>& seabed);
 /// The same with the world points of each of `count` submaps built on demand, one submap at
-/// a time (consistency and height error in one pass); `point_count` reserves the buckets.
-MapMetrics evaluate_map(std::size_t count, const SubmapPoints& points, std::size_t point_count,
+/// a time (consistency and height error in one pass).
+MapMetrics evaluate_map(std::size_t count, const SubmapPoints& points,
                         const ConsistencyConfig& config,
                         const std::vector<Eigen::Vector3d>& anchors,
                         const std::vector<Eigen::Vector3d>& truth_anchors,
@@ -46,7 +46,6 @@ struct MapPlacement {
   /// scored (used instead of `points` when set) and dropped once bucketed, so one submap's
   /// world points are in memory at a time, not a map's (24 B a sounding).
   SubmapPoints make_points;
-  std::size_t point_count = 0;  ///< with make_points: points of the map (reserves the buckets)
   std::vector<Eigen::Vector3d> anchors;
   const std::vector<NavSample>* nav = nullptr;
 };

@@ -32,15 +32,12 @@ double track_between(const std::vector<NavSample>& nav, double t0, double t1) {
 
 // The map of `submaps` at poses `T`: anchors now, each submap's world points built when it
 // is scored (its cloud read back from `store` when given: the truth clouds). `submaps`, `T`
-// and `store` must outlive the placement; `counted` gives the point count (the DR clouds:
-// a truth cloud holds the same points).
+// and `store` must outlive the placement.
 MapPlacement place(const std::vector<Submap>& submaps, const std::vector<Eigen::Isometry3d>& T,
-                   const std::vector<NavSample>& nav, const std::vector<Submap>& counted,
-                   const CloudStore* store = nullptr) {
+                   const std::vector<NavSample>& nav, const CloudStore* store = nullptr) {
   MapPlacement m;
   m.nav = &nav;
   for (std::size_t i = 0; i < submaps.size(); ++i) m.anchors.push_back(T[i].translation());
-  for (const Submap& c : counted) m.point_count += c.cloud.size();
   m.make_points = [&submaps, &T, store](std::size_t i) {
     if (!store) return world_points(submaps[i], T[i]);
     return world_points(store->load(static_cast<int>(i), submaps[i]), T[i]);
@@ -433,16 +430,15 @@ void IncrementalMapper::evaluate(const std::function<double(double, double)>& se
   return_free_memory();
   std::vector<Eigen::Isometry3d> T_truth;
   for (const Submap& t : set_.truth_submaps) T_truth.push_back(t.T_world_submap);
-  const MapPlacement dr = place(set_.submaps, T_dr_, survey_.nav, set_.submaps);
-  MapPlacement opt = place(set_.submaps, out_.T_world_submap_opt, out_.nav_corrected, set_.submaps);
+  const MapPlacement dr = place(set_.submaps, T_dr_, survey_.nav);
+  MapPlacement opt = place(set_.submaps, out_.T_world_submap_opt, out_.nav_corrected);
   if (out_.refinement.used()) {  // every sounding by its ping
     opt.make_points = nullptr;
     opt.points = out_.refinement.world_points;
   }
   MapPlacement truth;
   if (survey_.nav_truth)
-    truth =
-        place(set_.truth_submaps, T_truth, *survey_.nav_truth, set_.submaps, truth_store_.get());
+    truth = place(set_.truth_submaps, T_truth, *survey_.nav_truth, truth_store_.get());
   const SurveyMapMetrics m =
       evaluate_survey_maps(dr, opt, survey_.nav_truth ? &truth : nullptr, cfg_.evaluation, seabed);
   out_.metrics_dr = m.dr;
@@ -451,9 +447,9 @@ void IncrementalMapper::evaluate(const std::function<double(double, double)>& se
   if (!T_graph_.empty())  // the refinement ran: the graph's map beside it (itself if not kept)
     out_.metrics_graph =
         out_.refinement.used()
-            ? evaluate_placement(place(set_.submaps, T_graph_, nav_graph_, set_.submaps),
-                                 cfg_.evaluation, truth.anchors,
-                                 survey_.nav_truth ? &*survey_.nav_truth : nullptr, seabed)
+            ? evaluate_placement(place(set_.submaps, T_graph_, nav_graph_), cfg_.evaluation,
+                                 truth.anchors, survey_.nav_truth ? &*survey_.nav_truth : nullptr,
+                                 seabed)
             : out_.metrics_optimized;
   // The truth clouds (28 B a sounding, on disk) are not needed after this: registration has
   // scored its pairs against their poses, and uncertainty uses the survey's true navigation.

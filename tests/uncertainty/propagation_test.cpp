@@ -176,3 +176,50 @@ TEST(UncertaintyGrid, TooManyCellsIsRefusedNotThrown) {
 
 }  // namespace
 }  // namespace slam
+
+namespace slam {
+namespace {
+
+TEST(UncertaintyGrid, BandsOfRowsGiveTheSameGridAndComputeEachSubmapOnce) {
+  // Four overlapping strips on a sloping seabed, with per-sounding variances that differ: the
+  // grid built one row at a time (each submap's uncertainties computed when its first row is
+  // reached, dropped after its last) is the grid built at once, bit for bit.
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> U(0, 1);
+  std::vector<std::vector<Eigen::Vector3d>> maps(4);
+  std::vector<SoundingUncertainty> unc(4);
+  for (std::size_t s = 0; s < maps.size(); ++s) {
+    for (int i = 0; i < 400; ++i) {
+      const double x = 12 * U(rng), y = 3.0 * static_cast<double>(s) + 6 * U(rng);
+      maps[s].emplace_back(x, y, -20.0 - 0.1 * x + 0.05 * y + 0.02 * U(rng));
+    }
+    unc[s] = flat(400, 0.01f * static_cast<float>(s + 1), 0.0f);
+    for (int i = 0; i < 400; ++i)
+      unc[s].var_z_own[i] = 0.001f + 0.004f * static_cast<float>(U(rng)),
+      unc[s].var_h[i] = 0.01f + 0.05f * static_cast<float>(U(rng));
+  }
+  const UncertaintyGrid all = grid_with_uncertainty(maps, unc, 0.5, 3.0);
+  std::vector<int> calls(maps.size(), 0);
+  const SoundingSource source{[&](std::size_t s) {
+                                ++calls[s];
+                                return unc[s];
+                              },
+                              1};
+  const UncertaintyGrid rows = grid_with_uncertainty(PlacedPoints(maps), source, 0.5, 3.0, 1);
+  ASSERT_GT(all.height, 4);
+  EXPECT_EQ(calls, std::vector<int>(maps.size(), 1));
+  EXPECT_EQ(rows.width, all.width);
+  EXPECT_EQ(rows.height, all.height);
+  EXPECT_EQ(rows.depth, all.depth);
+  EXPECT_EQ(rows.uncertainty, all.uncertainty);
+  EXPECT_EQ(rows.thu, all.thu);
+  EXPECT_EQ(rows.stddev, all.stddev);
+  EXPECT_EQ(rows.slope, all.slope);
+  EXPECT_EQ(rows.count, all.count);
+  EXPECT_EQ(rows.outliers, all.outliers);
+  EXPECT_EQ(rows.order, all.order);
+  EXPECT_GT(all.filled(), 100u);
+}
+
+}  // namespace
+}  // namespace slam
