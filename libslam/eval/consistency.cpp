@@ -12,6 +12,11 @@ namespace {
 
 struct Entry {
   float x, y, z;
+};
+
+// A point of a cell's neighbourhood and the submap it belongs to.
+struct Near {
+  const Entry* p;
   int submap;
 };
 
@@ -22,11 +27,12 @@ std::int64_t pack(std::int64_t ix, std::int64_t iy) {
 
 // Distance from p to the plane through the (up to) 8 points of `submap` in `nb` nearest
 // to p; -1 if they do not span a plane (fewer than 3, or collinear).
-double surface_distance(const Entry& p, const std::vector<const Entry*>& nb, int submap) {
+double surface_distance(const Entry& p, const std::vector<Near>& nb, int submap) {
   constexpr std::size_t kNeighbours = 8;
   std::vector<std::pair<float, const Entry*>> cand;
-  for (const Entry* q : nb) {
-    if (q->submap != submap) continue;
+  for (const Near& n : nb) {
+    if (n.submap != submap) continue;
+    const Entry* q = n.p;
     const float d2 =
         (p.x - q->x) * (p.x - q->x) + (p.y - q->y) * (p.y - q->y) + (p.z - q->z) * (p.z - q->z);
     cand.emplace_back(d2, q);
@@ -56,16 +62,17 @@ double surface_distance(const Entry& p, const std::vector<const Entry*>& nb, int
 // All points bucketed by cell, submap by submap: each submap's points sorted by cell (stable,
 // so by index within a cell) and held as floats; a cell is one run of points per submap in it,
 // in submap order. Cell k holds runs[first[k] .. first[k + 1]). No copy of the whole map and no
-// sort over all of it (bounded memory, issue 18): 16 B a point and a few bytes a run.
+// sort over all of it (bounded memory, issue 18): 12 B a point and 20 B a run.
 struct Buckets {
   struct Run {
+    std::int32_t ix, iy;  // the cell
     std::uint32_t submap, begin, end;
   };
   std::vector<std::vector<Entry>> points;  // per submap, in cell order
   std::vector<std::int64_t> keys;  // ascending: a cell is found by binary search (no hash map,
                                    // whose nodes would cost about as much as the points)
   std::vector<Run> runs;
-  std::vector<std::size_t> first;
+  std::vector<std::uint32_t> first;
   /// k of the cell with `key`, or keys.size() if no point is in it.
   std::size_t find(std::int64_t key) const {
     const auto it = std::lower_bound(keys.begin(), keys.end(), key);
@@ -80,9 +87,9 @@ struct Keyed {
   Entry e;
 };
 
-// Submap s's points sorted by cell into b.points[s]; its runs, keyed, appended to `runs`.
-void bucket_submap(int s, const std::vector<Eigen::Vector3d>& pts, double cell_size, Buckets& b,
-                   std::vector<std::pair<std::int64_t, Buckets::Run>>& runs) {
+// Submap s's points sorted by cell into b.points[s]; its runs (in cell order) returned.
+std::vector<Buckets::Run> bucket_submap(std::uint32_t s, const std::vector<Eigen::Vector3d>& pts,
+                                        double cell_size, Buckets& b) {
   std::vector<Keyed> keyed;
   keyed.reserve(pts.size());
   for (const auto& p : pts) {
@@ -90,52 +97,63 @@ void bucket_submap(int s, const std::vector<Eigen::Vector3d>& pts, double cell_s
     const std::int64_t iy = static_cast<std::int64_t>(std::floor(p.y() / cell_size));
     keyed.push_back(
         {pack(ix, iy),
-         {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()), s}});
+         {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())}});
   }
   std::stable_sort(keyed.begin(), keyed.end(),
                    [](const Keyed& x, const Keyed& y) { return x.key < y.key; });
-  std::vector<Entry>& out = b.points[static_cast<std::size_t>(s)];
+  std::vector<Entry>& out = b.points[s];
   out.reserve(keyed.size());
-  for (std::size_t i = 0; i < keyed.size(); ++i) {
+  std::vector<Buckets::Run> runs;
+  for (std::uint32_t i = 0; i < keyed.size(); ++i) {
     if (i == 0 || keyed[i].key != keyed[i - 1].key)
-      runs.push_back({keyed[i].key,
-                      {static_cast<std::uint32_t>(s), static_cast<std::uint32_t>(i),
-                       static_cast<std::uint32_t>(i)}});
-    ++runs.back().second.end;
+      runs.push_back({static_cast<std::int32_t>(keyed[i].key >> 32),
+                      static_cast<std::int32_t>(keyed[i].key & 0xffffffff), s, i, i});
+    ++runs.back().end;
     out.push_back(keyed[i].e);
   }
+  return runs;
 }
 
 Buckets bucket_points(std::size_t count, const SubmapPoints& points, double cell_size) {
   Buckets b;
   b.points.resize(count);
-  std::vector<std::pair<std::int64_t, Buckets::Run>> runs;  // in submap order
-  for (int s = 0; s < static_cast<int>(count); ++s)
-    bucket_submap(s, points(static_cast<std::size_t>(s)), cell_size, b, runs);
-  std::stable_sort(runs.begin(), runs.end(),
-                   [](const auto& x, const auto& y) { return x.first < y.first; });
-  b.runs.reserve(runs.size());
-  for (std::size_t i = 0; i < runs.size(); ++i) {
-    if (i == 0 || runs[i].first != runs[i - 1].first)
-      b.keys.push_back(runs[i].first), b.first.push_back(i);
-    b.runs.push_back(runs[i].second);
+  std::vector<std::vector<Buckets::Run>> per_submap(count);
+  std::size_t total = 0;
+  for (std::uint32_t s = 0; s < count; ++s) {
+    per_submap[s] = bucket_submap(s, points(s), cell_size, b);
+    total += per_submap[s].size();
   }
-  b.first.push_back(b.runs.size());
+  b.runs.reserve(total);
+  for (std::vector<Buckets::Run>& r : per_submap) {
+    b.runs.insert(b.runs.end(), r.begin(), r.end());
+    std::vector<Buckets::Run>().swap(r);
+  }
+  // By cell, then submap: one run per submap and cell, so the order is total.
+  auto key = [](const Buckets::Run& r) { return pack(r.ix, r.iy); };
+  std::sort(b.runs.begin(), b.runs.end(), [&](const Buckets::Run& x, const Buckets::Run& y) {
+    return key(x) != key(y) ? key(x) < key(y) : x.submap < y.submap;
+  });
+  for (std::uint32_t i = 0; i < b.runs.size(); ++i)
+    if (i == 0 || key(b.runs[i]) != key(b.runs[i - 1]))
+      b.keys.push_back(key(b.runs[i])), b.first.push_back(i);
+  b.first.push_back(static_cast<std::uint32_t>(b.runs.size()));
   return b;
 }
 
 // The points of cell k's 3 x 3 neighbourhood.
-std::vector<const Entry*> neighbourhood(const Buckets& b, std::size_t k) {
+std::vector<Near> neighbourhood(const Buckets& b, std::size_t k) {
   const std::int64_t ix = b.keys[k] >> 32;
   const std::int64_t iy = static_cast<std::int32_t>(b.keys[k] & 0xffffffff);
-  std::vector<const Entry*> nb;
+  std::vector<Near> nb;
   for (int dx = -1; dx <= 1; ++dx)
     for (int dy = -1; dy <= 1; ++dy) {
       const std::size_t c = b.find(pack(ix + dx, iy + dy));
       if (c == b.keys.size()) continue;
-      for (std::size_t r = b.first[c]; r < b.first[c + 1]; ++r)
-        for (std::size_t q = b.runs[r].begin; q < b.runs[r].end; ++q)
-          nb.push_back(&b.at(b.runs[r], q));
+      for (std::size_t r = b.first[c]; r < b.first[c + 1]; ++r) {
+        const Buckets::Run& run = b.runs[r];
+        for (std::size_t q = run.begin; q < run.end; ++q)
+          nb.push_back({&b.at(run, q), static_cast<int>(run.submap)});
+      }
     }
   return nb;
 }
@@ -145,7 +163,7 @@ std::vector<const Entry*> neighbourhood(const Buckets& b, std::size_t k) {
 // submaps. -1 if the cell holds one submap only or no distance could be taken.
 double cell_error(const Buckets& b, std::size_t k, bool surface) {
   if (b.first[k + 1] - b.first[k] < 2) return -1;  // one submap only
-  const std::vector<const Entry*> nb = neighbourhood(b, k);
+  const std::vector<Near> nb = neighbourhood(b, k);
   double worst = -1;
   for (std::size_t r = b.first[k]; r < b.first[k + 1]; ++r) {
     const Buckets::Run& run = b.runs[r];
@@ -156,11 +174,12 @@ double cell_error(const Buckets& b, std::size_t k, bool surface) {
       const Entry& p = b.at(run, i);
       double best = std::numeric_limits<double>::infinity();
       int best_submap = -1;
-      for (const Entry* q : nb) {
-        if (q->submap == s) continue;
+      for (const Near& n : nb) {
+        if (n.submap == s) continue;
+        const Entry* q = n.p;
         const double d2 =
             (p.x - q->x) * (p.x - q->x) + (p.y - q->y) * (p.y - q->y) + (p.z - q->z) * (p.z - q->z);
-        if (d2 < best) best = d2, best_submap = q->submap;
+        if (d2 < best) best = d2, best_submap = n.submap;
       }
       const double d = surface ? surface_distance(p, nb, best_submap) : std::sqrt(best);
       if (d < 0) continue;  // surface mode: no plane of the other submap here
