@@ -154,11 +154,34 @@ CellIndex sort_by_cell(const PlacedPoints& maps, const UncertaintyGrid& g, const
 
 // What pass 1 leaves for pass 2, per cell: the variance without the slope term, the weighted
 // centroid's offset from the cell centre, and the submap groups (one run per cell).
+// Held for the rows not finished yet only: cell k at k - base.
 struct CellEstimates {
+  std::size_t base = 0;
   std::vector<double> var_no_slope;
   std::vector<Eigen::Vector2d> centroid_offset;
-  std::vector<std::uint32_t> group_start;
+  std::vector<std::uint32_t> group_start;  // cell k's groups from group_start[k - base]
   std::vector<Group> groups;
+  std::size_t end() const { return base + var_no_slope.size(); }
+  /// Cells [end(), cell) added, without groups yet.
+  void extend_to(std::size_t cell) {
+    var_no_slope.resize(cell - base, 0.0);
+    centroid_offset.resize(cell - base, Eigen::Vector2d::Zero());
+    group_start.resize(cell - base, static_cast<std::uint32_t>(groups.size()));
+  }
+  std::uint32_t groups_end(std::size_t k) const {
+    return k + 1 < end() ? group_start[k + 1 - base] : static_cast<std::uint32_t>(groups.size());
+  }
+  /// Drops the cells before `cell` and their groups.
+  void drop_before(std::size_t cell) {
+    const std::size_t n = cell - base;
+    const std::size_t cut = n < group_start.size() ? group_start[n] : groups.size();
+    var_no_slope.erase(var_no_slope.begin(), var_no_slope.begin() + n);
+    centroid_offset.erase(centroid_offset.begin(), centroid_offset.begin() + n);
+    group_start.erase(group_start.begin(), group_start.begin() + n);
+    for (std::uint32_t& q : group_start) q -= static_cast<std::uint32_t>(cut);
+    groups.erase(groups.begin(), groups.begin() + cut);
+    base = cell;
+  }
 };
 
 // Pass 1 for cell k: gate against the median, weighted mean, the groups the slope term needs,
@@ -214,7 +237,7 @@ void estimate_cell(std::size_t k, const PlacedPoints& maps,
     shared += gr.weight * gr.weight * gr.v_shared;
     gr.weight /= W;  // from here on: the group's share of the cell's weight
   }
-  est.var_no_slope[k] = (own + shared) / (W * W);
+  est.var_no_slope[k - est.base] = (own + shared) / (W * W);
   // Standard deviation of the kept soundings about the estimate.
   int n_kept = 0;
   for (std::uint32_t j = b; j < e; ++j) {
@@ -227,16 +250,18 @@ void estimate_cell(std::size_t k, const PlacedPoints& maps,
   g.depth[k] = static_cast<float>(mean);
   const double xc = g.x_min + (static_cast<double>(k % g.width) + 0.5) * cell;
   const double yc = g.y_max - (static_cast<double>(k / g.width) + 0.5) * cell;
-  est.centroid_offset[k] = Wxy / W - Eigen::Vector2d(xc, yc);
+  est.centroid_offset[k - est.base] = Wxy / W - Eigen::Vector2d(xc, yc);
   g.thu[k] = static_cast<float>(Wthu / W);
   g.stddev[k] = static_cast<float>(std::sqrt(ss / n_kept));
   g.count[k] = kept;
 }
 
-// Pass 2: slope from the neighbouring cells (central differences where both exist); the
-// mean moved from the soundings' centroid to the cell centre along it, and the horizontal
-// uncertainty of each group through it.
-void apply_slope(const CellEstimates& est, UncertaintyGrid& g) {
+// Pass 2 for rows [r0, r1): slope from the neighbouring cells (central differences where
+// both exist; their pass-1 depths, so rows r1 - 1 and r1 must have had pass 1); the mean moved
+// from the soundings' centroid to the cell centre along it (into `corrected`), and the
+// horizontal uncertainty of each group through it.
+void apply_slope(const CellEstimates& est, UncertaintyGrid& g, std::vector<float>& corrected,
+                 int r0, int r1) {
   const double cell = g.cell_size;
   auto at = [&](int r, int c) -> const float* {
     if (r < 0 || c < 0 || r >= g.height || c >= g.width) return nullptr;
@@ -250,8 +275,7 @@ void apply_slope(const CellEstimates& est, UncertaintyGrid& g) {
     if (a) return (*m - *a) / cell;
     return 0.0;
   };
-  std::vector<float> corrected = g.depth;
-  for (int r = 0; r < g.height; ++r)
+  for (int r = r0; r < r1; ++r)
     for (int c = 0; c < g.width; ++c) {
       const std::size_t k = static_cast<std::size_t>(r) * g.width + c;
       if (g.count[k] == 0) continue;
@@ -259,15 +283,14 @@ void apply_slope(const CellEstimates& est, UncertaintyGrid& g) {
       const double g2 = gx * gx + gy * gy;
       g.slope[k] = static_cast<float>(std::sqrt(g2));
       // gx = d depth / d east; rows run south, so gy = -d depth / d north.
-      corrected[k] = static_cast<float>(g.depth[k] - gx * est.centroid_offset[k].x() +
-                                        gy * est.centroid_offset[k].y());
-      double var = est.var_no_slope[k];
-      for (std::uint32_t q = est.group_start[k]; q < est.group_start[k + 1]; ++q)
+      const Eigen::Vector2d& offset = est.centroid_offset[k - est.base];
+      corrected[k] = static_cast<float>(g.depth[k] - gx * offset.x() + gy * offset.y());
+      double var = est.var_no_slope[k - est.base];
+      for (std::uint32_t q = est.group_start[k - est.base]; q < est.groups_end(k); ++q)
         var += est.groups[q].weight * est.groups[q].weight * g2 * est.groups[q].v_h;
       g.uncertainty[k] = static_cast<float>(kVertical95 * std::sqrt(var));
       g.order[k] = best_s44_order(g.depth[k], g.thu[k], g.uncertainty[k]);
     }
-  g.depth = std::move(corrected);
 }
 
 }  // namespace
@@ -290,11 +313,9 @@ UncertaintyGrid grid_with_uncertainty(const PlacedPoints& maps, const SoundingSo
   UncertaintyGrid g;
   if (!frame_grid(maps, cell, g)) return g;
   const RowSpans rs = row_spans(maps, g);
-  const std::size_t N = static_cast<std::size_t>(g.width) * static_cast<std::size_t>(g.height);
-  CellEstimates est;
-  est.var_no_slope.assign(N, 0.0);
-  est.centroid_offset.assign(N, Eigen::Vector2d::Zero());
-  est.group_start.assign(N + 1, 0);
+  CellEstimates est;  // of the rows not finished yet
+  std::vector<float> corrected(g.depth.size(), UncertaintyGrid::kNoData);  // depths after pass 2
+  int finished = 0;  // rows [0, finished) have had pass 2
   // The uncertainties of the submaps the current band of rows reaches; each submap's are
   // computed once, when the first band needs them, and dropped after its last.
   std::vector<SoundingUncertainty> window(maps.submaps());
@@ -318,14 +339,18 @@ UncertaintyGrid grid_with_uncertainty(const PlacedPoints& maps, const SoundingSo
     const CellIndex ci = sort_by_cell(maps, g, rs, r0, r1);
     const std::size_t k_end = static_cast<std::size_t>(r1) * g.width;
     for (std::size_t k = ci.first_cell; k < k_end; ++k) {
-      est.group_start[k] = static_cast<std::uint32_t>(est.groups.size());
+      est.extend_to(k + 1);  // cell k, its groups from here
       estimate_cell(k, maps, window, ci, gate, g, est, z, dev);
     }
+    // Pass 2 needs the next row's pass 1: the band's last row waits for the next band.
+    const int ready = r1 == g.height ? r1 : r1 - 1;
+    apply_slope(est, g, corrected, finished, ready);
+    est.drop_before(static_cast<std::size_t>(ready) * g.width);
+    finished = ready;
     for (std::size_t s = 0; s < window.size(); ++s)
       if (rs.last[s] < r1 && !window[s].thu.empty()) window[s] = SoundingUncertainty();
   }
-  est.group_start[N] = static_cast<std::uint32_t>(est.groups.size());
-  apply_slope(est, g);
+  g.depth = std::move(corrected);
   return g;
 }
 
