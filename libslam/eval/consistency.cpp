@@ -60,24 +60,43 @@ double surface_distance(const Entry& p, const std::vector<Near>& nb, int submap)
 }
 
 // All points bucketed by cell, submap by submap: each submap's points sorted by cell (stable,
-// so by index within a cell) and held as floats; a cell is one run of points per submap in it,
-// in submap order. Cell k holds runs[first[k] .. first[k + 1]). No copy of the whole map and no
-// sort over all of it (bounded memory, issue 18): 12 B a point and 20 B a run.
+// so by index within a cell) and held as floats, with its runs (one per cell it has points
+// in); a cell is one run per submap in it, in submap order: cell k holds the runs
+// order[first[k] .. first[k + 1]). No copy of the whole map and no sort over all of it
+// (bounded memory, issue 18): 12 B a point and 20 B a run.
 struct Buckets {
-  struct Run {
+  struct SubRun {
     std::int32_t ix, iy;  // the cell
+    std::uint32_t begin;  // its first point; it ends where the submap's next run begins
+  };
+  struct Ref {
+    std::uint32_t submap, index;  // sub_runs[submap][index]
+  };
+  struct Run {
     std::uint32_t submap, begin, end;
   };
-  std::vector<std::vector<Entry>> points;  // per submap, in cell order
+  std::vector<std::vector<Entry>> points;     // per submap, in cell order
+  std::vector<std::vector<SubRun>> sub_runs;  // per submap, in cell order
   std::vector<std::int64_t> keys;  // ascending: a cell is found by binary search (no hash map,
                                    // whose nodes would cost about as much as the points)
-  std::vector<Run> runs;
+  std::vector<Ref> order;
   std::vector<std::uint32_t> first;
   /// k of the cell with `key`, or keys.size() if no point is in it.
   std::size_t find(std::int64_t key) const {
     const auto it = std::lower_bound(keys.begin(), keys.end(), key);
     return it != keys.end() && *it == key ? static_cast<std::size_t>(it - keys.begin())
                                           : keys.size();
+  }
+  Run run(std::size_t r) const {
+    const Ref& ref = order[r];
+    const std::vector<SubRun>& v = sub_runs[ref.submap];
+    const std::size_t end =
+        ref.index + 1 < v.size() ? v[ref.index + 1].begin : points[ref.submap].size();
+    return {ref.submap, v[ref.index].begin, static_cast<std::uint32_t>(end)};
+  }
+  std::int64_t key(const Ref& ref) const {
+    const SubRun& r = sub_runs[ref.submap][ref.index];
+    return pack(r.ix, r.iy);
   }
   const Entry& at(const Run& r, std::size_t q) const { return points[r.submap][q]; }
 };
@@ -87,9 +106,9 @@ struct Keyed {
   Entry e;
 };
 
-// Submap s's points sorted by cell into b.points[s]; its runs (in cell order) returned.
-std::vector<Buckets::Run> bucket_submap(std::uint32_t s, const std::vector<Eigen::Vector3d>& pts,
-                                        double cell_size, Buckets& b) {
+// Submap s's points sorted by cell into b.points[s], its runs into b.sub_runs[s].
+void bucket_submap(std::uint32_t s, const std::vector<Eigen::Vector3d>& pts, double cell_size,
+                   Buckets& b) {
   std::vector<Keyed> keyed;
   keyed.reserve(pts.size());
   for (const auto& p : pts) {
@@ -103,40 +122,36 @@ std::vector<Buckets::Run> bucket_submap(std::uint32_t s, const std::vector<Eigen
                    [](const Keyed& x, const Keyed& y) { return x.key < y.key; });
   std::vector<Entry>& out = b.points[s];
   out.reserve(keyed.size());
-  std::vector<Buckets::Run> runs;
+  std::vector<Buckets::SubRun>& runs = b.sub_runs[s];
   for (std::uint32_t i = 0; i < keyed.size(); ++i) {
     if (i == 0 || keyed[i].key != keyed[i - 1].key)
       runs.push_back({static_cast<std::int32_t>(keyed[i].key >> 32),
-                      static_cast<std::int32_t>(keyed[i].key & 0xffffffff), s, i, i});
-    ++runs.back().end;
+                      static_cast<std::int32_t>(keyed[i].key & 0xffffffff), i});
     out.push_back(keyed[i].e);
   }
-  return runs;
+  runs.shrink_to_fit();
 }
 
 Buckets bucket_points(std::size_t count, const SubmapPoints& points, double cell_size) {
   Buckets b;
-  b.points.resize(count);
-  std::vector<std::vector<Buckets::Run>> per_submap(count);
+  b.points.resize(count), b.sub_runs.resize(count);
   std::size_t total = 0;
   for (std::uint32_t s = 0; s < count; ++s) {
-    per_submap[s] = bucket_submap(s, points(s), cell_size, b);
-    total += per_submap[s].size();
+    bucket_submap(s, points(s), cell_size, b);
+    total += b.sub_runs[s].size();
   }
-  b.runs.reserve(total);
-  for (std::vector<Buckets::Run>& r : per_submap) {
-    b.runs.insert(b.runs.end(), r.begin(), r.end());
-    std::vector<Buckets::Run>().swap(r);
-  }
+  b.order.reserve(total);
+  for (std::uint32_t s = 0; s < count; ++s)
+    for (std::uint32_t i = 0; i < b.sub_runs[s].size(); ++i) b.order.push_back({s, i});
   // By cell, then submap: one run per submap and cell, so the order is total.
-  auto key = [](const Buckets::Run& r) { return pack(r.ix, r.iy); };
-  std::sort(b.runs.begin(), b.runs.end(), [&](const Buckets::Run& x, const Buckets::Run& y) {
-    return key(x) != key(y) ? key(x) < key(y) : x.submap < y.submap;
+  std::sort(b.order.begin(), b.order.end(), [&](const Buckets::Ref& x, const Buckets::Ref& y) {
+    const std::int64_t kx = b.key(x), ky = b.key(y);
+    return kx != ky ? kx < ky : x.submap < y.submap;
   });
-  for (std::uint32_t i = 0; i < b.runs.size(); ++i)
-    if (i == 0 || key(b.runs[i]) != key(b.runs[i - 1]))
-      b.keys.push_back(key(b.runs[i])), b.first.push_back(i);
-  b.first.push_back(static_cast<std::uint32_t>(b.runs.size()));
+  for (std::uint32_t i = 0; i < b.order.size(); ++i)
+    if (i == 0 || b.key(b.order[i]) != b.key(b.order[i - 1]))
+      b.keys.push_back(b.key(b.order[i])), b.first.push_back(i);
+  b.first.push_back(static_cast<std::uint32_t>(b.order.size()));
   return b;
 }
 
@@ -150,7 +165,7 @@ std::vector<Near> neighbourhood(const Buckets& b, std::size_t k) {
       const std::size_t c = b.find(pack(ix + dx, iy + dy));
       if (c == b.keys.size()) continue;
       for (std::size_t r = b.first[c]; r < b.first[c + 1]; ++r) {
-        const Buckets::Run& run = b.runs[r];
+        const Buckets::Run run = b.run(r);
         for (std::size_t q = run.begin; q < run.end; ++q)
           nb.push_back({&b.at(run, q), static_cast<int>(run.submap)});
       }
@@ -166,7 +181,7 @@ double cell_error(const Buckets& b, std::size_t k, bool surface) {
   const std::vector<Near> nb = neighbourhood(b, k);
   double worst = -1;
   for (std::size_t r = b.first[k]; r < b.first[k + 1]; ++r) {
-    const Buckets::Run& run = b.runs[r];
+    const Buckets::Run run = b.run(r);
     const int s = static_cast<int>(run.submap);
     double sum = 0;
     int n = 0;
