@@ -44,8 +44,9 @@ struct SubmapUncertainty {
 struct MapUncertainty {
   PoseMarginals marginals;
   /// Per submap, per sounding: THU and TVU only (the variances are dropped after the grid).
+  /// The optimised map only; dead reckoning keeps its summary (bounded memory, issue 18).
   std::vector<SoundingUncertainty> soundings;
-  UncertaintyGrid grid;
+  UncertaintyGrid grid;  ///< the optimised map only (dead reckoning: its S-44 and coverage)
   S44Shares s44;
   Coverage coverage, grid_coverage;  ///< filled when the truth is known
 };
